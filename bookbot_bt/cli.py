@@ -1,0 +1,78 @@
+"""The `bookbot` command.
+
+Every sub-command lives in a module of `bookbot_bt.commands` that defines
+``register(subparsers)``. Those modules import only the standard library at module level;
+heavy libraries (OpenCV, Pinocchio) are imported inside the handlers that need them, so
+that `bookbot --help` and `bookbot validate` start quickly.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from bookbot_bt import __version__
+from bookbot_bt.errors import BookbotError
+
+#: Sub-command modules, in the order `bookbot --help` lists them.
+COMMAND_MODULES = (
+    "run",
+    "validate",
+    "show",
+    "skills",
+    "schema",
+    "replay",
+    "perceive",
+    "calibrate",
+    "robot",
+    "devices",
+    "sim",
+    "bench",
+)
+
+EXIT_OK = 0
+EXIT_FAILURE = 1
+EXIT_INVALID = 2
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every installed sub-command."""
+    parser = argparse.ArgumentParser(
+        prog="bookbot",
+        description="Run, check and inspect the behaviour trees of the book-fetching robot.",
+    )
+    parser.add_argument("--version", action="version", version=f"bookbot {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMAND_MODULES:
+        try:
+            module = importlib.import_module(f"bookbot_bt.commands.{name}")
+        except ModuleNotFoundError as error:
+            if error.name != f"bookbot_bt.commands.{name}":
+                raise
+            continue
+        module.register(subparsers)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the `bookbot` console script; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    handler = getattr(args, "handler", None)
+    if handler is None:
+        parser.print_help()
+        return EXIT_INVALID
+    try:
+        status: int = handler(args)
+    except BookbotError as error:
+        print(f"bookbot: {error}", file=sys.stderr)
+        return EXIT_INVALID
+    except BrokenPipeError:
+        return EXIT_OK
+    return status
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

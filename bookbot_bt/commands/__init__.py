@@ -1,0 +1,1 @@
+"""Sub-commands of `bookbot`; each module defines ``register(subparsers)``."""

@@ -1,0 +1,38 @@
+"""Device drivers: interfaces, real implementations over serial and OpenCV, emulators, sim.
+
+Skills import only `drivers.interfaces` and `drivers.errors`.
+"""
+
+from drivers.errors import ChecksumError, DriverError, DriverTimeout, HardwareFault, LimitError
+from drivers.interfaces import (
+    Arm,
+    Camera,
+    DriverSet,
+    Frame,
+    GoalState,
+    GoalStatus,
+    Gripper,
+    JointTrajectory,
+    LaserProjector,
+    MobileBase,
+    Pose2D,
+)
+
+__all__ = [
+    "Arm",
+    "Camera",
+    "ChecksumError",
+    "DriverError",
+    "DriverSet",
+    "DriverTimeout",
+    "Frame",
+    "GoalState",
+    "GoalStatus",
+    "Gripper",
+    "HardwareFault",
+    "JointTrajectory",
+    "LaserProjector",
+    "LimitError",
+    "MobileBase",
+    "Pose2D",
+]
