@@ -29,7 +29,8 @@ class HardwareFault(DriverError):
     ) -> None:
         self.device_id = device_id
         self.error_bits = error_bits
-        super().__init__(f"{message} (id {device_id}, error bits 0x{error_bits:02x})", device=device)
+        detail = f"{message} (id {device_id}, error bits 0x{error_bits:02x})"
+        super().__init__(detail, device=device)
 
 
 class LimitError(DriverError):

@@ -103,10 +103,8 @@ class JointTrajectory:
 
     def sample(self, t_s: float) -> FloatArray:
         """Positions at time ``t_s`` by linear interpolation (clamped to the ends)."""
-        out = np.array(
-            [np.interp(t_s, self.times_s, self.positions[:, j]) for j in range(len(self.joint_names))]
-        )
-        return out
+        columns = range(len(self.joint_names))
+        return np.array([np.interp(t_s, self.times_s, self.positions[:, j]) for j in columns])
 
 
 @dataclass(frozen=True)

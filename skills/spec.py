@@ -79,13 +79,18 @@ class Param:
         if isinstance(value, float) and not math.isfinite(value):
             return value, f"expected a finite number, got {value!r}"
         unit = f" {self.unit}" if self.unit else ""
+        if not isinstance(value, (int, float)):
+            return value, self._check_choice(value)
         if self.low is not None and value < self.low:
             return value, f"{value!r}{unit} is below the allowed minimum {self.low:g}{unit}"
         if self.high is not None and value > self.high:
             return value, f"{value!r}{unit} is above the allowed maximum {self.high:g}{unit}"
+        return value, self._check_choice(value)
+
+    def _check_choice(self, value: Any) -> str:
         if self.choices and value not in self.choices:
-            return value, f"{value!r} is not one of {', '.join(self.choices)}"
-        return value, ""
+            return f"{value!r} is not one of {', '.join(self.choices)}"
+        return ""
 
 
 def _yaml_type(value: Any) -> str:
@@ -103,6 +108,8 @@ class SkillSpec:
         params: parameter name -> Param.
         reads, writes: absolute blackboard key -> what it holds.
         uses_robot: the skill needs the kinematic model (the runner then loads it).
+        uses_drivers: the skill talks to devices (False for the builtins; a tree of only
+            such skills runs without building any driver).
     """
 
     name: str
@@ -111,6 +118,7 @@ class SkillSpec:
     reads: Mapping[str, str] = field(default_factory=dict)
     writes: Mapping[str, str] = field(default_factory=dict)
     uses_robot: bool = False
+    uses_drivers: bool = True
 
     def __post_init__(self) -> None:
         for key in (*self.reads, *self.writes):

@@ -1,0 +1,404 @@
+"""Reading a tree file into a checked `TreeFile`, subtrees included, every problem collected."""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from bookbot_bt.loader.problems import Problem, TreeLoadError, did_you_mean
+from bookbot_bt.loader.search import available_trees, find_tree
+from bookbot_bt.loader.spec import (
+    COMPOSITES,
+    DECORATOR_PARAMS,
+    DECORATORS,
+    NODE_KINDS,
+    SUBTREE,
+    NodeSpec,
+    TreeFile,
+    TreeParam,
+    Unbound,
+    readable,
+)
+from bookbot_bt.loader.values import check_value, parse_declarations, substitute
+from bookbot_bt.loader.yamlpos import Node, Position, YamlSyntaxError, parse
+from bookbot_bt.registry import Registry, closest_names
+
+TOP_KEYS = ("tree", "description", "parameters", "root")
+
+
+class TreeParser:
+    """Parses tree files against a skill registry, collecting problems across files."""
+
+    def __init__(self, registry: Registry) -> None:
+        self.registry = registry
+        self.problems: list[Problem] = []
+        self.includes: list[Path] = []
+
+    def load(self, path: Path, values: Mapping[str, Any], *, allow_unbound: bool) -> TreeFile:
+        """Parse ``path`` with caller ``values``; raises TreeLoadError with every problem."""
+        tree = self._file(path, values, stack=(), bound_at=None, allow_unbound=allow_unbound)
+        if self.problems or tree is None:
+            raise TreeLoadError(self.problems or [Problem(Position(str(path), 1, 1), "empty")])
+        return tree
+
+    def declarations(self, path: Path) -> dict[str, TreeParam]:
+        """Only the parameters a tree file declares; raises TreeLoadError on problems."""
+        try:
+            root, _ = parse(path.read_text(), str(path))
+        except (OSError, YamlSyntaxError):
+            self.load(path, {}, allow_unbound=True)  # reports the problem properly
+            raise
+        declared = parse_declarations(
+            root.get("parameters") if root and root.is_map else None, self.problems
+        )
+        if self.problems:
+            raise TreeLoadError(self.problems)
+        return declared
+
+    # -- one file -------------------------------------------------------------------------
+    def _file(
+        self,
+        path: Path,
+        values: Mapping[str, Any],
+        *,
+        stack: tuple[Path, ...],
+        bound_at: Position | None,
+        allow_unbound: bool,
+    ) -> TreeFile | None:
+        file = str(path)
+        try:
+            text = path.read_text()
+        except OSError as error:
+            self.problems.append(Problem(Position(file, 1, 1), f"cannot read: {error.strerror}"))
+            return None
+        try:
+            root, duplicates = parse(text, file)
+        except YamlSyntaxError as error:
+            self.problems.append(Problem(error.pos, error.message))
+            return None
+        self.problems.extend(Problem(pos, message) for pos, message in duplicates)
+        start = Position(file, 1, 1)
+        if root is None or not root.is_map:
+            self.problems.append(
+                Problem(
+                    root.pos if root else start, "a tree file is a mapping with `tree` and `root`"
+                )
+            )
+            return None
+        for key in root.key_names():
+            if key not in TOP_KEYS:
+                where = root.key_node(key)
+                self.problems.append(
+                    Problem(
+                        where.pos if where else start,
+                        f"unknown top-level key {key!r}{did_you_mean(closest_names(key, TOP_KEYS))}"
+                        f" (expected {', '.join(TOP_KEYS)})",
+                    )
+                )
+        name_node = root.get("tree")
+        if name_node is None:
+            self.problems.append(Problem(start, f"missing `tree: {path.stem}`"))
+        elif name_node.value != path.stem:
+            self.problems.append(
+                Problem(
+                    name_node.pos,
+                    f"`tree: {name_node.value}` must equal the file's stem {path.stem!r}",
+                )
+            )
+        description_node = root.get("description")
+        description = str(description_node.value) if description_node is not None else ""
+        declared = parse_declarations(root.get("parameters"), self.problems)
+        scope = self._bind(declared, values, file, bound_at, allow_unbound)
+        root_node = root.get("root")
+        if root_node is None:
+            self.problems.append(Problem(start, "missing `root`: the tree's top node"))
+            return None
+        spec = self._node(root_node, scope, (*stack, path))
+        if spec is None:
+            return None
+        return TreeFile(
+            name=path.stem,
+            path=path,
+            description=description,
+            params=declared,
+            values={k: v for k, v in scope.items() if not isinstance(v, Unbound)},
+            root=spec,
+            sha256=hashlib.sha256(text.encode()).hexdigest(),
+            includes=tuple(self.includes),
+        )
+
+    def _bind(
+        self,
+        declared: Mapping[str, TreeParam],
+        values: Mapping[str, Any],
+        file: str,
+        bound_at: Position | None,
+        allow_unbound: bool,
+    ) -> dict[str, Any]:
+        where = bound_at or Position(file, 1, 1)
+        scope: dict[str, Any] = {}
+        for name, value in values.items():
+            if name not in declared:
+                known = ", ".join(declared) or "none"
+                hint = did_you_mean(closest_names(name, list(declared)))
+                self.problems.append(
+                    Problem(
+                        where,
+                        f"tree {Path(file).stem} has no parameter {name!r}{hint}"
+                        f" (its parameters: {known})",
+                    )
+                )
+                continue
+            checked, error = check_value(value, declared[name].param)
+            if error:
+                self.problems.append(Problem(where, f"parameter {name}: {error}"))
+            scope[name] = checked
+        for name, tree_param in declared.items():
+            if name in scope:
+                continue
+            if not tree_param.param.required:
+                scope[name] = tree_param.param.default
+            elif allow_unbound:
+                scope[name] = Unbound(name, tree_param.param)
+            else:
+                self.problems.append(
+                    Problem(where, f"tree {Path(file).stem}: parameter {name!r} needs a value")
+                )
+                scope[name] = Unbound(name, tree_param.param)
+        return scope
+
+    # -- nodes ----------------------------------------------------------------------------
+    def _node(
+        self, node: Node, scope: Mapping[str, Any], stack: tuple[Path, ...]
+    ) -> NodeSpec | None:
+        if not node.is_map or len(node.items) != 1:
+            if node.is_map and len(node.items) > 1:
+                kinds = ", ".join(node.key_names())
+                message = f"a node has exactly one kind, this one has {len(node.items)}: {kinds}"
+            else:
+                message = "a node is a mapping with one key, its kind (e.g. `success: {}`)"
+            self.problems.append(Problem(node.pos, message))
+            return None
+        key_node, body = node.items[0]
+        kind = str(key_node.value)
+        if kind in COMPOSITES:
+            return self._composite(kind, key_node.pos, body, scope, stack)
+        if kind in DECORATORS:
+            return self._decorator(kind, key_node.pos, body, scope, stack)
+        if kind == SUBTREE:
+            return self._subtree(key_node.pos, body, scope, stack)
+        if kind in self.registry:
+            return self._skill(kind, key_node.pos, body, scope)
+        hint = closest_names(kind, [*NODE_KINDS, *self.registry])
+        self.problems.append(
+            Problem(key_node.pos, f"unknown node kind or skill {kind!r}{did_you_mean(hint)}")
+        )
+        return None
+
+    def _body(self, kind: str, pos: Position, body: Node, allowed: tuple[str, ...]) -> bool:
+        if body.kind == "scalar" and body.value is None:
+            return True
+        if not body.is_map:
+            self.problems.append(Problem(body.pos, f"{kind}: expected a mapping"))
+            return False
+        for key in body.key_names():
+            if key not in allowed:
+                where = body.key_node(key)
+                self.problems.append(
+                    Problem(
+                        where.pos if where else pos,
+                        f"{kind}: unknown key {key!r}{did_you_mean(closest_names(key, allowed))}"
+                        f" (expected {', '.join(allowed)})",
+                    )
+                )
+        return True
+
+    def _label(self, kind: str, body: Node, scope: Mapping[str, Any]) -> str:
+        name_node = body.get("name") if body.is_map else None
+        if name_node is None:
+            return readable(kind)
+        value = substitute(name_node, scope, self.problems)
+        if not isinstance(value, str) or not value:
+            self.problems.append(Problem(name_node.pos, "`name` must be a non-empty string"))
+            return readable(kind)
+        return value
+
+    def _setting(
+        self, kind: str, body: Node, key: str, scope: Mapping[str, Any], default: Any = None
+    ) -> Any:
+        value_node = body.get(key) if body.is_map else None
+        if value_node is None:
+            if default is None:
+                self.problems.append(Problem(body.pos, f"{kind}: missing `{key}`"))
+            return default
+        value = substitute(value_node, scope, self.problems)
+        if key in DECORATOR_PARAMS:
+            value, error = check_value(value, DECORATOR_PARAMS[key])
+            if error:
+                self.problems.append(Problem(value_node.pos, f"{kind}: `{key}` {error}"))
+        return value
+
+    def _composite(
+        self,
+        kind: str,
+        pos: Position,
+        body: Node,
+        scope: Mapping[str, Any],
+        stack: tuple[Path, ...],
+    ) -> NodeSpec | None:
+        spec = NodeSpec(kind=kind, name=readable(kind), pos=pos, origin=pos.file)
+        if body.is_seq:
+            children_node: Node | None = body
+        else:
+            allowed = (
+                ("name", "children", "policy")
+                if kind == "parallel"
+                else ("name", "memory", "children")
+            )
+            if not self._body(kind, pos, body, allowed):
+                return None
+            spec.name = self._label(kind, body, scope)
+            children_node = body.get("children") if body.is_map else None
+            if kind == "parallel":
+                policy = self._setting(kind, body, "policy", scope, default="all")
+                if policy not in ("all", "one"):
+                    self.problems.append(
+                        Problem(pos, f"parallel: policy must be all or one, got {policy!r}")
+                    )
+                spec.settings["policy"] = policy
+            else:
+                memory = self._setting(kind, body, "memory", scope, default=kind == "sequence")
+                if not isinstance(memory, bool):
+                    self.problems.append(Problem(pos, f"{kind}: memory must be true or false"))
+                spec.settings["memory"] = memory
+        if children_node is None or not children_node.is_seq or not children_node.items:
+            where = children_node.pos if children_node is not None else pos
+            self.problems.append(Problem(where, f"{kind}: `children` must be a non-empty list"))
+            return spec
+        for child in children_node.items:
+            child_spec = self._node(child, scope, stack)
+            if child_spec is not None:
+                spec.children.append(child_spec)
+        return spec
+
+    def _decorator(
+        self,
+        kind: str,
+        pos: Position,
+        body: Node,
+        scope: Mapping[str, Any],
+        stack: tuple[Path, ...],
+    ) -> NodeSpec | None:
+        setting = DECORATORS[kind]
+        allowed = ("name", "child") if setting is None else ("name", setting, "child")
+        if not self._body(kind, pos, body, allowed) or not body.is_map:
+            if body.kind == "scalar":
+                self.problems.append(Problem(body.pos, f"{kind}: missing `child`"))
+            return None
+        spec = NodeSpec(kind=kind, name=self._label(kind, body, scope), pos=pos, origin=pos.file)
+        if setting is not None:
+            spec.settings[setting] = self._setting(kind, body, setting, scope)
+        child_node = body.get("child")
+        if child_node is None:
+            self.problems.append(Problem(body.pos, f"{kind}: missing `child`"))
+            return spec
+        child = self._node(child_node, scope, stack)
+        if child is not None:
+            spec.children.append(child)
+        return spec
+
+    def _subtree(
+        self, pos: Position, body: Node, scope: Mapping[str, Any], stack: tuple[Path, ...]
+    ) -> NodeSpec | None:
+        if not self._body(SUBTREE, pos, body, ("tree", "name", "with")) or not body.is_map:
+            self.problems.append(Problem(pos, "subtree: expected {tree: NAME, with: {...}}"))
+            return None
+        name_node = body.get("tree")
+        if name_node is None or not isinstance(name_node.value, str):
+            self.problems.append(Problem(pos, "subtree: missing `tree: NAME`"))
+            return None
+        here = Path(pos.file).parent
+        path = find_tree(name_node.value, near=here)
+        if path is None:
+            hint = closest_names(name_node.value, list(available_trees(here)))
+            self.problems.append(
+                Problem(name_node.pos, f"subtree: no tree {name_node.value!r}{did_you_mean(hint)}")
+            )
+            return None
+        if path in stack:
+            cycle = " -> ".join(p.stem for p in (*stack[stack.index(path) :], path))
+            self.problems.append(Problem(name_node.pos, f"subtree cycle: {cycle}"))
+            return None
+        with_node = body.get("with")
+        bound: dict[str, Any] = {}
+        if with_node is not None:
+            if not with_node.is_map:
+                self.problems.append(Problem(with_node.pos, "subtree: `with` must be a mapping"))
+            else:
+                bound = {
+                    key.value: substitute(value, scope, self.problems)
+                    for key, value in with_node.items
+                }
+        self.includes.append(path)
+        tree = self._file(
+            path,
+            bound,
+            stack=stack,
+            bound_at=with_node.pos if with_node else pos,
+            allow_unbound=True,
+        )
+        if tree is None:
+            return None
+        if body.get("name") is not None:
+            tree.root.name = self._label(SUBTREE, body, scope)
+        return tree.root
+
+    def _skill(
+        self, kind: str, pos: Position, body: Node, scope: Mapping[str, Any]
+    ) -> NodeSpec | None:
+        skill_spec = self.registry.spec(kind)
+        allowed = ("name", "remap", *skill_spec.params)
+        if not self._body(kind, pos, body, allowed):
+            return None
+        spec = NodeSpec(kind=kind, name=self._label(kind, body, scope), pos=pos, origin=pos.file)
+        given = {key.value: (key, value) for key, value in body.items} if body.is_map else {}
+        for pname, param in skill_spec.params.items():
+            if pname not in given:
+                if param.required:
+                    self.problems.append(
+                        Problem(pos, f"{kind}: missing required parameter `{pname}`")
+                    )
+                continue
+            _, value_node = given[pname]
+            value, error = check_value(substitute(value_node, scope, self.problems), param)
+            if error:
+                self.problems.append(Problem(value_node.pos, f"{kind}: `{pname}` {error}"))
+            spec.settings[pname] = value
+        remap_entry = given.get("remap")
+        if remap_entry is not None:
+            self._remap(kind, remap_entry[1], skill_spec.keys, spec)
+        return spec
+
+    def _remap(self, kind: str, node: Node, keys: tuple[str, ...], spec: NodeSpec) -> None:
+        if not node.is_map:
+            self.problems.append(Problem(node.pos, f"{kind}: `remap` maps declared keys to keys"))
+            return
+        for key_node, target in node.items:
+            key = str(key_node.value)
+            if key not in keys:
+                known = ", ".join(keys) or "none"
+                self.problems.append(
+                    Problem(
+                        key_node.pos,
+                        f"{kind}: remap of undeclared key {key!r}"
+                        f"{did_you_mean(closest_names(key, list(keys)))} (declared: {known})",
+                    )
+                )
+            elif not isinstance(target.value, str) or not target.value.startswith("/"):
+                self.problems.append(
+                    Problem(target.pos, f"{kind}: remap target must be an absolute key")
+                )
+            else:
+                spec.remap[key] = target.value
