@@ -1,0 +1,294 @@
+"""Running a tree: one clock, a fixed tick rate, a safe stop (ARCHITECTURE.md, One run).
+
+```python
+from bookbot_bt.runner import run_tree, RunOptions
+result = run_tree("fetch_book", {"book": 2}, RunOptions(seed=3))
+result.exit_code   # 0 success, 1 failure, 2 invalid input, 124 timeout, 130 interrupted
+```
+Under the simulation the clock is simulated and stepped by the runner, as fast as the machine
+allows (``realtime`` paces it to the wall clock); on hardware it is the wall clock. On SIGINT,
+SIGTERM, an exception or the time limit the tree is halted (every running behaviour's
+``terminate()`` runs), then the drivers are stopped and closed, and only then does it return.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import signal
+import sys
+import threading
+import time
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO, Any
+
+import py_trees
+
+from bookbot_bt.clock import Clock, SimClock, WallClock
+from bookbot_bt.config import RobotConfig, load_config
+from bookbot_bt.errors import BookbotError
+from bookbot_bt.loader import LoadedTree, load_tree
+from bookbot_bt.observe import Observer
+
+LOGGER = logging.getLogger("bookbot.runner")
+
+EXIT_SUCCESS = 0
+EXIT_FAILURE = 1
+EXIT_INVALID = 2
+EXIT_TIMEOUT = 124
+EXIT_INTERRUPTED = 130
+
+#: Blackboard key a tree may write to add its own words to the summary line.
+SUMMARY_KEY = "/result/summary"
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """How to run a tree."""
+
+    config_path: str | Path | None = None
+    config: RobotConfig | None = None
+    seed: int | None = None
+    rate_hz: float = 20.0
+    timeout_s: float | None = None
+    record: str | Path | None = None
+    realtime: bool = False
+    display: str = "auto"  # auto | live | lines | quiet
+    stream: IO[str] | None = None
+    on_finish: Callable[[Any, Mapping[str, Any]], None] | None = None
+    max_ticks: int | None = None
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """How a run ended."""
+
+    tree: str
+    status: py_trees.common.Status
+    exit_code: int
+    ticks: int
+    clock_s: float
+    wall_s: float
+    reason: str = ""
+    blackboard: Mapping[str, Any] = field(default_factory=dict)
+    parameters: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def outcome(self) -> str:
+        return {
+            EXIT_SUCCESS: "SUCCESS",
+            EXIT_FAILURE: "FAILURE",
+            EXIT_TIMEOUT: "TIMEOUT",
+            EXIT_INTERRUPTED: "INTERRUPTED",
+        }.get(self.exit_code, "INVALID")
+
+    def summary(self) -> str:
+        """The one summary line printed at the end of a run."""
+        extra = self.blackboard.get(SUMMARY_KEY)
+        words = f" | {extra}" if isinstance(extra, str) and extra else ""
+        why = f" ({self.reason})" if self.reason and self.exit_code != EXIT_SUCCESS else ""
+        return (
+            f"{self.tree}: {self.outcome}{why} in {self.ticks} ticks, "
+            f"clock {self.clock_s:.2f} s, wall {self.wall_s:.2f} s{words}"
+        )
+
+    def as_json(self) -> dict[str, Any]:
+        from bookbot_bt.record import to_json
+
+        extra = self.blackboard.get(SUMMARY_KEY)
+        return {
+            "tree": self.tree,
+            "result": self.outcome,
+            "exit_code": self.exit_code,
+            "ticks": self.ticks,
+            "clock_s": round(self.clock_s, 6),
+            "wall_s": round(self.wall_s, 6),
+            "reason": self.reason,
+            "parameters": to_json(self.parameters),
+            "summary": extra if isinstance(extra, str) else "",
+        }
+
+
+class _Stop:
+    """Why the loop must stop, set from a signal handler or the loop itself."""
+
+    def __init__(self) -> None:
+        self.signal: int | None = None
+
+    def handler(self, signum: int, _frame: Any) -> None:
+        if self.signal is None:
+            self.signal = signum
+        # A second signal does not skip the safe stop: it is noted and ignored.
+
+
+@contextlib.contextmanager
+def _signals(stop: _Stop) -> Iterator[None]:
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {sig: signal.signal(sig, stop.handler) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+def run_tree(
+    name: str, params: Mapping[str, Any] | None = None, options: RunOptions | None = None
+) -> RunResult:
+    """Load, set up and run a tree to its end; never raises for a failing tree.
+
+    Raises:
+        BookbotError: for invalid input (tree, parameter, config) before anything started.
+    """
+    options = options or RunOptions()
+    if options.rate_hz <= 0:
+        raise BookbotError(f"--rate must be positive, got {options.rate_hz}")
+    tree = load_tree(name, params or {})
+    config = options.config or load_config(options.config_path)
+    if options.seed is not None:
+        config = config.with_sim(seed=options.seed)
+    needs_drivers = any(node.behaviour.spec.uses_drivers for node in _skill_nodes(tree))
+    needs_robot = any(node.behaviour.spec.uses_robot for node in _skill_nodes(tree))
+    clock: Clock = SimClock() if config.simulated else WallClock()
+    drivers = _build_drivers(config, clock) if needs_drivers else None
+    return _Run(tree, config, clock, drivers, needs_robot, options).execute()
+
+
+def _skill_nodes(tree: LoadedTree) -> list[Any]:
+    return [node for node in tree.skills() if hasattr(node.behaviour, "spec")]
+
+
+def _build_drivers(config: RobotConfig, clock: Clock) -> Any:
+    from drivers.factory import build_drivers
+
+    return build_drivers(config, clock)
+
+
+class _Run:
+    def __init__(
+        self,
+        tree: LoadedTree,
+        config: RobotConfig,
+        clock: Clock,
+        drivers: Any,
+        needs_robot: bool,
+        options: RunOptions,
+    ) -> None:
+        self.tree = tree
+        self.config = config
+        self.clock = clock
+        self.drivers = drivers
+        self.needs_robot = needs_robot
+        self.options = options
+        self.stream = options.stream or sys.stdout
+
+    def execute(self) -> RunResult:
+        stop = _Stop()
+        py_trees.blackboard.Blackboard.clear()
+        observer = Observer(self.tree, self.options, self.stream, seed=self.config.sim.get("seed"))
+        bt = py_trees.trees.BehaviourTree(self.tree.root)
+        wall_start = time.monotonic()
+        ticks, status, exit_code, reason = 0, py_trees.common.Status.INVALID, EXIT_FAILURE, ""
+        try:
+            with _signals(stop):
+                robot = self._robot() if self.needs_robot else None
+                bt.setup(clock=self.clock, drivers=self.drivers, robot=robot, config=self.config)
+                ticks, exit_code, reason = self._loop(bt, observer, stop, wall_start)
+                status = bt.root.status
+                if exit_code != EXIT_SUCCESS and exit_code != EXIT_FAILURE:
+                    observer.halt(self.clock.now(), ticks, reason)
+                    bt.root.stop(py_trees.common.Status.INVALID)
+        except Exception as error:  # the safe stop runs whatever went wrong
+            LOGGER.exception("the run failed")
+            reason = f"{type(error).__name__}: {error}"
+            exit_code = (
+                EXIT_INVALID if isinstance(error, BookbotError) and ticks == 0 else EXIT_FAILURE
+            )
+            with contextlib.suppress(Exception):
+                observer.halt(self.clock.now(), ticks, reason)
+                bt.root.stop(py_trees.common.Status.INVALID)
+        finally:
+            with _signals(_Stop()):  # signals during shutdown are ignored, not obeyed
+                blackboard = dict(py_trees.blackboard.Blackboard.storage)
+                self._finish(bt, blackboard)
+        result = RunResult(
+            tree=self.tree.name,
+            status=status,
+            exit_code=exit_code,
+            ticks=ticks,
+            clock_s=self.clock.now(),
+            wall_s=time.monotonic() - wall_start,
+            reason=reason,
+            blackboard=blackboard,
+            parameters=dict(self.tree.file.values),
+        )
+        observer.end(result)
+        return result
+
+    def _robot(self) -> Any:
+        from bookbot_bt.kinematics import Robot
+
+        return Robot.load(self.config.robot_description_path)
+
+    def _loop(
+        self, bt: py_trees.trees.BehaviourTree, observer: Observer, stop: _Stop, wall_start: float
+    ) -> tuple[int, int, str]:
+        period_s = 1.0 / self.options.rate_hz
+        simulated = isinstance(self.clock, SimClock)
+        ticks = 0
+        while True:
+            if stop.signal is not None:
+                return ticks, EXIT_INTERRUPTED, f"interrupted by {signal.Signals(stop.signal).name}"
+            now_s = self.clock.now()
+            if self.options.timeout_s is not None and now_s >= self.options.timeout_s:
+                return ticks, EXIT_TIMEOUT, f"run timed out after {self.options.timeout_s:g} s"
+            if self.options.max_ticks is not None and ticks >= self.options.max_ticks:
+                return ticks, EXIT_TIMEOUT, f"stopped after {ticks} ticks"
+            if self.drivers is not None:
+                self.drivers.step(now_s)
+            bt.tick()
+            ticks += 1
+            observer.tick(ticks, now_s)
+            status = bt.root.status
+            if status == py_trees.common.Status.SUCCESS:
+                return ticks, EXIT_SUCCESS, ""
+            if status == py_trees.common.Status.FAILURE:
+                return ticks, EXIT_FAILURE, _failure_reason(self.tree)
+            if simulated:
+                assert isinstance(self.clock, SimClock)
+                self.clock.advance(period_s)
+                if self.options.realtime:
+                    _sleep_until(wall_start + self.clock.now())
+            else:
+                _sleep_until(wall_start + ticks * period_s)
+
+    def _finish(self, bt: py_trees.trees.BehaviourTree, blackboard: Mapping[str, Any]) -> None:
+        if self.drivers is not None and self.options.on_finish is not None:
+            try:
+                self.options.on_finish(self.drivers, blackboard)
+            except Exception:
+                LOGGER.exception("on_finish failed")
+        with contextlib.suppress(Exception):
+            bt.shutdown()
+        if self.drivers is not None:
+            for problem in self.drivers.close_all():
+                LOGGER.warning("while closing the drivers: %s", problem)
+
+
+def _failure_reason(tree: LoadedTree) -> str:
+    """The feedback of the deepest failed skill, which usually says why."""
+    for node in reversed(tree.nodes):
+        behaviour = node.behaviour
+        if behaviour.status == py_trees.common.Status.FAILURE and behaviour.feedback_message:
+            return f"{behaviour.name}: {behaviour.feedback_message}"
+    return ""
+
+
+def _sleep_until(deadline: float) -> None:
+    delay = deadline - time.monotonic()
+    if delay > 0:
+        time.sleep(delay)
