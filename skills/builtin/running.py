@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import logging
+
 import py_trees
 
 from skills.base import Skill
 from skills.spec import SkillSpec
+
+LOGGER = logging.getLogger("bookbot.tree")
 
 
 class Running(Skill):
@@ -17,3 +21,10 @@ class Running(Skill):
 
     def update(self) -> py_trees.common.Status:
         return py_trees.common.Status.RUNNING
+
+    def terminate(self, new_status: py_trees.common.Status) -> None:
+        if (
+            new_status == py_trees.common.Status.INVALID
+            and self.status == py_trees.common.Status.RUNNING
+        ):
+            LOGGER.info("%s: preempted, terminate() ran", self.name)

@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import logging
+
 import py_trees
 
 from skills.base import Skill
 from skills.spec import Param, SkillSpec
+
+LOGGER = logging.getLogger("bookbot.tree")
 
 
 class Wait(Skill):
@@ -30,3 +34,10 @@ class Wait(Skill):
             return py_trees.common.Status.SUCCESS
         self.feedback_message = f"{remaining_s:.2f} s left"
         return py_trees.common.Status.RUNNING
+
+    def terminate(self, new_status: py_trees.common.Status) -> None:
+        if (
+            new_status == py_trees.common.Status.INVALID
+            and self.status == py_trees.common.Status.RUNNING
+        ):
+            LOGGER.info("%s: preempted, terminate() ran", self.name)
