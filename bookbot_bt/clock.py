@@ -36,6 +36,13 @@ class SimClock:
         self._now += dt_s
         return self._now
 
+    def advance_to(self, t_s: float) -> float:
+        """Set time to ``t_s`` (not earlier than now); steppers use it to avoid drift."""
+        if t_s < self._now:
+            raise ValueError(f"time cannot go backwards ({t_s} < {self._now})")
+        self._now = t_s
+        return self._now
+
 
 class WallClock:
     """The monotonic wall clock, zeroed when constructed."""

@@ -260,7 +260,7 @@ class _Run:
                 return ticks, EXIT_FAILURE, _failure_reason(self.tree)
             if simulated:
                 assert isinstance(self.clock, SimClock)
-                self.clock.advance(period_s)
+                self.clock.advance_to(ticks * period_s)  # no float drift over long runs
                 if self.options.realtime:
                     _sleep_until(wall_start + self.clock.now())
             else:

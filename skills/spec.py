@@ -110,6 +110,8 @@ class SkillSpec:
         uses_robot: the skill needs the kinematic model (the runner then loads it).
         uses_drivers: the skill talks to devices (False for the builtins; a tree of only
             such skills runs without building any driver).
+        key_params: parameters whose value is a blackboard key the skill uses (``set``'s
+            ``key``); such keys can be remapped like declared ones.
     """
 
     name: str
@@ -119,6 +121,7 @@ class SkillSpec:
     writes: Mapping[str, str] = field(default_factory=dict)
     uses_robot: bool = False
     uses_drivers: bool = True
+    key_params: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         for key in (*self.reads, *self.writes):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import signal
 import sys
 from typing import Any
 
@@ -55,6 +56,10 @@ def handle(args: argparse.Namespace) -> int:
         realtime=args.realtime,
         display=display,
     )
+    # Once the run has begun, a late signal must not kill the command before the summary
+    # and its exit status: the runner's own handlers obey the first one and note the rest.
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, signal.SIG_IGN)
     result = run_tree(args.tree, params, options)
     if args.json:
         print(json.dumps(result.as_json()))

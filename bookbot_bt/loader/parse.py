@@ -100,11 +100,11 @@ class TreeParser:
         name_node = root.get("tree")
         if name_node is None:
             self.problems.append(Problem(start, f"missing `tree: {path.stem}`"))
-        elif name_node.value != path.stem:
+        elif name_node.text != path.stem:
             self.problems.append(
                 Problem(
                     name_node.pos,
-                    f"`tree: {name_node.value}` must equal the file's stem {path.stem!r}",
+                    f"`tree: {name_node.text}` must equal the file's stem {path.stem!r}",
                 )
             )
         description_node = root.get("description")
@@ -249,6 +249,10 @@ class TreeParser:
         stack: tuple[Path, ...],
     ) -> NodeSpec | None:
         spec = NodeSpec(kind=kind, name=readable(kind), pos=pos, origin=pos.file)
+        if kind == "parallel":
+            spec.settings["policy"] = "all"
+        else:
+            spec.settings["memory"] = kind == "sequence"
         if body.is_seq:
             children_node: Node | None = body
         else:
@@ -378,7 +382,9 @@ class TreeParser:
             spec.settings[pname] = value
         remap_entry = given.get("remap")
         if remap_entry is not None:
-            self._remap(kind, remap_entry[1], skill_spec.keys, spec)
+            dynamic = [spec.settings.get(name) for name in skill_spec.key_params]
+            keys = (*skill_spec.keys, *(k for k in dynamic if isinstance(k, str)))
+            self._remap(kind, remap_entry[1], keys, spec)
         return spec
 
     def _remap(self, kind: str, node: Node, keys: tuple[str, ...], spec: NodeSpec) -> None:

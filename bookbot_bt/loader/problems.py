@@ -23,7 +23,7 @@ class TreeLoadError(BookbotError):
     """A tree (or a subtree it includes) does not load; ``problems`` lists every one."""
 
     def __init__(self, problems: list[Problem]) -> None:
-        self.problems = tuple(problems)
+        self.problems = tuple(dict.fromkeys(problems))  # a subtree used twice reports once
         super().__init__("\n".join(str(problem) for problem in problems))
 
 

@@ -126,6 +126,11 @@ def parse_cli_value(text: str, param: Param) -> tuple[Any, str]:
 
     if param.type is str:
         return param.check(text)
+    for number_type in (int, float) if param.type in (int, float) else ():
+        try:
+            return check_value(number_type(text), param)
+        except ValueError:
+            continue
     try:
         value = yaml.safe_load(text)
     except yaml.YAMLError:

@@ -39,6 +39,7 @@ class Node:
     value: Any
     pos: Position
     items: tuple[Any, ...] = field(default=())
+    text: str = ""  # a scalar as written (`no` is False in YAML, but the text says "no")
 
     @property
     def is_map(self) -> bool:
@@ -132,4 +133,5 @@ def _convert(
     if isinstance(node, yaml.SequenceNode):
         items = tuple(_convert(item, file, constructor, duplicates) for item in node.value)
         return Node("seq", None, pos, items)
-    return Node("scalar", constructor.construct_object(node, deep=True), pos)
+    value = constructor.construct_object(node, deep=True)
+    return Node("scalar", value, pos, text=str(node.value))

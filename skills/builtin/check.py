@@ -23,6 +23,7 @@ class Check(Skill):
             "equals": Param(object, description="the expected value"),
         },
         uses_drivers=False,
+        key_params=("key",),
     )
 
     def __init__(

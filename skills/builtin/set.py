@@ -22,6 +22,7 @@ class Set(Skill):
             "value": Param(object, description="any YAML value"),
         },
         uses_drivers=False,
+        key_params=("key",),
     )
 
     def __init__(
