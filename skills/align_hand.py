@@ -1,0 +1,56 @@
+"""`align_hand`: plan the extraction of the target and bring the hand in front of it."""
+
+from __future__ import annotations
+
+from skills.spec import Param, SkillSpec
+from skills.support.arm import EXECUTED_KEY, PLAN_KEY, ArmSkill
+from skills.support.books import ShelfBook
+from skills.support.steps import SkillFailed, Steps
+
+
+class AlignHand(ArmSkill):
+    """Plan the paper's extraction for the target book and run its "approach" phase.
+
+    The plan (section 3.2) comes from the kinematics: the hand in front of the book at the
+    book's lean, then the later phases that `open_gripper`, `swing_down`, `grasp` and
+    `extract` run. Each run counts one attempt (``/fetch/attempts``).
+    """
+
+    spec = SkillSpec(
+        name="align_hand",
+        description="Plan the extraction of the target book; move the hand in front of it.",
+        params={
+            "margin_m": Param(
+                float,
+                0.004,
+                unit="m",
+                low=0.0,
+                high=0.02,
+                description="finger clearance the plan leaves beside the book",
+            ),
+        },
+        reads={"/target/book": "the target's pose-feature"},
+        writes={
+            PLAN_KEY: "the extraction plan (skills.support.planner.ArmPlan)",
+            EXECUTED_KEY: "the plan's phases run so far",
+            "/fetch/attempts": "how many times the hand approached a book in this run",
+        },
+        uses_robot=True,
+    )
+
+    def steps(self) -> Steps:
+        book = self.read("/target/book")
+        if not isinstance(book, ShelfBook):
+            raise SkillFailed("no target book on the blackboard (locate_spine first)")
+        self.write("/fetch/attempts", int(self.read("/fetch/attempts", 0) or 0) + 1)
+        plan = self.planner().extraction(
+            book.pose,
+            book.view.T_world_camera,
+            self.base_pose(),
+            self.q_arm(),
+            margin_m=float(self.params["margin_m"]),
+        )
+        self.write(PLAN_KEY, plan)
+        self.write(EXECUTED_KEY, [])
+        yield from self.run_phases(plan, ["approach"])
+        self.feedback_message = f"hand in front of the book ({book.describe()})"

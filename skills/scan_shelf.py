@@ -1,0 +1,87 @@
+"""`scan_shelf`: look at a shelf from several views and list its books in the shelf frame."""
+
+from __future__ import annotations
+
+from skills.spec import Param, SkillSpec
+from skills.support.books import ShelfBook, View, merge, whole
+from skills.support.scan import ScanningSkill
+from skills.support.steps import SkillFailed, Steps
+
+
+class ScanShelf(ScanningSkill):
+    """Survey a board: per view the scan pose, a laser-on and a laser-off frame, the books.
+
+    The views are spaced ``spacing_m`` apart along the shelf, centred on where the base
+    stands (plus ``offset_m``). Their books are merged into one list in the board's shelf
+    frame, left to right; a book seen in two views is one book. FAILURE when no book is
+    found at all, or when a device, the planner or perception fails.
+    """
+
+    spec = SkillSpec(
+        name="scan_shelf",
+        description="Survey a shelf board from several views; merge the books into one list.",
+        params={
+            "shelf": Param(str, "", description="shelf id ('' = where navigate brought us)"),
+            "board": Param(int, 0, low=0, high=20, description="board index, 0 = lowest"),
+            "views": Param(int, 1, low=1, high=15, description="number of views along the shelf"),
+            "spacing_m": Param(
+                float, 0.18, unit="m", low=0.02, high=0.5, description="distance between views"
+            ),
+            "offset_m": Param(
+                float,
+                0.0,
+                unit="m",
+                low=-2.0,
+                high=2.0,
+                description="centre of the views relative to the base (shelf y, + = left)",
+            ),
+            "distance_m": Param(
+                float, 0.25, unit="m", low=0.15, high=0.4, description="camera to spines"
+            ),
+            "settle_s": Param(
+                float, 0.05, unit="s", low=0.0, high=1.0, description="wait after a laser switch"
+            ),
+        },
+        reads={"/nav/shelf": "the shelf the base stands at"},
+        writes={
+            "/shelf/id": "the shelf scanned",
+            "/shelf/board": "the board scanned",
+            "/shelf/books": "the merged books, left to right (skills.support.books.ShelfBook)",
+            "/shelf/views": "the views taken (skills.support.books.View)",
+        },
+        uses_robot=True,
+    )
+
+    def steps(self) -> Steps:
+        shelf = str(self.params["shelf"]) or str(self.read("/nav/shelf", "") or "")
+        if not shelf:
+            raise SkillFailed("no shelf given and navigate has not brought us to one")
+        board = int(self.params["board"])
+        count = int(self.params["views"])
+        spacing = float(self.params["spacing_m"])
+        centre = self.base_shelf_y_m(shelf) + float(self.params["offset_m"])
+        # Left to right, as books are listed.
+        aims = [centre + spacing * (0.5 * (count - 1) - i) for i in range(count)]
+        books: tuple[ShelfBook, ...] = ()
+        views: list[View] = []
+        for i, y_m in enumerate(aims):
+            shot = yield from self.look(
+                shelf,
+                board,
+                y_m,
+                float(self.params["distance_m"]),
+                float(self.params["settle_s"]),
+            )
+            views.append(shot.view)
+            books = merge(books, shot.books)
+            self.feedback_message = f"view {i + 1}/{count}: {len(books)} books so far"
+        self.write("/shelf/id", shelf)
+        self.write("/shelf/board", board)
+        self.write("/shelf/views", tuple(views))
+        self.write("/shelf/books", books)
+        if not books:
+            raise SkillFailed(f"no book found on shelf {shelf} board {board}")
+        self.feedback_message = (
+            f"{len(books)} books on {shelf}/{board} ({len(whole(books))} whole)"
+            f" in {count} view{'s' if count > 1 else ''}"
+        )

@@ -1,0 +1,160 @@
+"""scan_shelf merges views into one list; locate_spine picks the target three ways."""
+
+from __future__ import annotations
+
+import itertools
+
+import pytest
+
+from drivers.interfaces import RUNNING, failed
+from skills.locate_spine import LocateSpine
+from skills.navigate import Navigate
+from skills.scan_shelf import ScanShelf
+from skills.support.books import ShelfBook
+from tests.skills.rig import Rig, Status, blackboard, put, shelf_of
+
+# Ten books from shelf y +250 mm to -250 mm, 40 to 50 mm wide, with gaps.
+SPANS = [(250 - 50 * i, 250 - 50 * i - 40 - (i % 3) * 3) for i in range(10)]
+
+
+def scanned(rig: Rig, views: int, y_m: float = 0.0, **params: object) -> list[Status]:
+    rig.books = shelf_of(SPANS)
+    rig.base.pose = rig.base.pose.__class__(1.5 + y_m * 0.0, 0.65, 1.5707963267948966)
+    root = rig.tree(ScanShelf("scan", {"shelf": "A1", "views": views, **params}))
+    return rig.run(root)
+
+
+def books() -> tuple[ShelfBook, ...]:
+    found = blackboard("/shelf/books")
+    assert isinstance(found, tuple)
+    return found
+
+
+def test_one_view_lists_the_books_in_view_left_to_right(rig: Rig) -> None:
+    statuses = scanned(rig, views=1)
+    assert statuses[-1] == Status.SUCCESS and set(statuses[:-1]) == {Status.RUNNING}
+    found = books()
+    whole = [b for b in found if not b.partial]
+    # The camera at shelf y 0 sees +-130 mm: books 3..6 whole, 2 and 7 cut.
+    assert [round(b.y_left_m * 1e3) for b in whole] == [100, 50, 0, -50]
+    assert [b.y_center_m for b in found] == sorted((b.y_center_m for b in found), reverse=True)
+    assert rig.laser.history[-1] is False and True in rig.laser.history
+
+
+def test_three_views_merge_books_seen_twice_into_one(rig: Rig) -> None:
+    assert scanned(rig, views=3, spacing_m=0.18)[-1] == Status.SUCCESS
+    found = books()
+    assert len(blackboard("/shelf/views")) == 3
+    # Views at +180, 0, -180 mm see -310..+310 mm: all ten books, each once.
+    assert len(found) == 10
+    assert [round(b.y_left_m * 1e3) for b in found] == [left for left, _ in SPANS]
+    assert all(not b.partial for b in found)
+    assert max(b.seen for b in found) >= 2
+    for a, b in itertools.pairwise(found):
+        assert a.y_right_m > b.y_left_m
+
+
+def test_navigate_then_scan_uses_the_shelf_navigate_reached(rig: Rig) -> None:
+    rig.books = shelf_of(SPANS)
+    root = rig.tree(Navigate("nav", {"shelf": "A1"}), ScanShelf("scan", {}))
+    assert rig.run(root)[-1] == Status.SUCCESS
+    assert blackboard("/shelf/id") == "A1"
+
+
+def test_no_books_is_a_failure(rig: Rig) -> None:
+    rig.books = []
+    rig.base.pose = rig.base.pose.__class__(1.5, 0.65, 1.5707963267948966)
+    root = rig.tree(ScanShelf("scan", {"shelf": "A1"}))
+    assert rig.run(root)[-1] == Status.FAILURE
+    assert "no book" in root.children[0].feedback_message
+
+
+def test_camera_failure_is_a_failure_and_the_laser_ends_off(rig: Rig) -> None:
+    rig.drivers.camera.fail = True  # type: ignore[attr-defined]
+    assert scanned(rig, views=1)[-1] == Status.FAILURE
+    assert rig.laser.on is False
+
+
+def test_arm_failure_is_a_failure_with_its_reason(rig: Rig) -> None:
+    rig.arm.script.next = [RUNNING, failed("joint j2 overload")]
+    assert scanned(rig, views=2)[-1] == Status.FAILURE
+    assert blackboard("/shelf/books") is None
+
+
+def test_without_a_shelf_it_fails(rig: Rig) -> None:
+    root = rig.tree(ScanShelf("scan", {}))
+    assert rig.tick(root) == Status.FAILURE
+
+
+def test_preemption_stops_the_arm_and_switches_the_laser_off(rig: Rig) -> None:
+    rig.books = shelf_of(SPANS)
+    root = rig.tree(ScanShelf("scan", {"shelf": "A1"}))
+    rig.arm.script.next = [RUNNING]
+    assert rig.tick(root) == Status.RUNNING
+    rig.laser.on = True
+    root.stop(Status.INVALID)
+    assert rig.arm.script.stopped == 1
+    assert rig.laser.on is False
+
+
+# -- locate_spine -------------------------------------------------------------------
+
+
+@pytest.fixture
+def shelf(rig: Rig) -> tuple[ShelfBook, ...]:
+    assert scanned(rig, views=3)[-1] == Status.SUCCESS
+    return books()
+
+
+def locate(rig: Rig, **params: object) -> tuple[Status, LocateSpine]:
+    node = LocateSpine("locate", params)
+    root = rig.tree(node)
+    return rig.tick(root), node
+
+
+def test_by_index_counts_from_the_left(rig: Rig, shelf: tuple[ShelfBook, ...]) -> None:
+    status, _ = locate(rig, by="index", book=2)
+    assert status == Status.SUCCESS
+    assert blackboard("/target/book") is shelf[2]
+    assert blackboard("/target/index") == 2
+
+
+def test_by_position_takes_the_book_spanning_it(rig: Rig, shelf: tuple[ShelfBook, ...]) -> None:
+    status, _ = locate(rig, by="position", position_m=-0.07)
+    assert status == Status.SUCCESS
+    target = blackboard("/target/book")
+    assert target.y_right_m <= -0.07 <= target.y_left_m
+
+
+def test_by_position_in_a_wide_gap_fails(rig: Rig, shelf: tuple[ShelfBook, ...]) -> None:
+    status, node = locate(rig, by="position", position_m=0.9, tolerance_m=0.01)
+    assert status == Status.FAILURE
+    assert "no book" in node.feedback_message
+
+
+def test_by_column_takes_the_book_under_the_click(rig: Rig, shelf: tuple[ShelfBook, ...]) -> None:
+    # The middle view looks at shelf y 0; image column cx is straight ahead.
+    status, _ = locate(rig, by="column", column_px=256.0, view=1)
+    assert status == Status.SUCCESS
+    target = blackboard("/target/book")
+    # Column 256 is about shelf y 0: the left edge of the book spanning 0 to -46 mm.
+    assert round(target.y_left_m * 1e3) == 0
+
+
+def test_index_beyond_the_books_fails(rig: Rig, shelf: tuple[ShelfBook, ...]) -> None:
+    status, node = locate(rig, by="index", book=40)
+    assert status == Status.FAILURE
+    assert "40" in node.feedback_message
+
+
+def test_retry_follows_the_earlier_target(rig: Rig, shelf: tuple[ShelfBook, ...]) -> None:
+    put("/target/book", shelf[4])
+    status, _ = locate(rig, by="index", book=0)
+    assert status == Status.SUCCESS
+    assert blackboard("/target/book") is shelf[4]
+
+
+def test_without_a_scan_it_fails(rig: Rig) -> None:
+    status, node = locate(rig)
+    assert status == Status.FAILURE
+    assert "scan_shelf" in node.feedback_message
