@@ -19,6 +19,11 @@ from skills.builtin.wait import Wait
 S = py_trees.common.Status
 
 
+def status_of(behaviour: py_trees.behaviour.Behaviour) -> py_trees.common.Status:
+    """The status, read through a call (so that type narrowing does not stick)."""
+    return behaviour.status
+
+
 @pytest.fixture(autouse=True)
 def clean_blackboard() -> None:
     py_trees.blackboard.Blackboard.clear()
@@ -52,7 +57,7 @@ def test_wait_preempted_logs_its_terminate(caplog: pytest.LogCaptureFixture) -> 
     assert wait.status == S.RUNNING
     with caplog.at_level(logging.INFO, logger="bookbot.tree"):
         wait.stop(S.INVALID)
-    assert wait.status == S.INVALID
+    assert status_of(wait) == S.INVALID
     assert "Pause: preempted, terminate() ran" in caplog.text
 
 
