@@ -124,10 +124,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"  loaded from YAML {figures['tick_loaded_s'] * 1e3:8.1f} ms")
     print(f"  built by hand    {figures['tick_hand_built_s'] * 1e3:8.1f} ms")
     print(f"  ratio            {ratio:8.3f}   (target <= 1.2)")
-    print(
-        f"load + validate all {len(names)} shipped trees: {figures['load_validate_all_s'] * 1e3:.1f} ms"
-        "   (target < 100 ms)"
-    )
+    load_ms = figures["load_validate_all_s"] * 1e3
+    print(f"load + validate all {len(names)} shipped trees: {load_ms:.1f} ms   (target < 100 ms)")
     print(
         f"start-up: bookbot --help {help_s:.3f} s, bookbot validate {validate_s:.3f} s"
         "   (target < 0.3 s)"

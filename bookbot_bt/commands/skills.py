@@ -10,14 +10,20 @@ from typing import Any
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser("skills", help="list the skills, or show one in full")
     parser.add_argument("name", nargs="?", metavar="NAME")
+    parser.add_argument(
+        "--markdown", action="store_true", help="the skill reference of docs/trees.md"
+    )
     parser.set_defaults(handler=handle)
 
 
 def handle(args: argparse.Namespace) -> int:
     from bookbot_bt.registry import load_registry
-    from bookbot_bt.skillsdoc import describe_skill, list_skills
+    from bookbot_bt.skillsdoc import describe_skill, list_skills, markdown_reference
 
     registry = load_registry()
+    if args.markdown:
+        print(markdown_reference(registry), end="")
+        return 0
     if args.name is None:
         print(list_skills(registry))
         return 0
