@@ -233,7 +233,7 @@ class StubPlanner:
     A scan pose encodes where the camera goes: ``q = (y_m, distance_m, 0, 0, 0, 0)`` in
     the shelf frame of the last ``scan_pose`` call, and ``camera_pose`` decodes it, with
     the camera parallel to the shelf 0.1 m above the board. Plans are short straight
-    moves of the arm, one per phase. ``fail`` makes planning raise.
+    moves of the arm, one per phase, each 0.1 rad on every joint. ``fail`` makes planning raise.
     """
 
     def __init__(self) -> None:
@@ -266,8 +266,8 @@ class StubPlanner:
         self._check()
         phases = {}
         q = np.array(q_arm, dtype=float)
-        for i, name in enumerate(names):
-            target = q + 0.1 * (i + 1)
+        for name in names:
+            target = q + 0.1
             phases[name] = JointTrajectory(ARM_JOINTS, np.array([0.0, 1.0]), np.stack([q, target]))
             q = target
         return ArmPlan(phases, 0.03, np.eye(4), kind)
