@@ -1,0 +1,54 @@
+tree: fetch_book
+description: >-
+  Take one book off a shelf (the paper's section 3.2), check that it came out and that it
+  is the right one, try again after a recovery if not, then carry it to the desk.
+parameters:
+  shelf: {type: str, default: A1, description: shelf id in the library map}
+  board: {type: int, default: 1, low: 0, description: board of the shelf (0 = lowest)}
+  by: {type: str, default: index, choices: [index, position, column], description: how the book is chosen}
+  book: {type: int, default: 2, low: 0, description: book index from the left (among those in view)}
+  position_m: {type: float, default: 0.0, unit: m, description: shelf y of the book (by position)}
+  column_px: {type: float, default: 256.0, description: image column of the book (by column)}
+  y_m: {type: float, default: 0.0, unit: m, description: where to stand along the shelf (shelf y)}
+  views: {type: int, default: 1, low: 1, description: views per scan along the shelf}
+  attempts: {type: int, default: 3, low: 1, description: attempts before giving up}
+  margin_m: {type: float, default: 0.004, unit: m, low: 0.0, description: opening beyond the thickness}
+  speed_mps: {type: float, default: 0.3, unit: m/s, low: 0.01, high: 0.3, description: driving speed}
+root:
+  sequence:
+    name: Fetch book
+    children:
+      - navigate: {name: Drive to shelf, shelf: $shelf, y_m: $y_m, speed_mps: $speed_mps}
+      - retry:
+          name: Up to N attempts
+          attempts: $attempts
+          child:
+            selector:
+              name: Attempt or recover
+              memory: true
+              children:
+                - sequence:
+                    name: One attempt
+                    children:
+                      - scan_shelf: {name: Scan, board: $board, views: $views}
+                      - locate_spine:
+                          name: Locate spine
+                          by: $by
+                          book: $book
+                          position_m: $position_m
+                          column_px: $column_px
+                      - align_hand: {name: Align hand, margin_m: $margin_m}
+                      - open_gripper: {name: Open gripper, margin_m: $margin_m}
+                      - swing_down: {name: Swing down}
+                      - grasp: {name: Grasp}
+                      - extract: {name: Extract}
+                      - timeout:
+                          seconds: 20
+                          child: {verify_taken: {name: Verify taken}}
+                - sequence:
+                    name: Recover
+                    children:
+                      - release: {name: Release}
+                      - back_off: {name: Back off}
+                      - failure: {name: Attempt failed, reason: the attempt failed; recovered}
+      - subtree: {tree: carry_to_desk, with: {speed_mps: $speed_mps}}
