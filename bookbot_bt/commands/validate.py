@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import Any
 
 
@@ -31,8 +32,16 @@ def handle(args: argparse.Namespace) -> int:
             failed += 1
             print(error, file=sys.stderr)
             continue
-        print(f"ok  {tree.name}  ({tree.path})")
+        print(f"ok  {tree.name}  ({_shown(tree.path)})")
     if failed:
         print(f"{failed} of {len(names)} trees do not load", file=sys.stderr)
         return 2
     return 0
+
+
+def _shown(path: Path) -> str:
+    """A path relative to the working directory when it lies beneath it."""
+    try:
+        return str(path.relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)
