@@ -59,6 +59,8 @@ class RunOptions:
     stream: IO[str] | None = None
     on_finish: Callable[[Any, Mapping[str, Any]], None] | None = None
     max_ticks: int | None = None
+    drivers: Any = None  # a ready DriverSet to use instead of building one from the config
+    clock: Clock | None = None  # with ``drivers``: the clock they were built with
 
 
 @dataclass(frozen=True)
@@ -153,8 +155,10 @@ def run_tree(
         config = config.with_sim(seed=options.seed)
     needs_drivers = any(node.behaviour.spec.uses_drivers for node in _skill_nodes(tree))
     needs_robot = any(node.behaviour.spec.uses_robot for node in _skill_nodes(tree))
-    clock: Clock = SimClock() if config.simulated else WallClock()
-    drivers = _build_drivers(config, clock) if needs_drivers else None
+    clock: Clock = options.clock or (SimClock() if config.simulated else WallClock())
+    drivers = options.drivers
+    if drivers is None and needs_drivers:
+        drivers = _build_drivers(config, clock)
     return _Run(tree, config, clock, drivers, needs_robot, options).execute()
 
 
