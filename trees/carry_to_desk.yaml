@@ -8,4 +8,9 @@ root:
     name: Carry to desk
     children:
       - go_home: {name: Carry pose, pose: carry}
-      - navigate: {name: Drive to desk, pose: $pose, speed_mps: $speed_mps}
+      - navigate:
+          name: Drive to desk
+          pose: $pose
+          speed_mps: $speed_mps
+          # The arrival at the shelf stays on the blackboard (the pick time starts there).
+          remap: {/nav/arrived_s: /nav/desk_arrived_s, /nav/shelf: /nav/desk_shelf}
