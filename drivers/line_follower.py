@@ -1,0 +1,103 @@
+"""Following straight lines between waypoints to a goal pose (pure controller).
+
+The base drives along each segment from where it started (or the previous waypoint) to
+the next waypoint, steering toward the line (a Stanley-like law: heading error plus the
+arctangent of the cross-track error), at up to ``speed_mps`` and slowing down so that it
+can stop at the last waypoint (deceleration ``decel_mps2``). Within ``tolerance_m`` of the
+last waypoint it turns on the spot to the goal's yaw. `command` maps the present pose to
+a forward speed and a turn rate; `done` says whether the goal pose is reached.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from drivers.interfaces import Pose2D
+from drivers.odometry import wrap_angle
+
+
+@dataclass(frozen=True)
+class FollowerGains:
+    """Gains and bounds of the line follower."""
+
+    heading_gain: float = 2.0
+    cross_track_gain: float = 3.0
+    yaw_gain: float = 2.0
+    decel_mps2: float = 0.3
+    max_turn_radps: float = 1.0
+    yaw_tolerance_rad: float = 0.02
+    #: Turn on the spot first when the heading is off by more than this.
+    spot_turn_rad: float = 0.6
+
+
+class LineFollower:
+    """Drive along the lines through ``waypoints`` from ``start``; stop at the last."""
+
+    def __init__(
+        self,
+        start: Pose2D,
+        waypoints: Sequence[Pose2D],
+        *,
+        speed_mps: float,
+        tolerance_m: float,
+        gains: FollowerGains | None = None,
+    ) -> None:
+        if not waypoints:
+            raise ValueError("no waypoints")
+        self.gains = gains if gains is not None else FollowerGains()
+        self.speed_mps = speed_mps
+        self.tolerance_m = tolerance_m
+        self.goal = waypoints[-1]
+        corners = [start, *waypoints]
+        self.segments = [(a, b) for a, b in itertools.pairwise(corners) if a.distance_to(b) > 1e-9]
+        self.index = 0
+        self.arrived = not self.segments
+        self.done = False
+
+    @property
+    def length_m(self) -> float:
+        """The length of the path."""
+        return sum(a.distance_to(b) for a, b in self.segments)
+
+    def command(self, pose: Pose2D) -> tuple[float, float]:
+        """Forward speed (m/s) and turn rate (rad/s) for the base at ``pose``."""
+        g = self.gains
+        if not self.arrived and pose.distance_to(self.goal) <= self.tolerance_m:
+            self.arrived = True
+        if self.arrived:
+            error = wrap_angle(self.goal.yaw - pose.yaw)
+            if abs(error) <= g.yaw_tolerance_rad:
+                self.done = True
+                return 0.0, 0.0
+            return 0.0, _clamp(g.yaw_gain * error, g.max_turn_radps)
+        a, b = self.segments[self.index]
+        length = a.distance_to(b)
+        ux, uy = (b.x - a.x) / length, (b.y - a.y) / length
+        dx, dy = pose.x - a.x, pose.y - a.y
+        along = dx * ux + dy * uy
+        cross = ux * dy - uy * dx  # > 0 when the base is left of the line
+        last = self.index == len(self.segments) - 1
+        remaining = length - along
+        if not last and remaining <= self.tolerance_m:
+            self.index += 1
+            return self.command(pose)
+        if last:
+            remaining = math.copysign(pose.distance_to(b), remaining)
+        heading = math.atan2(uy, ux) - math.atan(g.cross_track_gain * cross)
+        heading_error = wrap_angle(heading - pose.yaw)
+        turn = _clamp(g.heading_gain * heading_error, g.max_turn_radps)
+        if abs(heading_error) > g.spot_turn_rad:
+            return 0.0, turn
+        speed = self.speed_mps
+        if last:
+            stopping = math.sqrt(2.0 * g.decel_mps2 * abs(remaining))
+            speed = min(speed, stopping, 1.5 * abs(remaining) + 0.02)
+            speed = math.copysign(speed, remaining)
+        return speed * math.cos(heading_error), turn
+
+
+def _clamp(value: float, bound: float) -> float:
+    return max(-bound, min(bound, value))
