@@ -141,6 +141,8 @@ class StubGripper(Gripper):
         self.script = Script()
         self.opening_m = 0.06
         self.contact_m: float | None = None
+        #: Where successive closes stop (None: on nothing); once used up, ``contact_m``.
+        self.contacts: list[float | None] = []
         self.hold = False
         self._goal_m: float | None = None
 
@@ -159,8 +161,9 @@ class StubGripper(Gripper):
             if self._goal_m >= 0.0:
                 self.opening_m = self._goal_m
             else:
-                self.hold = self.contact_m is not None
-                self.opening_m = self.contact_m if self.contact_m is not None else 0.0
+                contact = self.contacts.pop(0) if self.contacts else self.contact_m
+                self.hold = contact is not None
+                self.opening_m = contact if contact is not None else 0.0
             self._goal_m = None
         return status
 
