@@ -14,15 +14,20 @@ The synthetic renderer of shelf frames lives in :mod:`bookbot_bt.perception.rend
 from __future__ import annotations
 
 from bookbot_bt.perception.errors import PerceptionError
+from bookbot_bt.perception.locate import METHODS, Perception, analyse, locate_books
 from bookbot_bt.perception.pose import BookPose
 from bookbot_bt.perception.sensor import SensorModel
 from bookbot_bt.perception.sensor_file import dump_sensor, load_sensor, parse_sensor
 
 __all__ = [
+    "METHODS",
     "BookPose",
+    "Perception",
     "PerceptionError",
     "SensorModel",
+    "analyse",
     "dump_sensor",
     "load_sensor",
+    "locate_books",
     "parse_sensor",
 ]

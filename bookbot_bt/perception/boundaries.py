@@ -1,0 +1,180 @@
+"""Book boundaries from the stripe's 3-D points (paper 2.5, SENSOR.md's boundary rules).
+
+The points, sorted along y (left to right in the image), are cut into surfaces: neighbours
+closer than 2 mm in y and at a close depth lie on one surface; a groove in depth (two
+touching books' rounded edges) also separates two surfaces. A spine face is a surface at
+least ``min_width_m`` wide that faces the camera and is not far behind the nearest spines;
+the rest (the back wall, the side faces of books seen through gaps) is not a spine.
+Between neighbouring spine faces, a gap of 2 to 5 mm is one boundary at its middle, a gap
+over 5 mm is empty space: each side is an edge of its own.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+SAME_SURFACE_M = 0.002
+BOUNDARY_GAP_M = 0.005
+DEPTH_STEP_M = 0.003
+GROOVE_DEPTH_M = 0.0008
+
+
+@dataclass(frozen=True)
+class Face:
+    """One spine face: points ``start:stop`` of the sorted stripe and its fitted line.
+
+    Attributes:
+        start, stop: the face's slice of the y-sorted points.
+        x0_m, slope: the face's depth line ``x = x0_m + slope * (y - y_mid_m)``.
+        y_mid_m: the reference y of the line (the face's middle).
+    """
+
+    start: int
+    stop: int
+    x0_m: float
+    slope: float
+    y_mid_m: float
+
+    def depth_at(self, y_m: float) -> float:
+        """Depth (m) of the face's line at ``y_m``."""
+        return self.x0_m + self.slope * (y_m - self.y_mid_m)
+
+
+@dataclass(frozen=True)
+class Boundary:
+    """A boundary of the paper's rules: at ``y_m``; ``kind`` is "boundary" (2 to 5 mm gap,
+    or touching) or "edge" (one side of an empty space over 5 mm)."""
+
+    y_m: float
+    x_m: float
+    kind: str
+
+
+def split_surfaces(
+    points: FloatArray, *, step_m: float = SAME_SURFACE_M, depth_step_m: float = DEPTH_STEP_M
+) -> list[tuple[int, int]]:
+    """Slices of y-sorted (descending) points (N, 3) that lie on one surface each."""
+    n = len(points)
+    if n == 0:
+        return []
+    dy = -np.diff(points[:, 1])
+    dx = np.abs(np.diff(points[:, 0]))
+    cut = np.nonzero((dy >= step_m) | (dx >= depth_step_m))[0] + 1
+    bounds = np.concatenate([[0], cut, [n]])
+    runs = [(int(a), int(b)) for a, b in itertools.pairwise(bounds)]
+    out: list[tuple[int, int]] = []
+    for start, stop in runs:
+        out.extend(split_grooves(points, start, stop))
+    return out
+
+
+def split_grooves(points: FloatArray, start: int, stop: int) -> list[tuple[int, int]]:
+    """Split a continuous surface where a groove (touching rounded edges) dents its depth."""
+    y, x = points[start:stop, 1], points[start:stop, 0]
+    n = stop - start
+    if n < 12:
+        return [(start, stop)]
+    span = 0.0045
+    ridx = np.searchsorted(-y, -y + span)  # first point at least span to the right
+    lidx = np.searchsorted(-y, -y - span, side="right") - 1  # last point span to the left
+    valid = (ridx < n) & (lidx >= 0)
+    ridx = np.clip(ridx, 0, n - 1)
+    lidx = np.clip(lidx, 0, n - 1)
+    bump = x - 0.5 * (x[ridx] + x[lidx])
+    groove = valid & (bump > GROOVE_DEPTH_M)
+    if not groove.any():
+        return [(start, stop)]
+    cuts: list[int] = []
+    i = 0
+    while i < n:
+        if groove[i]:
+            j = i
+            while j < n and groove[j]:
+                j += 1
+            deepest = i + int(np.argmax(bump[i:j]))
+            cuts.append(deepest)
+            i = j
+        else:
+            i += 1
+    out: list[tuple[int, int]] = []
+    prev = start
+    for c in cuts:
+        # the deepest point belongs to neither face
+        if start + c > prev:
+            out.append((prev, start + c))
+        prev = start + c + 1
+    if stop > prev:
+        out.append((prev, stop))
+    return out
+
+
+def fit_face(points: FloatArray, start: int, stop: int) -> Face:
+    """The depth line of a surface, fitted to its inner part (away from rounded edges)."""
+    y, x = points[start:stop, 1], points[start:stop, 0]
+    width = y[0] - y[-1]
+    trim = min(0.004, 0.25 * width)
+    inner = (y <= y[0] - trim) & (y >= y[-1] + trim)
+    if inner.sum() < 3:
+        inner = np.ones(len(y), bool)
+    yi, xi = y[inner], x[inner]
+    y_mid = 0.5 * (y[0] + y[-1])
+    if len(yi) >= 2 and np.ptp(yi) > 1e-6:
+        slope, x0 = np.polyfit(yi - y_mid, xi, 1)
+        # one pass of outlier rejection (titles do not move the stripe; noise might)
+        resid = xi - (x0 + slope * (yi - y_mid))
+        keep = np.abs(resid) < max(3 * float(np.std(resid)), 2e-4)
+        if keep.sum() >= 3:
+            slope, x0 = np.polyfit(yi[keep] - y_mid, xi[keep], 1)
+    else:
+        slope, x0 = 0.0, float(np.median(xi))
+    return Face(start, stop, float(x0), float(slope), float(y_mid))
+
+
+def spine_faces(
+    points: FloatArray,
+    surfaces: list[tuple[int, int]],
+    *,
+    min_width_m: float = 0.005,
+    max_slope: float = 0.6,
+    max_behind_m: float = 0.04,
+) -> list[Face]:
+    """The surfaces that are spine faces, left to right."""
+    faces = []
+    for start, stop in surfaces:
+        if stop - start < 4:
+            continue
+        width = points[start, 1] - points[stop - 1, 1]
+        if width < min_width_m:
+            continue
+        face = fit_face(points, start, stop)
+        if abs(face.slope) > max_slope:
+            continue
+        faces.append(face)
+    if not faces:
+        return []
+    front = min(face.x0_m for face in faces)
+    return [face for face in faces if face.x0_m <= front + max_behind_m]
+
+
+def paper_boundaries(points: FloatArray) -> list[Boundary]:
+    """The paper's boundaries of y-sorted points: one per 2-5 mm gap (or groove), and
+    one edge on each side of a gap over 5 mm (or of a depth step)."""
+    faces = spine_faces(points, split_surfaces(points))
+    out: list[Boundary] = []
+    for left, right in itertools.pairwise(faces):
+        y_a, y_b = points[left.stop - 1, 1], points[right.start, 1]
+        x_a, x_b = points[left.stop - 1, 0], points[right.start, 0]
+        gap = y_a - y_b
+        close = abs(x_a - x_b) < 0.01
+        if gap <= BOUNDARY_GAP_M and close:
+            out.append(Boundary(0.5 * (y_a + y_b), 0.5 * (x_a + x_b), "boundary"))
+        else:
+            out.append(Boundary(float(y_a), float(x_a), "edge"))
+            out.append(Boundary(float(y_b), float(x_b), "edge"))
+    return out

@@ -1,0 +1,88 @@
+"""Scoring located books against the renderer's ground truth (tests and benchmark).
+
+A true book that is fully in view is found when a non-partial located book covers more
+than half of the narrower of the two; a located non-partial book that covers no fully
+visible true book is a phantom. Edges hidden from the camera by a protruding neighbour
+are left out of the boundary and thickness errors (SENSOR.md).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from bookbot_bt.perception.pose import BookPose
+from bookbot_bt.perception.render.truth import BookTruth
+
+
+def _overlap(a: tuple[float, float], b: tuple[float, float]) -> float:
+    lo, hi = max(a[1], b[1]), min(a[0], b[0])
+    width = min(a[0] - a[1], b[0] - b[1])
+    return max(hi - lo, 0.0) / max(width, 1e-9)
+
+
+@dataclass
+class Score:
+    """Running counts and errors over many frames (m and rad)."""
+
+    truths: int = 0
+    found: int = 0
+    reported: int = 0
+    phantoms: int = 0
+    boundary_m: list[float] = field(default_factory=list)
+    lean_rad: list[float] = field(default_factory=list)
+    thickness_m: list[float] = field(default_factory=list)
+
+    def add(self, books: Sequence[BookPose], truths: Sequence[BookTruth]) -> None:
+        """Score one frame's located books against its truth."""
+        whole = [t for t in truths if not t.partial]
+        mine = [b for b in books if not b.partial]
+        self.truths += len(whole)
+        self.reported += len(mine)
+        for book in mine:
+            if not any(
+                _overlap((book.y_left, book.y_right), (t.y_left, t.y_right)) > 0.5 for t in whole
+            ):
+                self.phantoms += 1
+        for truth in whole:
+            span = (truth.y_left, truth.y_right)
+            best = max(mine, key=lambda b: _overlap((b.y_left, b.y_right), span), default=None)
+            if best is None or _overlap((best.y_left, best.y_right), span) <= 0.5:
+                continue
+            self.found += 1
+            if truth.left_visible:
+                self.boundary_m.append(abs(best.y_left - truth.y_left))
+            if truth.right_visible:
+                self.boundary_m.append(abs(best.y_right - truth.y_right))
+            self.lean_rad.append(abs(best.lean - truth.lean))
+            if truth.left_visible and truth.right_visible:
+                self.thickness_m.append(abs(best.thickness - truth.thickness))
+
+    @property
+    def recall(self) -> float:
+        return self.found / self.truths if self.truths else math.nan
+
+    @property
+    def precision(self) -> float:
+        return 1.0 - self.phantoms / self.reported if self.reported else math.nan
+
+    def summary(self) -> dict[str, float]:
+        """Recall, precision and the median / 95th percentile errors (mm, deg)."""
+
+        def q(values: list[float], p: float, scale: float) -> float:
+            return float(np.percentile(values, p) * scale) if values else math.nan
+
+        return {
+            "recall": self.recall,
+            "precision": self.precision,
+            "books": float(self.truths),
+            "boundary_median_mm": q(self.boundary_m, 50, 1e3),
+            "boundary_p95_mm": q(self.boundary_m, 95, 1e3),
+            "lean_median_deg": q(self.lean_rad, 50, 180 / math.pi),
+            "lean_p95_deg": q(self.lean_rad, 95, 180 / math.pi),
+            "thickness_median_mm": q(self.thickness_m, 50, 1e3),
+            "thickness_p95_mm": q(self.thickness_m, 95, 1e3),
+        }

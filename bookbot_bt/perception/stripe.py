@@ -1,0 +1,113 @@
+"""The laser stripe: per image column, its centre row with sub-pixel precision.
+
+Per column the strongest stripe wins (a second, weaker reflection in the same column is
+ignored): the column's profile is summed over a few rows and its maximum taken. A column
+has a stripe when its brightest laser pixel there reaches the sensor's threshold. The
+centre is then estimated on a window around that maximum by one of ``ESTIMATORS``:
+
+- ``"cog"``: centre of gravity of the signal above a fraction of its peak; it is unbiased
+  on saturated (flat-topped) profiles. The default, chosen by measurement
+  (`bookbot bench perception` prints every estimator's depth error on flat boards).
+- ``"gauss"``: the three-point Gaussian (log-parabola) fit; the best on unsaturated
+  profiles, biased by flat tops.
+- ``"parabola"``: the three-point parabola fit.
+- ``"peak"``: the integer row of the maximum (no sub-pixel step).
+
+When the laser-off frame is given, the signal is laser minus laser-off, so titles and
+shading do not pull the centre, and a column also has a stripe where that difference is
+strong (dark titles and covers keep the laser frame below the threshold).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+from numpy.typing import NDArray
+
+ESTIMATORS = ("cog", "gauss", "parabola", "peak")
+HALF_WINDOW = 4
+#: With a laser-off frame, a stripe is also where laser minus laser-off reaches
+#: ``threshold - DARK_MARGIN`` (on dark covers the laser frame alone stays below threshold).
+DARK_MARGIN = 110
+
+
+@dataclass(frozen=True)
+class Stripe:
+    """The stripe's centre per column that has one (read-only arrays of equal length).
+
+    Attributes:
+        cols: the image columns (px) with a stripe, increasing.
+        rows: the stripe's centre row in each (sub-pixel, px).
+        peak: the brightest laser-frame grey level there.
+    """
+
+    cols: NDArray[np.float64]
+    rows: NDArray[np.float64]
+    peak: NDArray[np.float64]
+
+    def __len__(self) -> int:
+        return len(self.cols)
+
+
+def _read_only(array: NDArray[np.float64]) -> NDArray[np.float64]:
+    array.setflags(write=False)
+    return array
+
+
+def extract_stripe(
+    laser: NDArray[np.uint8],
+    threshold: int,
+    plain: NDArray[np.uint8] | None = None,
+    *,
+    estimator: str = "cog",
+) -> Stripe:
+    """The stripe in an 8-bit frame; ``plain`` is the laser-off frame of the same view."""
+    if estimator not in ESTIMATORS:
+        raise ValueError(f"unknown stripe estimator {estimator!r} (expected {ESTIMATORS})")
+    # laser minus laser-off saturates at 0: negative differences vanish
+    signal = cv2.subtract(laser, plain) if plain is not None else laser
+    height, width = signal.shape
+    summed = cv2.boxFilter(signal, cv2.CV_32F, (1, 5), normalize=False)
+    peak_rows = np.argmax(summed, axis=0)
+    cols = np.arange(width)
+    lo = np.clip(peak_rows - HALF_WINDOW, 0, height - 2 * HALF_WINDOW - 1)
+    offsets = np.arange(2 * HALF_WINDOW + 1)
+    idx = lo[None, :] + offsets[:, None]  # (window, width)
+    laser_win = laser[idx, cols[None, :]]
+    peak = laser_win.max(axis=0).astype(np.float64)
+    found = peak >= threshold
+    if plain is not None:  # a dark title or cover still shows the laser in the difference
+        found |= signal[idx, cols[None, :]].max(axis=0) >= threshold - DARK_MARGIN
+    if not found.any():
+        empty = np.zeros(0)
+        return Stripe(_read_only(empty), _read_only(empty.copy()), _read_only(empty.copy()))
+    win = signal[idx, cols[None, :]][:, found].astype(np.float64)
+    base = lo[found].astype(np.float64)
+    if estimator == "cog":
+        top = win.max(axis=0)
+        weight = np.maximum(win - 0.25 * top, 0.0)
+        total = weight.sum(axis=0)
+        centre = (weight * offsets[:, None]).sum(axis=0) / np.maximum(total, 1e-9)
+    else:
+        k = np.argmax(win, axis=0)
+        k = np.clip(k, 1, 2 * HALF_WINDOW - 1)
+        j = np.arange(win.shape[1])
+        left, mid, right = win[k - 1, j], win[k, j], win[k + 1, j]
+        if estimator == "gauss":
+            left, mid, right = (np.log(np.maximum(v, 1.0)) for v in (left, mid, right))
+        denom = left - 2 * mid + right
+        if estimator == "peak":
+            shift = np.zeros_like(mid)
+        else:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                shift = np.where(denom < -1e-9, 0.5 * (left - right) / denom, 0.0)
+            shift = np.clip(shift, -1.0, 1.0)
+        centre = k + shift
+    rows = base + centre
+    return Stripe(
+        _read_only(cols[found].astype(np.float64)),
+        _read_only(rows.astype(np.float64)),
+        _read_only(peak[found]),
+    )
