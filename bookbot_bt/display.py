@@ -96,12 +96,31 @@ def dot_graph(
     """A pydot graph of the tree; ``statuses`` (behaviour id -> status) colours the nodes."""
     graph = py_trees.display.dot_tree(root, with_blackboard_variables=blackboard)
     if statuses:
+        names = _dot_names(root)
+        by_name = {names[bid]: status for bid, status in statuses.items() if bid in names}
         for node in graph.get_nodes():
-            status = statuses.get(node.get_name().strip('"'))
+            status = by_name.get(node.get_name().strip('"'))
             if status is not None:
                 node.set("fillcolor", STATUS_COLOURS.get(status, "white"))
                 node.set("style", "filled")
     return graph
+
+
+def _dot_names(root: py_trees.behaviour.Behaviour) -> dict[str, str]:
+    """Behaviour id -> node name in `py_trees.display.dot_tree` (which appends "*" to repeats)."""
+    names = {str(root.id): root.name}
+
+    def visit(parent: py_trees.behaviour.Behaviour) -> None:
+        for child in parent.children:
+            name = child.name
+            while name in names.values():
+                name += "*"
+            names[str(child.id)] = name
+            if child.children:
+                visit(child)
+
+    visit(root)
+    return names
 
 
 def write_graph(graph: Any, fmt: str, output: Path) -> Path:

@@ -38,7 +38,7 @@ def test_validate_reports_errors_and_exits_2(bookbot: Bookbot, tmp_path: Path) -
     bad = write(tmp_path / "bad.yaml", "tree: bad\nroot: {sucess: {}}\n")
     result = bookbot("validate", str(good), str(bad))
     assert result.returncode == 2
-    assert f"ok  good  ({good})" in result.stdout
+    assert "ok  good  (good.yaml)" in result.stdout  # relative to the working directory
     assert f"{bad}:2:8: unknown node kind or skill 'sucess'" in result.stderr
     assert bookbot("validate", str(good)).returncode == 0
 
@@ -165,3 +165,40 @@ def test_help_and_validate_do_not_import_opencv_or_pinocchio(bookbot: Bookbot) -
     )
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "[]"
+
+
+def test_replay_timeline_and_tick(bookbot: Bookbot, tmp_path: Path) -> None:
+    tree = write(
+        tmp_path / "rp.yaml",
+        "tree: rp\nroot:\n  sequence: [{wait: {name: Pause, seconds: 0.2}}, {success: {}}]\n",
+    )
+    record = tmp_path / "rp.jsonl"
+    assert (
+        bookbot("run", str(tree), "--quiet", "--rate", "10", "--record", str(record)).returncode
+        == 0
+    )
+    timeline = bookbot("replay", str(record))
+    assert timeline.returncode == 0
+    assert "Pause: RUNNING  (0.20 s left)" in timeline.stdout
+    assert "SUCCESS after 3 ticks" in timeline.stdout
+    at = bookbot("replay", str(record), "--at", "2")
+    assert "[*] Pause (wait)" in at.stdout
+    dot = bookbot("replay", str(record), "--at", "3", "--format", "dot")
+    assert dot.returncode == 0 and "palegreen" in dot.stdout  # finished nodes are green
+    broken = tmp_path / "broken.jsonl"
+    broken.write_text('{"type": "tick"}\n')
+    bad = bookbot("replay", str(broken))
+    assert bad.returncode == 2 and "not a bookbot recording" in bad.stderr
+
+
+@pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz `dot` is not installed")
+def test_replay_svg_at_a_tick(bookbot: Bookbot, tmp_path: Path) -> None:
+    tree = write(tmp_path / "rs.yaml", "tree: rs\nroot: {sequence: [{wait: {seconds: 0.1}}]}\n")
+    record = tmp_path / "rs.jsonl"
+    bookbot("run", str(tree), "--quiet", "--record", str(record))
+    out = tmp_path / "tick.svg"
+    result = bookbot("replay", str(record), "--at", "1", "--format", "svg", "-o", str(out))
+    assert result.returncode == 0, result.stderr
+    assert (
+        b"<svg" in out.read_bytes() and b'fill="#87cefa"' in out.read_bytes()
+    )  # lightskyblue: RUNNING
