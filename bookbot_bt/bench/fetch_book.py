@@ -194,23 +194,17 @@ def choose_target(seed: int, shelf_id: str, board: int) -> tuple[str, float]:
 
 def judge(world: Any, target_id: str) -> dict[str, Any]:
     """The ground truth at the end of a run: where the target is, what the hand holds."""
-    from drivers.sim.books import Place
-
-    books = list(_books_of(world))
-    held = [book for book in books if book.place is Place.GRIPPER]
-    target = next((book for book in books if book.id == target_id), None)
+    truth = world.truth()
+    target = truth.books.get(target_id)
+    held = [book.id for book in truth.in_gripper]
     return {
-        "target_place": target.place.value if target is not None else "missing",
-        "target_moved_m": float(getattr(target, "moved_m", 0.0)) if target else 0.0,
-        "target_in_gripper": target is not None and target.place is Place.GRIPPER,
-        "others_in_gripper": [book.id for book in held if book.id != target_id],
-        "on_floor": sum(1 for book in books if book.place is Place.FLOOR),
+        "target_place": target.place if target is not None else "missing",
+        "target_moved_m": float(target.displacement_m) if target is not None else 0.0,
+        "target_in_gripper": target_id in held,
+        "others_in_gripper": [book_id for book_id in held if book_id != target_id],
+        "on_floor": len(truth.on_floor),
+        "events": list(truth.events),
     }
-
-
-def _books_of(world: Any) -> Sequence[Any]:
-    books = world.books
-    return list(books.values()) if isinstance(books, Mapping) else list(books)
 
 
 def cause_of(reason: str, judged: Mapping[str, Any], tree_success: bool) -> str:
