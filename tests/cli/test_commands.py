@@ -200,5 +200,5 @@ def test_replay_svg_at_a_tick(bookbot: Bookbot, tmp_path: Path) -> None:
     result = bookbot("replay", str(record), "--at", "1", "--format", "svg", "-o", str(out))
     assert result.returncode == 0, result.stderr
     assert (
-        b"<svg" in out.read_bytes() and b'fill="#87cefa"' in out.read_bytes()
-    )  # lightskyblue: RUNNING
+        b"<svg" in out.read_bytes() and b'fill="lightskyblue"' in out.read_bytes()
+    )  # RUNNING is light sky blue
