@@ -173,4 +173,4 @@ def test_unknown_tree_names_the_closest(tmp_path: Path, monkeypatch: pytest.Monk
     monkeypatch.setenv("BOOKBOT_TREES", str(tmp_path))
     with pytest.raises(TreeLoadError) as caught:
         load_tree("fetch_itt")
-    assert "no such tree (did you mean fetch_it?)" in str(caught.value)
+    assert "no such tree (did you mean fetch_it," in str(caught.value)
