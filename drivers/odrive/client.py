@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import threading
 import time
+from collections.abc import Callable
 
 import serial
 
@@ -43,6 +44,7 @@ class ODriveClient:
         self.retried = 0
         self._reader = od.LineReader()
         self._lock = threading.RLock()
+        self._close_hooks: list[Callable[[], None]] = []
         self._port: serial.Serial | None = open_port(
             url, baudrate=baudrate, timeout_s=timeout_s, device=device
         )
@@ -77,12 +79,20 @@ class ODriveClient:
         except od.ReplyError as error:
             raise DriverError(f"{name}: {error}", device=self.device) from error
 
+    def add_close_hook(self, hook: Callable[[], None]) -> None:
+        """Call ``hook`` after the port is closed (an emulator to stop with it)."""
+        self._close_hooks.append(hook)
+
     def close(self) -> None:
+        """Close the port (idempotent)."""
         with self._lock:
             port, self._port = self._port, None
             if port is not None:
                 with contextlib.suppress(serial.SerialException, OSError):
                     port.close()
+            hooks, self._close_hooks = self._close_hooks, []
+        for hook in hooks:
+            hook()
 
     def _write(self, line: bytes) -> None:
         if self._port is None:
