@@ -15,6 +15,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bookbot_bt.perception.pose import BookPose
+from bookbot_bt.perception.render.scene import ShelfScene
+from bookbot_bt.perception.render.shading import RenderOptions
+from bookbot_bt.perception.render.shelves import random_shelf, scan_pose
 from bookbot_bt.perception.render.truth import BookTruth
 
 
@@ -86,3 +89,22 @@ class Score:
             "thickness_median_mm": q(self.thickness_m, 50, 1e3),
             "thickness_p95_mm": q(self.thickness_m, 95, 1e3),
         }
+
+
+def bench_scene(
+    seed: int, index: int, width_px: int = 512
+) -> tuple[ShelfScene, np.ndarray, RenderOptions, np.random.Generator]:
+    """The benchmark's scene ``index`` of ``seed``: a shelf, a wavering scan pose, render
+    options (noise; a ghost reflection in a third of them) and the rng to render with."""
+    rng = np.random.default_rng([seed, index])
+    scene = random_shelf(rng)
+    T = scan_pose(float(rng.uniform(-0.25, 0.25)), rng=rng)
+    ghost = rng.uniform() < 1 / 3
+    c0 = int(rng.integers(0, width_px - 120))
+    options = RenderOptions(
+        noise_sigma=float(rng.uniform(1.0, 3.0)),
+        ghost_gain=float(rng.uniform(0.3, 0.5)) if ghost else 0.0,
+        ghost_shift_px=int(rng.integers(-25, 25)) or 12,
+        ghost_cols=(c0, c0 + 120),
+    )
+    return scene, T, options, rng

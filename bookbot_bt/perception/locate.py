@@ -38,7 +38,7 @@ from bookbot_bt.perception.stripe import Stripe, extract_stripe
 
 FloatArray = NDArray[np.float64]
 METHODS = ("fit", "paper")
-BORDER_PX = 3
+BORDER_PX = 4
 PAPER_EDGE_THRESHOLD = 80.0
 
 
@@ -186,6 +186,12 @@ def analyse(
             for i in range(n)
         )
     a_l, a_r = anchors(y_left), anchors(y_right)
+    # cut by the border: the stripe reaches it, or an edge lies within BORDER_PX of it
+    edge_cols = sensor.distort_pixels(np.vstack([a_l, a_r]))[:, 0]
+    near = (edge_cols <= BORDER_PX) | (edge_cols >= sensor.width - 1 - BORDER_PX)
+    near |= ~np.isfinite(edge_cols)
+    cut_l |= near[:n]
+    cut_r |= near[n:]
     books = []
     for i, face in enumerate(faces):
         y_mid = 0.5 * (y_left[i] + y_right[i])

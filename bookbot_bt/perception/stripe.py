@@ -13,9 +13,10 @@ centre is then estimated on a window around that maximum by one of ``ESTIMATORS`
 - ``"parabola"``: the three-point parabola fit.
 - ``"peak"``: the integer row of the maximum (no sub-pixel step).
 
-When the laser-off frame is given, the signal is laser minus laser-off, so titles and
-shading do not pull the centre, and a column also has a stripe where that difference is
-strong (dark titles and covers keep the laser frame below the threshold).
+When the laser-off frame is given, the signal is (laser - laser-off) / laser-off, the
+laser's share of the light, which the cover's albedo and its title do not change: dark
+inks neither break the stripe nor pull its centre, and a column also has a stripe where
+that share is strong (dark covers keep the laser frame alone below the threshold).
 """
 
 from __future__ import annotations
@@ -28,9 +29,11 @@ from numpy.typing import NDArray
 
 ESTIMATORS = ("cog", "gauss", "parabola", "peak")
 HALF_WINDOW = 4
-#: With a laser-off frame, a stripe is also where laser minus laser-off reaches
-#: ``threshold - DARK_MARGIN`` (on dark covers the laser frame alone stays below threshold).
-DARK_MARGIN = 110
+#: With a laser-off frame, a column also has a stripe where laser minus laser-off reaches
+#: MIN_DIFF grey levels and MIN_RATIO times the laser-off level (dark covers and titles
+#: keep the laser frame alone below the threshold).
+MIN_DIFF = 40
+MIN_RATIO = 0.8
 
 
 @dataclass(frozen=True)
@@ -78,12 +81,19 @@ def extract_stripe(
     laser_win = laser[idx, cols[None, :]]
     peak = laser_win.max(axis=0).astype(np.float64)
     found = peak >= threshold
-    if plain is not None:  # a dark title or cover still shows the laser in the difference
-        found |= signal[idx, cols[None, :]].max(axis=0) >= threshold - DARK_MARGIN
+    if plain is not None:
+        # the laser's share of the light, laser-off / laser-on: free of the cover's albedo
+        # and its title, so dark inks neither break the stripe nor pull its centre
+        diff = signal[idx, cols[None, :]].astype(np.float64)
+        ratio = diff / np.maximum(plain[idx, cols[None, :]].astype(np.float64), 8.0)
+        found |= (diff.max(axis=0) >= MIN_DIFF) & (ratio.max(axis=0) >= MIN_RATIO)
+        win_all = ratio
+    else:
+        win_all = laser_win.astype(np.float64)
     if not found.any():
         empty = np.zeros(0)
         return Stripe(_read_only(empty), _read_only(empty.copy()), _read_only(empty.copy()))
-    win = signal[idx, cols[None, :]][:, found].astype(np.float64)
+    win = win_all[:, found]
     base = lo[found].astype(np.float64)
     if estimator == "cog":
         top = win.max(axis=0)

@@ -20,6 +20,8 @@ F32 = NDArray[np.float32]
 
 #: Object ids of the fixed surfaces in a :class:`HitBuffer`; books are 0, 1, ...
 BOARD, WALL, PANEL, NOTHING = -2, -3, -4, -1
+#: The brightest a title may be (keeps the laser-off frame below saturation).
+MAX_ALBEDO = 0.72
 
 
 @dataclass
@@ -207,7 +209,8 @@ def intersect_book(
     py = np.nan_to_num(py, nan=0.0, posinf=0.0, neginf=0.0)
     row = np.clip((pz / TEXEL_M).astype(np.int32), 0, tex.shape[0] - 1)
     col = np.clip(((py + t / 2) / TEXEL_M).astype(np.int32), 0, tex.shape[1] - 1)
-    albedo = np.float32(book.albedo) * tex[row, col]
+    # a light title on a light cover stays below white (the camera's exposure)
+    albedo = np.minimum(np.float32(book.albedo) * tex[row, col], np.float32(MAX_ALBEDO))
     front = nx < -0.5
     albedo = np.where(front | (np.abs(nz) < 0.5), albedo, np.float32(book.albedo * 0.9))
     return s, (nx, ny, nz), albedo.astype(np.float32)
