@@ -144,6 +144,20 @@ def write_graph(graph: Any, fmt: str, output: Path) -> Path:
     return output
 
 
+def emit_graph(graph: Any, fmt: str, output: Path | None, default_stem: str) -> int:
+    """The end of a dump command: dot to stdout, or a file; returns the exit status."""
+    if fmt == "dot" and output is None:
+        sys.stdout.write(graph.to_string())
+        return 0
+    try:
+        written = write_graph(graph, fmt, output or Path(f"{default_stem}.{fmt}"))
+    except GraphvizMissing as error:
+        print(f"bookbot: {error}", file=sys.stderr)
+        return 1
+    print(f"wrote {written}")
+    return 0
+
+
 class GraphvizMissing(BookbotError):
     """Graphviz's `dot` program is needed for svg/png and is not installed."""
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +19,7 @@ def register(subparsers: Any) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    from bookbot_bt.display import GraphvizMissing, write_graph, write_text
+    from bookbot_bt.display import emit_graph, write_text
     from bookbot_bt.record import read_recording
     from bookbot_bt.replay import ghost_tree, timeline, tree_at_text
 
@@ -32,14 +31,5 @@ def handle(args: argparse.Namespace) -> int:
         write_text(tree_at_text(recording, args.at), Path(args.output) if args.output else None)
         return 0
     graph = ghost_tree(recording, args.at)
-    if args.format == "dot" and not args.output:
-        sys.stdout.write(graph.to_string())
-        return 0
-    output = Path(args.output or f"{recording.header['tree']}-tick{args.at}.{args.format}")
-    try:
-        written = write_graph(graph, args.format, output)
-    except GraphvizMissing as error:
-        print(f"bookbot: {error}", file=sys.stderr)
-        return 1
-    print(f"wrote {written}")
-    return 0
+    output = Path(args.output) if args.output else None
+    return emit_graph(graph, args.format, output, f"{recording.header['tree']}-tick{args.at}")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -26,11 +25,10 @@ def register(subparsers: Any) -> None:
 
 def handle(args: argparse.Namespace) -> int:
     from bookbot_bt.display import (
-        GraphvizMissing,
         blackboard_table,
         dot_graph,
+        emit_graph,
         text_tree,
-        write_graph,
         write_text,
     )
     from bookbot_bt.loader import load_tree, parse_cli_params
@@ -49,18 +47,7 @@ def handle(args: argparse.Namespace) -> int:
         write_text(text, output)
         return 0
     graph = dot_graph(tree.root, blackboard=args.blackboard)
-    if args.format == "dot" and output is None:
-        sys.stdout.write(graph.to_string())
-        return 0
-    if output is None:
-        output = Path(f"{tree.name}.{args.format}")
-    try:
-        written = write_graph(graph, args.format, output)
-    except GraphvizMissing as error:
-        print(f"bookbot: {error}", file=sys.stderr)
-        return 1
-    print(f"wrote {written}")
-    return 0
+    return emit_graph(graph, args.format, output, tree.name)
 
 
 def _keys(node: Any, which: str) -> list[str]:

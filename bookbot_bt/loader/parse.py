@@ -87,16 +87,7 @@ class TreeParser:
                 )
             )
             return None
-        for key in root.key_names():
-            if key not in TOP_KEYS:
-                where = root.key_node(key)
-                self.problems.append(
-                    Problem(
-                        where.pos if where else start,
-                        f"unknown top-level key {key!r}{did_you_mean(closest_names(key, TOP_KEYS))}"
-                        f" (expected {', '.join(TOP_KEYS)})",
-                    )
-                )
+        self._unknown_keys("", "top-level key", root, TOP_KEYS)
         name_node = root.get("tree")
         if name_node is None:
             self.problems.append(Problem(start, f"missing `tree: {path.stem}`"))
@@ -203,17 +194,23 @@ class TreeParser:
         if not body.is_map:
             self.problems.append(Problem(body.pos, f"{kind}: expected a mapping"))
             return False
-        for key in body.key_names():
+        self._unknown_keys(f"{kind}: ", "key", body, allowed)
+        return True
+
+    def _unknown_keys(
+        self, prefix: str, label: str, mapping: Node, allowed: tuple[str, ...]
+    ) -> None:
+        """One problem per key of ``mapping`` not in ``allowed``, at the key."""
+        for key in mapping.key_names():
             if key not in allowed:
-                where = body.key_node(key)
+                where = mapping.key_node(key)
+                hint = did_you_mean(closest_names(key, allowed))
                 self.problems.append(
                     Problem(
-                        where.pos if where else pos,
-                        f"{kind}: unknown key {key!r}{did_you_mean(closest_names(key, allowed))}"
-                        f" (expected {', '.join(allowed)})",
+                        where.pos if where else mapping.pos,
+                        f"{prefix}unknown {label} {key!r}{hint} (expected {', '.join(allowed)})",
                     )
                 )
-        return True
 
     def _label(self, kind: str, body: Node, scope: Mapping[str, Any]) -> str:
         name_node = body.get("name") if body.is_map else None

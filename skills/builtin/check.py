@@ -2,17 +2,13 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import Any
-
 import py_trees
 
-from skills.base import Skill
-from skills.builtin.set import _absolute
+from skills.builtin.keyed import KeyedSkill
 from skills.spec import Param, SkillSpec
 
 
-class Check(Skill):
+class Check(KeyedSkill):
     """SUCCESS when ``key`` holds ``equals``; FAILURE when it differs or is missing."""
 
     spec = SkillSpec(
@@ -26,27 +22,15 @@ class Check(Skill):
         key_params=("key",),
     )
 
-    def __init__(
-        self,
-        name: str,
-        params: Mapping[str, Any] | None = None,
-        remap: Mapping[str, str] | None = None,
-    ) -> None:
-        super().__init__(name, params, remap)
-        self._key = _absolute(str(self.params["key"]))
-        self.blackboard.register_key(
-            self._key, access=py_trees.common.Access.READ, remap_to=self.remap.get(self._key)
-        )
-
     def update(self) -> py_trees.common.Status:
         expected = self.params["equals"]
         try:
-            value = self.blackboard.get(self._key)
+            value = self.blackboard.get(self.key)
         except KeyError:
-            self.feedback_message = f"{self._key} is not set"
+            self.feedback_message = f"{self.key} is not set"
             return py_trees.common.Status.FAILURE
         if value == expected:
-            self.feedback_message = f"{self._key} == {expected!r}"
+            self.feedback_message = f"{self.key} == {expected!r}"
             return py_trees.common.Status.SUCCESS
-        self.feedback_message = f"{self._key} is {value!r}, expected {expected!r}"
+        self.feedback_message = f"{self.key} is {value!r}, expected {expected!r}"
         return py_trees.common.Status.FAILURE

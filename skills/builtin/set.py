@@ -2,17 +2,16 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import Any
-
 import py_trees
 
-from skills.base import Skill
+from skills.builtin.keyed import KeyedSkill
 from skills.spec import Param, SkillSpec
 
 
-class Set(Skill):
+class Set(KeyedSkill):
     """Write ``value`` under ``key`` (an absolute blackboard key)."""
+
+    key_access = py_trees.common.Access.WRITE
 
     spec = SkillSpec(
         name="set",
@@ -25,23 +24,7 @@ class Set(Skill):
         key_params=("key",),
     )
 
-    def __init__(
-        self,
-        name: str,
-        params: Mapping[str, Any] | None = None,
-        remap: Mapping[str, str] | None = None,
-    ) -> None:
-        super().__init__(name, params, remap)
-        self._key = _absolute(str(self.params["key"]))
-        self.blackboard.register_key(
-            self._key, access=py_trees.common.Access.WRITE, remap_to=self.remap.get(self._key)
-        )
-
     def update(self) -> py_trees.common.Status:
-        self.blackboard.set(self._key, self.params["value"], overwrite=True)
-        self.feedback_message = f"{self._key} = {self.params['value']!r}"
+        self.blackboard.set(self.key, self.params["value"], overwrite=True)
+        self.feedback_message = f"{self.key} = {self.params['value']!r}"
         return py_trees.common.Status.SUCCESS
-
-
-def _absolute(key: str) -> str:
-    return key if key.startswith("/") else f"/{key}"
