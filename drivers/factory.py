@@ -133,7 +133,7 @@ class _Builder:
         for device_name in DYNAMIXEL_DEVICES:
             device = self.device(device_name)
             if device.url == url:
-                ids.extend(_servo_ids(device.params))
+                ids.extend(servo_ids(device.params))
         emulator = start_servo_bus(name, ids, clock=self.clock)
         self.opened.append(emulator.stop)
         self.owned_emulators[url] = emulator.stop
@@ -208,7 +208,7 @@ class _Builder:
             attach(laser)
 
 
-def _servo_ids(params: Mapping[str, Any]) -> list[int]:
+def servo_ids(params: Mapping[str, Any]) -> list[int]:
     """The servo ids a device section names (the arm's joints or the gripper's id)."""
     ids: list[int] = []
     joints = params.get("joints")
