@@ -61,7 +61,9 @@ def _stripe_study(sensor: Any, seed: int) -> dict[str, Any]:
                 n = T[:3, 2]
                 offset = float(n @ T[:3, 3])
 
-                def measure(laser: Any = laser, plain: Any = plain) -> Any:
+                def measure(
+                    laser: Any = laser, plain: Any = plain, space: str = space, name: str = name
+                ) -> Any:
                     if space == "undistorted":
                         rl, rp = sensor.undistort(laser), sensor.undistort(plain)
                         s = extract_stripe(rl, sensor.threshold, rp, estimator=name)
@@ -114,7 +116,7 @@ def run(args: argparse.Namespace) -> int:
             books = locate_books(laser, sensor, plain, method=method)
             score.add(books, truths)
             times[method].append(
-                _best_time(lambda m=method: locate_books(laser, sensor, plain, method=m))
+                _best_time(lambda m=method, a=laser, b=plain: locate_books(a, sensor, b, method=m))
             )
     bare_ms = float(np.median(times["bare"]) * 1e3)
     report: dict[str, Any] = {
