@@ -1,6 +1,8 @@
 # The default library (docs/simulation.md describes the format). World frame: metres on the
 # floor plan. Two aisles along x joined by cross aisles at both ends; shelves A1-A3 north of
-# the first aisle, B1-B3 south of it (back to back with nothing), C1-C2 south of the second.
+# the first aisle, B1-B3 south of it, C1-C2 south of the second. Boards lie within the
+# hand's reach (0.4 to 1.1 m, the paper's envelope) and 0.38 m or more apart, so that above
+# an A4 book (297 mm) there is room for the gripper to swing down.
 # A shelf's pose is the middle of its boards' front edge and the direction into the shelf.
 name: default
 home: {x_m: 0.3, y_m: 0.0, yaw_deg: 0.0}     # the desk where fetched books are brought
@@ -10,21 +12,21 @@ stand_distance_m: 0.55                        # base centre to shelf front when 
 board_thickness_m: 0.02
 shelves:
   - {id: A1, pose: {x_m: 1.5, y_m: 1.2, yaw_deg: 90}, length_m: 0.9, depth_m: 0.30,
-     height_m: 1.5, boards_m: [0.40, 0.75, 1.10], node: a1}
+     height_m: 1.25, boards_m: [0.40, 0.80], node: a1}
   - {id: A2, pose: {x_m: 2.5, y_m: 1.2, yaw_deg: 90}, length_m: 0.9, depth_m: 0.30,
-     height_m: 1.5, boards_m: [0.40, 0.75, 1.10], node: a2}
+     height_m: 1.25, boards_m: [0.40, 0.80], node: a2}
   - {id: A3, pose: {x_m: 3.5, y_m: 1.2, yaw_deg: 90}, length_m: 0.9, depth_m: 0.30,
-     height_m: 1.5, boards_m: [0.40, 0.75, 1.10], node: a3}
+     height_m: 1.25, boards_m: [0.40, 0.80], node: a3}
   - {id: B1, pose: {x_m: 1.5, y_m: -1.2, yaw_deg: -90}, length_m: 0.9, depth_m: 0.30,
-     height_m: 1.5, boards_m: [0.40, 0.75, 1.10], node: a1}
+     height_m: 1.55, boards_m: [0.70, 1.10], node: a1}
   - {id: B2, pose: {x_m: 2.5, y_m: -1.2, yaw_deg: -90}, length_m: 0.9, depth_m: 0.30,
-     height_m: 1.5, boards_m: [0.40, 0.75, 1.10], node: a2}
+     height_m: 1.55, boards_m: [0.70, 1.10], node: a2}
   - id: B3
     pose: {x_m: 3.5, y_m: -1.2, yaw_deg: -90}
     length_m: 0.9
     depth_m: 0.30
-    height_m: 1.5
-    boards_m: [0.40, 0.75, 1.10]
+    height_m: 1.55
+    boards_m: [0.70, 1.10]
     node: a3
     books:                                    # board 0 is listed; the others are generated
       0:
@@ -40,9 +42,9 @@ shelves:
         - {thickness_mm: 20, height_mm: 220, depth_mm: 155, mass_g: 180, gap_mm: 0, lean_deg: -10}
         - {thickness_mm: 28, height_mm: 265, depth_mm: 190, mass_g: 300, gap_mm: 0}
   - {id: C1, pose: {x_m: 1.5, y_m: -3.6, yaw_deg: -90}, length_m: 0.9, depth_m: 0.30,
-     height_m: 1.5, boards_m: [0.40, 0.75, 1.10], node: c1}
+     height_m: 1.40, boards_m: [0.55, 0.95], node: c1}
   - {id: C2, pose: {x_m: 2.5, y_m: -3.6, yaw_deg: -90}, length_m: 0.9, depth_m: 0.30,
-     height_m: 1.5, boards_m: [0.40, 0.75, 1.10], node: c2}
+     height_m: 1.40, boards_m: [0.55, 0.95], node: c2}
 route:
   nodes:
     desk: [0.3, 0.0]

@@ -27,7 +27,7 @@ def test_default_library_has_shelves_boards_and_home() -> None:
         heights = [board.height_m for board in shelf.boards]
         assert heights == sorted(heights)
         assert heights[0] >= 0.4 and heights[-1] <= 1.1
-        assert all(board.clearance_m > 0.31 for board in shelf.boards)  # an A4 book fits
+        assert all(board.clearance_m > 0.379 for board in shelf.boards)  # room above A4
     assert lib.pose("home") == lib.home
 
 
@@ -45,7 +45,7 @@ def test_shelf_frame_axes_follow_the_frames_doc() -> None:
     assert not T.flags.writeable
     shelf = lib.shelf("A1")
     # origin at the middle of the front edge, on the board's top surface
-    assert T[:3, 3] == pytest.approx([shelf.pose.x, shelf.pose.y, 0.75])
+    assert T[:3, 3] == pytest.approx([shelf.pose.x, shelf.pose.y, 0.80])
     # x into the shelf: A1 faces +y in the world, so into the shelf is +y
     assert T[:3, 0] == pytest.approx([0.0, 1.0, 0.0], abs=1e-12)
     assert T[:3, 2] == pytest.approx([0.0, 0.0, 1.0])
