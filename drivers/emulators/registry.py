@@ -15,7 +15,6 @@ from bookbot_bt.clock import Clock
 
 if TYPE_CHECKING:
     from drivers.emulators.odrive import ODriveEmulator
-
     from drivers.emulators.pty_server import PtyServer
     from drivers.emulators.servo_bus import ServoBusEmulator
 
