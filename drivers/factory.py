@@ -22,7 +22,6 @@ Heavy modules are imported inside the builders so that importing this module sta
 from __future__ import annotations
 
 import contextlib
-import importlib
 from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING, Any
 
@@ -58,11 +57,9 @@ def build_drivers(config: RobotConfig, clock: Clock | None = None) -> DriverSet:
 
 def _build_sim(config: RobotConfig, clock: Clock) -> DriverSet:
     """Delegate to `drivers.sim.build_sim_drivers` (imported only when needed)."""
-    module = importlib.import_module("drivers.sim")
-    drivers = module.build_sim_drivers(config, clock)
-    if not isinstance(drivers, DriverSet):
-        raise TypeError(f"drivers.sim.build_sim_drivers returned {type(drivers).__name__}")
-    return drivers
+    from drivers.sim import build_sim_drivers
+
+    return build_sim_drivers(config, clock)
 
 
 class _Builder:

@@ -41,3 +41,25 @@ def test_all_sim_delegates_to_the_simulation(monkeypatch: pytest.MonkeyPatch) ->
     monkeypatch.setitem(sys.modules, "drivers.sim", fake)
     assert build_drivers(config, clock) is sentinel
     assert seen == [config, clock]
+
+
+def test_the_shipped_config_builds_the_simulation() -> None:
+    from bookbot_bt.config import load_config
+
+    drivers = build_drivers(load_config(None), SimClock())
+    try:
+        assert drivers.simulated
+        assert len(drivers.arm.joint_positions()) == len(drivers.arm.joint_names)
+    finally:
+        drivers.close_all()
+
+
+def test_a_non_serial_url_for_the_arm_names_the_key() -> None:
+    devices: dict[str, dict[str, object]] = {
+        name: {"url": "loop://"} for name in ("base", "arm", "gripper", "camera", "laser")
+    }
+    devices["arm"] = {"url": "camera://0", "joints": {"j1": {"id": 1}}}
+    config = parse_config({"devices": devices}, source="robot.yaml", base_dir=Path("."))
+    with pytest.raises(ConfigError) as caught:
+        build_drivers(config, SimClock())
+    assert caught.value.key == "devices.arm.url"
