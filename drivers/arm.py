@@ -15,6 +15,7 @@ tried to stop.
 from __future__ import annotations
 
 import contextlib
+import threading
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -74,6 +75,7 @@ class DynamixelArm(Arm):
         self._velocities = np.zeros(len(self.joints))
         self._last_update_s = -np.inf
         self.cycles = 0
+        self._lock = threading.RLock()
         bus.attach()
         self._start()
         self._streamer = Streamer(self.update, stream_hz) if stream_hz > 0 else None
@@ -148,7 +150,7 @@ class DynamixelArm(Arm):
             return IDLE
         with self._guard():
             self._poll()
-        return self._motion.status(self._positions, self.clock.now())
+            return self._motion.status(self._positions, self.clock.now())
 
     def joint_positions(self) -> FloatArray:
         with self._guard():
@@ -166,11 +168,12 @@ class DynamixelArm(Arm):
 
     def stop(self) -> None:
         """Cancel the goal and hold where the joints are now."""
-        self._motion.cancel()
-        try:
-            self._read_feedback(check_alerts=False)
-        finally:  # hold the last known positions even when the read failed
-            self._write_goal(self._positions)
+        with self._lock:
+            self._motion.cancel()
+            try:
+                self._read_feedback(check_alerts=False)
+            finally:  # hold the last known positions even when the read failed
+                self._write_goal(self._positions)
 
     def close(self) -> None:
         if self._streamer is not None:
@@ -182,12 +185,13 @@ class DynamixelArm(Arm):
 
     def update(self) -> None:
         """One cycle: sync read every joint, stream the next set-point when following."""
-        self._read_feedback()
-        setpoint = self._motion.setpoint(self.clock.now())
-        if setpoint is not None:
-            self._write_goal(setpoint)
-        self._last_update_s = self.clock.now()
-        self.cycles += 1
+        with self._lock:
+            self._read_feedback()
+            setpoint = self._motion.setpoint(self.clock.now())
+            if setpoint is not None:
+                self._write_goal(setpoint)
+            self._last_update_s = self.clock.now()
+            self.cycles += 1
 
     def _poll(self, *, force: bool = False) -> None:
         if self._streamer is not None and not force:
@@ -233,16 +237,19 @@ class DynamixelArm(Arm):
 
 
 class _StopOnError:
-    """On a driver error inside the block: cancel the goal, try to stop, re-raise."""
+    """Holds the arm's lock; on a driver error inside: cancel the goal, try to stop, re-raise."""
 
     def __init__(self, arm: DynamixelArm) -> None:
         self.arm = arm
 
     def __enter__(self) -> None:
-        return None
+        self.arm._lock.acquire()  # the streaming thread runs the cycle under it too
 
     def __exit__(self, kind: object, error: object, traceback: object) -> None:
-        if isinstance(error, DriverError):
-            self.arm._motion.cancel()
-            with contextlib.suppress(DriverError):
-                self.arm.stop()
+        try:
+            if isinstance(error, DriverError):
+                self.arm._motion.cancel()
+                with contextlib.suppress(DriverError):
+                    self.arm.stop()
+        finally:
+            self.arm._lock.release()

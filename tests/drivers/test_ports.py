@@ -1,0 +1,76 @@
+"""Ports from URLs: serial://, pyserial's loop://, emulator://NAME; streaming arm thread."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from bookbot_bt.clock import WallClock
+from drivers.arm import DynamixelArm
+from drivers.dynamixel.bus import DynamixelBus
+from drivers.emulators.registry import register, start_servo_bus, unregister
+from drivers.emulators.servo_bus import ServoBusEmulator
+from drivers.errors import DriverError, DriverTimeout
+from drivers.interfaces import JointTrajectory
+from drivers.joints import JointSpec
+from drivers.ports import emulator_name, open_port, split_serial_url
+
+
+def test_serial_urls_give_path_and_baud() -> None:
+    assert split_serial_url("serial:///dev/ttyUSB0?baud=57600", 1_000_000) == (
+        "/dev/ttyUSB0",
+        57600,
+    )
+    assert split_serial_url("serial:///dev/ttyACM1", 115200) == ("/dev/ttyACM1", 115200)
+    assert split_serial_url("loop://", 9600) == ("loop://", 9600)
+    assert emulator_name("emulator://dynamixel") == "dynamixel"
+    assert emulator_name("loop://") is None
+
+
+def test_missing_port_and_unknown_emulator_are_driver_errors() -> None:
+    with pytest.raises(DriverError, match="cannot open"):
+        open_port("serial:///dev/does-not-exist", baudrate=9600, timeout_s=0.01, device="arm")
+    with pytest.raises(DriverError, match="no emulator named 'nobody'"):
+        open_port("emulator://nobody", baudrate=9600, timeout_s=0.01)
+
+
+def test_a_loop_port_echo_is_not_taken_for_a_reply() -> None:
+    bus = DynamixelBus("loop://", timeout_s=0.01, retries=1)
+    with pytest.raises(DriverTimeout):
+        bus.ping(1)  # the echoed instruction packet is no status packet
+    bus.close()
+
+
+def test_emulator_urls_reach_the_registered_emulator() -> None:
+    emulator = ServoBusEmulator([9]).start()
+    register("bench-bus", emulator)
+    try:
+        bus = DynamixelBus("emulator://bench-bus", timeout_s=0.02)
+        assert bus.ping(9) == 1020
+        bus.close()
+    finally:
+        unregister("bench-bus")
+        emulator.stop()
+
+
+def test_streaming_thread_follows_a_trajectory_in_wall_time() -> None:
+    emulator = start_servo_bus("stream-bus", [1, 2])
+    joints = [JointSpec(f"j{i}", i, -1.0, 1.0, max_velocity_radps=3.0) for i in (1, 2)]
+    bus = DynamixelBus("emulator://stream-bus", timeout_s=0.02)
+    arm = DynamixelArm(bus, joints, clock=WallClock(), stream_hz=200.0, settle_timeout_s=1.0)
+    try:
+        times = np.array([0.0, 0.1, 0.2])
+        arm.follow(
+            JointTrajectory(("j1", "j2"), times, np.array([[0, 0], [0.1, -0.1], [0.2, -0.2]]))
+        )
+        deadline = time.monotonic() + 5.0
+        while arm.status().running and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert arm.status().done
+        assert np.allclose(arm.joint_positions(), [0.2, -0.2], atol=0.01)
+        assert arm.cycles > 5  # the thread ran the cycle, not the polls
+    finally:
+        arm.close()
+        emulator.stop()
