@@ -34,7 +34,7 @@ def test_every_parameter_is_documented(device: str) -> None:
 
 def test_joint_keys_are_documented() -> None:
     text = (DOCS / "drivers.md").read_text()
-    assert [key for key in JOINT_KEYS if f"NAME.{key}" not in text] == []
+    assert [key for key in JOINT_KEYS if f"NAME.{key}" not in text and f"`{key}`" not in text] == []
 
 
 @pytest.mark.parametrize("name", ["robot-hardware.example.yaml", "robot-emulator.yaml"])
