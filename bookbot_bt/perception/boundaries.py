@@ -22,7 +22,7 @@ FloatArray = NDArray[np.float64]
 SAME_SURFACE_M = 0.002
 BOUNDARY_GAP_M = 0.005
 DEPTH_STEP_M = 0.003
-GROOVE_DEPTH_M = 0.0008
+GROOVE_DEPTH_M = 0.0012
 
 
 @dataclass(frozen=True)

@@ -121,10 +121,9 @@ def analyse(
     stops = np.array([f.stop for f in faces]) - 1
     y_l, y_r = points[starts, 1], points[stops, 1]
     x_l, x_r = points[starts, 0], points[stops, 0]
-    cut_l = (stripe_cols[starts] <= BORDER_PX) | (
-        stripe_cols[starts] >= sensor.width - 1 - BORDER_PX
-    )
-    cut_r = (stripe_cols[stops] <= BORDER_PX) | (stripe_cols[stops] >= sensor.width - 1 - BORDER_PX)
+    first_col, last_col = BORDER_PX, sensor.width - 1 - BORDER_PX
+    cut_l = (stripe_cols[starts] < first_col) | (stripe_cols[starts] > last_col)
+    cut_r = (stripe_cols[stops] < first_col) | (stripe_cols[stops] > last_col)
     if method == "fit":
         d_l = x_l - np.array([f.depth_at(y) for f, y in zip(faces, y_l, strict=True)])
         d_r = x_r - np.array([f.depth_at(y) for f, y in zip(faces, y_r, strict=True)])
@@ -188,7 +187,7 @@ def analyse(
     a_l, a_r = anchors(y_left), anchors(y_right)
     # cut by the border: the stripe reaches it, or an edge lies within BORDER_PX of it
     edge_cols = sensor.distort_pixels(np.vstack([a_l, a_r]))[:, 0]
-    near = (edge_cols <= BORDER_PX) | (edge_cols >= sensor.width - 1 - BORDER_PX)
+    near = (edge_cols < BORDER_PX) | (edge_cols > sensor.width - 1 - BORDER_PX)
     near |= ~np.isfinite(edge_cols)
     cut_l |= near[:n]
     cut_r |= near[n:]

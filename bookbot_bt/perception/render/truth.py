@@ -50,13 +50,13 @@ def _crossing(p0: np.ndarray, direction: np.ndarray, n: np.ndarray, d: float) ->
 
 
 def ground_truth(
-    scene: ShelfScene, T_shelf_camera: Any, sensor: SensorModel, *, margin_px: float = 2.0
+    scene: ShelfScene, T_shelf_camera: Any, sensor: SensorModel, *, margin_px: float = 4.0
 ) -> list[BookTruth]:
     """Every book whose spine the laser line crosses inside the image, left to right.
 
     A book counts when the spine's middle at the laser line is in view and not hidden;
     it is ``partial`` when one of its edge crossings lies within ``margin_px`` of the
-    border or outside the image.
+    border or outside the image (its rounded edge is then cut).
     """
     T = np.asarray(T_shelf_camera, dtype=np.float64)
     T_camera_shelf = invert(T)
