@@ -54,7 +54,7 @@ def _band(slope: float, left: float, right: float, seed: int) -> NDArray[np.uint
 def test_edge_fits_recover_the_slope_of_both_edges(angle_deg: float) -> None:
     slope = math.tan(math.radians(angle_deg))
     image = _band(slope, 200.3, 241.8, seed=int(angle_deg * 10) % 97)
-    grad = cv2.Sobel(image, cv2.CV_32F, 1, 0, ksize=3)
+    grad = np.asarray(cv2.Sobel(image, cv2.CV_32F, 1, 0, ksize=3), np.float32)
     fits = fit_edge_slopes(
         grad, np.array([200.3, 241.8]), np.array([220.0, 220.0]), np.array([1.0, -1.0])
     )
