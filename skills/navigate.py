@@ -28,6 +28,14 @@ class Navigate(StepSkill):
                 high=2.0,
                 description="stand in front of this shelf position (0 = middle, + = left)",
             ),
+            "distance_m": Param(
+                float,
+                0.0,
+                unit="m",
+                low=0.0,
+                high=2.0,
+                description="base centre to the shelf's front edge (0 = the map's default)",
+            ),
             "speed_mps": Param(
                 float, 0.3, unit="m/s", low=0.01, high=0.3, description="driving speed"
             ),
@@ -48,7 +56,8 @@ class Navigate(StepSkill):
             raise SkillFailed("give exactly one of shelf and pose")
         library = library_map(self.config)
         if shelf:
-            goal = library.stand_pose(shelf, y_m=float(self.params["y_m"]))
+            distance = float(self.params["distance_m"]) or None
+            goal = library.stand_pose(shelf, y_m=float(self.params["y_m"]), distance_m=distance)
         else:
             goal = library.pose(pose)
         base = self.drivers.base

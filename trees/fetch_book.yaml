@@ -3,12 +3,13 @@ description: >-
   Take one book off a shelf (the paper's section 3.2), check that it came out and that it
   is the right one, try again after a recovery if not, then carry it to the desk.
 parameters:
-  shelf: {type: str, default: A1, description: shelf id in the library map}
+  shelf: {type: str, default: B1, description: shelf id in the library map}
   board: {type: int, default: 1, low: 0, description: board of the shelf (0 = lowest)}
   by: {type: str, default: index, choices: [index, position, column], description: how the book is chosen}
   book: {type: int, default: 2, low: 0, description: book index from the left (among those in view)}
   position_m: {type: float, default: 0.0, unit: m, description: shelf y of the book (by position)}
   column_px: {type: float, default: 256.0, description: image column of the book (by column)}
+  stand_m: {type: float, default: 0.85, unit: m, low: 0.3, description: base centre to the shelf's front edge}
   y_m: {type: float, default: 0.0, unit: m, description: where to stand along the shelf (shelf y)}
   views: {type: int, default: 1, low: 1, description: views per scan along the shelf}
   attempts: {type: int, default: 3, low: 1, description: attempts before giving up}
@@ -18,7 +19,7 @@ root:
   sequence:
     name: Fetch book
     children:
-      - navigate: {name: Drive to shelf, shelf: $shelf, y_m: $y_m, speed_mps: $speed_mps}
+      - navigate: {name: Drive to shelf, shelf: $shelf, y_m: $y_m, distance_m: $stand_m, speed_mps: $speed_mps}
       - retry:
           name: Up to N attempts
           attempts: $attempts

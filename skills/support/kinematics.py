@@ -8,20 +8,23 @@ trajectories in the driver's order.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from drivers.interfaces import FloatArray, JointTrajectory, Pose2D
+from skills.support.extraction import ExtractionPlanner, Segment
 from skills.support.planner import ArmPlan
+from skills.support.steps import SkillFailed
 
 if TYPE_CHECKING:
     from bookbot_bt.kinematics import Robot
     from bookbot_bt.perception.pose import BookPose
 
-#: Height of the camera above the board when scanning: the stripe then crosses the
-#: spines about 0.11 m up, on every book from A5 (0.2 m tall) to A4.
-SCAN_HEIGHT_M = 0.12
+#: Where the laser stripe crosses the spines when scanning, above the board: on every
+#: book from A5 (0.2 m tall) to A4, below the rounded tops.
+STRIPE_HEIGHT_M = 0.11
 
 
 class KinematicsPlanner:
@@ -29,6 +32,7 @@ class KinematicsPlanner:
 
     def __init__(self, robot: Robot) -> None:
         self.robot = robot
+        self._extraction: ExtractionPlanner | None = None
 
     @property
     def arm_joint_names(self) -> tuple[str, ...]:
@@ -53,16 +57,20 @@ class KinematicsPlanner:
         base: Pose2D,
         q_arm: FloatArray,
     ) -> FloatArray:
-        import pinocchio as pin
+        from skills.support.reach import NoScanPose, scan_configuration
 
-        target = np.array(T_world_shelf, dtype=np.float64)
-        target[:3, 3] = (T_world_shelf @ np.array([-distance_m, y_m, SCAN_HEIGHT_M, 1.0]))[:3]
-        q = self.robot.ik(
-            pin.SE3(target[:3, :3], target[:3, 3]),
-            "camera",
-            q0=self.q(base, q_arm),
-            fixed=self.robot.base_joint_names,
-        )
+        try:
+            q = scan_configuration(
+                self.robot,
+                self.q(base, q_arm),
+                np.asarray(T_world_shelf, dtype=np.float64),
+                y_m=y_m,
+                spine_x_m=0.0,
+                distance_m=distance_m,
+                stripe_height_m=STRIPE_HEIGHT_M,
+            )
+        except NoScanPose as error:
+            raise SkillFailed(str(error)) from None
         return self.arm_of(q)
 
     def arm_of(self, q: FloatArray) -> FloatArray:
@@ -78,10 +86,16 @@ class KinematicsPlanner:
         *,
         margin_m: float,
     ) -> ArmPlan:
-        plan = self.robot.plan_extraction(  # type: ignore[attr-defined]
-            book, T_world_camera, self.q(base, q_arm), margin_m=margin_m
-        )
-        return self.arm_plan(plan, T_world_camera, "extraction")
+        width_m = float(book.thickness) + margin_m
+        plan = getattr(self.robot, "plan_extraction", None)
+        if plan is not None:
+            return self.arm_plan(
+                plan(book, T_world_camera, self.q(base, q_arm), margin_m=margin_m),
+                T_world_camera,
+                "extraction",
+            )
+        phases = self._fallback().plan(book, T_world_camera, self.q(base, q_arm), width_m)
+        return self.segments(phases, width_m, T_world_camera, "extraction")
 
     def insertion(
         self,
@@ -92,10 +106,32 @@ class KinematicsPlanner:
         *,
         margin_m: float,
     ) -> ArmPlan:
-        plan = self.robot.plan_return(  # type: ignore[attr-defined]
-            book, T_world_camera, self.q(base, q_arm), margin_m=margin_m
-        )
-        return self.arm_plan(plan, T_world_camera, "return")
+        width_m = float(book.thickness) + margin_m
+        plan = getattr(self.robot, "plan_return", None)
+        if plan is not None:
+            return self.arm_plan(
+                plan(book, T_world_camera, self.q(base, q_arm), margin_m=margin_m),
+                T_world_camera,
+                "return",
+            )
+        phases = self._fallback().plan_return(book, T_world_camera, self.q(base, q_arm), width_m)
+        return self.segments(phases, width_m, T_world_camera, "return")
+
+    def _fallback(self) -> ExtractionPlanner:
+        if self._extraction is None:
+            self._extraction = ExtractionPlanner(self.robot)
+        return self._extraction
+
+    def segments(
+        self, phases: Mapping[str, Segment], width_m: float, T_world_camera: FloatArray, kind: str
+    ) -> ArmPlan:
+        """Model-q segments as arm-driver trajectories."""
+        arm = list(self.robot.arm_indices)
+        out = {
+            name: JointTrajectory(self.arm_joint_names, seg.times_s, seg.rows[:, arm])
+            for name, seg in phases.items()
+        }
+        return ArmPlan(out, width_m, np.asarray(T_world_camera), kind)
 
     def arm_plan(self, plan: Any, T_world_camera: FloatArray, kind: str) -> ArmPlan:
         """The kinematics' plan as arm-driver trajectories by phase."""
