@@ -85,7 +85,7 @@ class ODriveBase(MobileBase):
         self._odometry = DiffDriveOdometry(wheel_radius_m, track_m, pose)
         self._follower: LineFollower | None = None
         self._result: GoalStatus | None = None
-        self._deadline_s = 0.0
+        self._deadline_s = self._start_s = self._expected_s = 0.0
         self._speeds = (0.0, 0.0)
         self._last_cycle_s = float("-inf")
         self.cycles = 0
@@ -173,6 +173,7 @@ class ODriveBase(MobileBase):
                 gains=self.gains,
             )
             expected = follower.length_m / speed_mps + 2 * math.pi / self.gains.max_turn_radps
+            self._start_s, self._expected_s = self.clock.now(), expected
             self._deadline_s = self.clock.now() + expected + self.timeout_margin_s
             self._follower, self._result = follower, None
             self._cycle(force=True)
@@ -191,9 +192,9 @@ class ODriveBase(MobileBase):
             pose = self._odometry.pose
             self._finish(
                 failed(
-                    f"{pose.distance_to(follower.goal):.3f} m from the goal after "
-                    f"{self._deadline_s - self.clock.now():.1f} s past its expected time "
-                    "(timed out)"
+                    f"{pose.distance_to(follower.goal):.3f} m from the goal "
+                    f"{self.clock.now() - self._start_s:.1f} s after the start "
+                    f"(expected {self._expected_s:.1f} s; timed out)"
                 )
             )
         else:
