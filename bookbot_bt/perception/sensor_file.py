@@ -162,17 +162,23 @@ def parse_sensor(data: Any, *, source: str = "<memory>") -> SensorModel:
 
 
 def sensor_to_mapping(sensor: SensorModel) -> dict[str, Any]:
-    """The SENSOR.md mapping of a model; the plane is written as D and L when it has that form."""
+    """The SENSOR.md mapping of a model.
+
+    The plane is written as D and L when it has that form exactly; otherwise as normal and
+    offset, with D and L beside them when it nearly has (they are then informative: the
+    plane wins when the file is read).
+    """
     K = sensor.camera_matrix
     laser: dict[str, Any] = {}
     n, d = sensor.laser_normal, sensor.laser_offset_m
     tilt = math.atan2(-n[0], n[2])
     baseline = -d / math.cos(tilt) if abs(math.cos(tilt)) > 1e-9 else 0.0
-    projector_form = abs(n[1]) < 1e-6 and n[2] > 0 and baseline > 0
-    if projector_form:
+    exact = abs(n[1]) < 1e-9 and n[2] > 0 and baseline > 0
+    near = abs(n[1]) < 0.02 and n[2] > 0 and baseline > 0
+    if near:  # D and L, exactly or as the closest projector form of a calibrated plane
         laser["baseline_m"] = round(float(baseline), 7)
         laser["tilt_deg"] = round(math.degrees(tilt), 5)
-    else:
+    if not exact:
         laser["normal"] = [round(float(v), 8) for v in n]
         laser["offset_m"] = round(float(d), 8)
     laser["threshold"] = int(sensor.threshold)
