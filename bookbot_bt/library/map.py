@@ -164,7 +164,11 @@ class LibraryMap:
     def stand_pose(
         self, shelf_id: str, *, y_m: float = 0.0, distance_m: float | None = None
     ) -> Pose2D:
-        """Where the base stands to scan a shelf: facing it, in front of shelf y ``y_m``.
+        """Where the base stands to scan a shelf: in the aisle, in front of shelf y ``y_m``.
+
+        The base faces along the shelf (its x axis along the shelf frame's -y) with the shelf
+        on its left, as the kinematics package's scan pose expects
+        (`bookbot_bt.kinematics.scan.default_base`); the arm reaches to the left.
 
         Args:
             shelf_id: the shelf.
@@ -172,12 +176,12 @@ class LibraryMap:
             distance_m: base centre to the shelf's front edge; the map's default if None.
 
         Returns:
-            The base pose; its x axis points into the shelf (yaw = the shelf's yaw).
+            The base pose (yaw = the shelf's yaw - 90 degrees).
         """
         shelf = self.shelf(shelf_id)
         distance = self.stand_distance_m if distance_m is None else distance_m
         x, y = shelf.to_world(-distance, y_m)
-        return Pose2D(x, y, shelf.pose.yaw)
+        return Pose2D(x, y, _wrap(shelf.pose.yaw - math.pi / 2))
 
     def route(self, start: Pose2D, goal: str | Pose2D) -> list[Pose2D]:
         """The shortest way from ``start`` to ``goal`` along the route graph.

@@ -22,9 +22,6 @@ from bookbot_bt.library import BookSpec, Shelf
 from drivers.sim.geometry import FloatArray, book_pose, extent_at, section
 from drivers.sim.settings import SimSettings
 
-#: Heights at which cross-sections are compared during placement, 1 mm apart.
-_LEVELS = np.arange(0.0, 0.45, 0.001)
-
 
 class Place(enum.Enum):
     """Where a book is."""
@@ -65,6 +62,7 @@ class SimBook:
     place: Place = Place.SHELF
     title: str = ""
     moved_m: float = 0.0
+    tipped_s: float = -1.0  # when a finger last tipped it (-1: never)
     history: list[str] = field(default_factory=list)
 
     def section(self) -> FloatArray:
@@ -125,18 +123,33 @@ def _replace(spec: BookSpec, **changes: float) -> BookSpec:
     return BookSpec(**values)
 
 
+def _clearance(left: FloatArray, new: FloatArray) -> float:
+    """The largest shift of ``new`` (placed at y offset 0) that
+    keeps it right of the polygon ``left``: min over heights of left's min y minus new's
+    max y. Both are piecewise linear in height between vertices, so comparing them at
+    every vertex height of either polygon is exact."""
+    heights = np.concatenate([left[:, 1], new[:, 1]])
+    left_low, _ = extent_at(left, heights)
+    _, new_high = extent_at(new, heights)
+    both = np.isfinite(left_low) & np.isfinite(new_high)
+    if not np.any(both):
+        return math.inf
+    return float(np.min(left_low[both] - new_high[both]))
+
+
 def place_books(specs: list[BookSpec], shelf: Shelf, board: int, first_seed: int) -> list[SimBook]:
     """Stand ``specs`` on a board from left to right; books that do not fit are left out."""
     half = shelf.length_m / 2.0
     clearance = shelf.board(board).clearance_m
-    bound = np.full(_LEVELS.shape, half)  # free space ends here on the left, per height
+    placed: list[FloatArray] = []  # cross-sections of the books already standing
     books: list[SimBook] = []
     T_world_shelf = shelf.T_world_shelf(board)
     for spec in _consistent(specs):
         T0 = book_pose(0.0, 0.0, spec.lean, spec.thickness_m)
-        low, high = extent_at(section(T0, spec.thickness_m, spec.height_m), _LEVELS)
-        present = np.isfinite(high)
-        shift = float(np.min(bound[present] - high[present]))
+        poly0 = section(T0, spec.thickness_m, spec.height_m)
+        shift = half - float(poly0[:, 0].max())  # against the left panel
+        for other in placed[-4:]:
+            shift = min(shift, _clearance(other, poly0))
         if spec.lean <= 0.0:
             shift -= spec.gap_m
         T = book_pose(spec.spine_x_m, shift, spec.lean, spec.thickness_m)
@@ -145,8 +158,7 @@ def place_books(specs: list[BookSpec], shelf: Shelf, board: int, first_seed: int
             break
         if spec.spine_x_m + spec.depth_m > shelf.depth_m:
             T = book_pose(shelf.depth_m - spec.depth_m, shift, spec.lean, spec.thickness_m)
-        low, _ = extent_at(poly, _LEVELS)
-        bound = np.where(np.isfinite(low), np.minimum(bound, low), bound)
+        placed.append(poly)
         index = len(books)
         book_id = f"{shelf.id}-{board}-{index:02d}"
         seed = zlib.crc32(book_id.encode()) ^ first_seed

@@ -41,6 +41,8 @@ class SimGripper(Gripper):
         if self._holding and width_m > self.opening_m + 1e-5:
             self.world.release()
             self._holding = False
+        if width_m > self.opening_m:
+            self.world.approach_s = self.world.now_s
         self._start(width_m, force_n=10.0)
 
     def grasp(self, *, force_n: float = 10.0) -> None:

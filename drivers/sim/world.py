@@ -85,7 +85,27 @@ class SimWorld:
         self._pending: GripResult | None = None
         self.events: list[str] = []
         self._hand: HandPoses | None = None
+        self.approach_s = 0.0  # when the fingers last opened: the present approach began
         self.version = 0  # bumped whenever a book moves (the camera's cache key)
+
+    def place_robot(
+        self, base: Pose2D, arm: FloatArray | None = None, opening_m: float | None = None
+    ) -> None:
+        """Put the robot somewhere at once (tests, `bookbot sim render`); goals are dropped.
+
+        The base's belief is set to the truth; nothing is checked for collisions.
+        """
+        self.base.stop()
+        self.base.true_pose = base
+        self.base.belief = base
+        self.base.path.append((base.x, base.y))
+        if arm is not None:
+            self.arm.stop()
+            self.arm.q = np.array(arm, dtype=np.float64)
+        if opening_m is not None:
+            self.gripper.stop()
+            self.gripper.opening_m = float(opening_m)
+        self._hand = None
 
     def _start_pose(self) -> Pose2D:
         start = self.settings.start
@@ -245,6 +265,7 @@ class SimWorld:
             if abs(lean_of(T)) > math.radians(30.0):
                 return f"stalled on book {book.id} (it cannot tip further)"
             self._set_pose(book, T, shelf, board)
+            book.tipped_s = self.now_s
         else:
             T = np.array(book.T_shelf_book)
             T[0, 3] += push.amount
@@ -318,8 +339,11 @@ class SimWorld:
         T_gripper_world = invert(g)
         self.held = list(result.books)
         self.grip = result
-        self.grip_clean = result.clean(self.settings.min_patch_m2) and carries(
-            sum(b.mass_kg for b in result.books), force_n, self.settings.friction
+        tipped = [b.id for b in result.books if b.tipped_s >= self.approach_s]
+        self.grip_clean = (
+            result.clean(self.settings.min_patch_m2)
+            and not tipped
+            and carries(sum(b.mass_kg for b in result.books), force_n, self.settings.friction)
         )
         self._T_gripper_book = {}
         for book in result.books:

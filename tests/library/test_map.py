@@ -52,14 +52,17 @@ def test_shelf_frame_axes_follow_the_frames_doc() -> None:
     assert np.linalg.det(T[:3, :3]) == pytest.approx(1.0)
 
 
-def test_stand_pose_faces_the_shelf_at_the_stand_distance() -> None:
+def test_stand_pose_has_the_shelf_on_the_left_at_the_stand_distance() -> None:
     lib = LibraryMap.load()
     shelf = lib.shelf("B2")
     stand = lib.stand_pose("B2", y_m=0.2)
     sx, sy = shelf.to_shelf(stand.x, stand.y)
     assert sx == pytest.approx(-lib.stand_distance_m)
     assert sy == pytest.approx(0.2)
-    assert stand.yaw == pytest.approx(shelf.pose.yaw)
+    # the base's left (+y) points into the shelf
+    left = (-math.sin(stand.yaw), math.cos(stand.yaw))
+    into = (math.cos(shelf.pose.yaw), math.sin(shelf.pose.yaw))
+    assert left[0] * into[0] + left[1] * into[1] == pytest.approx(1.0)
 
 
 def test_unknown_shelf_names_the_valid_ones() -> None:
