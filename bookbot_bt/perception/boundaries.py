@@ -23,6 +23,10 @@ SAME_SURFACE_M = 0.002
 BOUNDARY_GAP_M = 0.005
 DEPTH_STEP_M = 0.003
 GROOVE_DEPTH_M = 0.0012
+#: A surface turns a corner where its depth slope dx/dy changes by more than CORNER_TURN
+#: within 2 mm, one side being flatter than CORNER_FLAT_SLOPE (a face toward the camera).
+CORNER_TURN = 1.5
+CORNER_FLAT_SLOPE = 0.4
 
 
 @dataclass(frozen=True)
@@ -70,8 +74,35 @@ def split_surfaces(
     runs = [(int(a), int(b)) for a, b in itertools.pairwise(bounds)]
     out: list[tuple[int, int]] = []
     for start, stop in runs:
-        out.extend(split_grooves(points, start, stop))
+        for a, b in split_grooves(points, start, stop):
+            out.extend(split_corners(points, a, b))
     return out
+
+
+def split_corners(points: FloatArray, start: int, stop: int) -> list[tuple[int, int]]:
+    """Split a continuous surface where it turns a corner: a spine face that runs on into
+    the side face of its book (seen when the book leans or stands off the axis)."""
+    y, x = points[start:stop, 1], points[start:stop, 0]
+    n = stop - start
+    if n < 8:
+        return [(start, stop)]
+    span = 0.002
+    ridx = np.clip(np.searchsorted(-y, -y + span), 0, n - 1)
+    lidx = np.clip(np.searchsorted(-y, -y - span, side="right") - 1, 0, n - 1)
+    i = np.arange(n)
+    valid = (ridx > i) & (lidx < i)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s_left = (x - x[lidx]) / (y[lidx] - y)
+        s_right = (x[ridx] - x) / (y - y[ridx])
+    turn = np.where(valid, np.abs(s_right - s_left), 0.0)
+    flat = np.minimum(np.abs(s_left), np.abs(s_right)) < CORNER_FLAT_SLOPE
+    corner = valid & flat & (turn > CORNER_TURN)
+    if not corner.any():
+        return [(start, stop)]
+    cut = int(np.argmax(np.where(corner, turn, -1.0)))
+    if cut < 2 or cut > n - 3:
+        return [(start, stop)]
+    return split_corners(points, start, start + cut) + split_corners(points, start + cut, stop)
 
 
 def split_grooves(points: FloatArray, start: int, stop: int) -> list[tuple[int, int]]:
