@@ -1,10 +1,12 @@
 """ODrive's ASCII protocol: the pure line codec, the client over a port, the base driver."""
 
-from drivers.odrive.base import ODriveBase, Wheel
+from drivers.odrive.base import ODriveBase
+from drivers.odrive.base_settings import BaseSettings, Wheel, read_base_settings
 from drivers.odrive.client import ODriveClient
 from drivers.odrive.protocol import LineReader, ReplyError, checksum, decode, encode
 
 __all__ = [
+    "BaseSettings",
     "LineReader",
     "ODriveBase",
     "ODriveClient",
@@ -13,4 +15,5 @@ __all__ = [
     "checksum",
     "decode",
     "encode",
+    "read_base_settings",
 ]

@@ -14,7 +14,6 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any, NoReturn
 
 from bookbot_bt.clock import Clock, WallClock
@@ -23,35 +22,8 @@ from drivers.interfaces import DONE, IDLE, RUNNING, GoalStatus, MobileBase, Pose
 from drivers.line_follower import FollowerGains, LineFollower
 from drivers.odometry import DiffDriveOdometry
 from drivers.odrive import protocol as od
+from drivers.odrive.base_settings import Wheel, read_base_settings
 from drivers.odrive.client import ODriveClient
-from drivers.params import Params
-
-BASE_KEYS = (
-    "baudrate",
-    "timeout_s",
-    "retries",
-    "checksum",
-    "wheel_radius_m",
-    "track_m",
-    "left",
-    "right",
-    "max_speed_mps",
-    "max_turn_radps",
-    "decel_mps2",
-    "watchdog_timeout_s",
-    "initial_pose",
-    "yaw_tolerance_rad",
-    "timeout_margin_s",
-    "poll_period_s",
-)
-
-
-@dataclass(frozen=True)
-class Wheel:
-    """One wheel: its ODrive axis and +1 or -1 so that positive turns drive forward."""
-
-    axis: int
-    direction: int
 
 
 class ODriveBase(MobileBase):
@@ -97,53 +69,29 @@ class ODriveBase(MobileBase):
         cls, url: str, params: Mapping[str, Any], *, source: str = "", clock: Clock | None = None
     ) -> ODriveBase:
         """A base from its ``devices.base`` section (docs/drivers.md); opens ``url``."""
-        p = Params(params, prefix="devices.base", source=source)
-        p.reject_unknown(BASE_KEYS)
-        wheels = []
-        for side, axis, direction in (("left", 0, 1), ("right", 1, -1)):
-            section = p.section(side, required=False)
-            section.reject_unknown(("axis", "direction"))
-            wheels.append(
-                Wheel(
-                    section.integer("axis", axis, min_value=0, max_value=1),
-                    section.direction("direction", direction),
-                )
-            )
-        if wheels[0].axis == wheels[1].axis:
-            raise p.section("right", required=False).error("axis", "same axis as the left wheel")
-        pose = p.section("initial_pose", required=False)
-        pose.reject_unknown(("x", "y", "yaw"))
-        max_speed = p.number("max_speed_mps", 0.3, positive=True)
-        gains = FollowerGains(
-            max_turn_radps=p.number("max_turn_radps", 1.0, positive=True),
-            decel_mps2=p.number("decel_mps2", 0.3, positive=True),
-            yaw_tolerance_rad=p.number("yaw_tolerance_rad", 0.02, positive=True),
-        )
-        arguments = dict(
-            wheel_radius_m=p.number("wheel_radius_m", positive=True),
-            track_m=p.number("track_m", positive=True),
-            watchdog_timeout_s=p.number("watchdog_timeout_s", 0.5, min_value=0.0),
-            timeout_margin_s=p.number("timeout_margin_s", 5.0, positive=True),
-            poll_period_s=p.number("poll_period_s", 0.02, min_value=0.0),
-        )
-        initial = Pose2D(pose.number("x", 0.0), pose.number("y", 0.0), pose.number("yaw", 0.0))
+        settings = read_base_settings(params, source=source)
+        port = settings.port
         client = ODriveClient(
             url,
-            baudrate=p.integer("baudrate", 115_200, min_value=9600),
-            timeout_s=p.number("timeout_s", 0.05, positive=True),
-            retries=p.integer("retries", 2, min_value=0, max_value=10),
-            checksum=p.boolean("checksum", True),
+            baudrate=port.baudrate,
+            timeout_s=port.timeout_s,
+            retries=port.retries,
+            checksum=port.checksum,
         )
         try:
             return cls(
                 client,
-                left=wheels[0],
-                right=wheels[1],
+                wheel_radius_m=settings.wheel_radius_m,
+                track_m=settings.track_m,
+                left=settings.left,
+                right=settings.right,
                 clock=clock,
-                initial_pose=initial,
-                max_speed_mps=max_speed,
-                gains=gains,
-                **arguments,
+                initial_pose=settings.initial_pose,
+                max_speed_mps=settings.max_speed_mps,
+                gains=settings.gains,
+                watchdog_timeout_s=settings.watchdog_timeout_s,
+                timeout_margin_s=settings.timeout_margin_s,
+                poll_period_s=settings.poll_period_s,
             )
         except BaseException:
             client.close()

@@ -12,7 +12,7 @@ from drivers.camera import CAMERA_KEYS
 from drivers.gripper import GRIPPER_KEYS
 from drivers.joints import JOINT_KEYS
 from drivers.laser import LASER_KEYS
-from drivers.odrive.base import BASE_KEYS
+from drivers.odrive.base_settings import BASE_KEYS
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 KEYS = {
