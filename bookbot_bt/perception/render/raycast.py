@@ -147,13 +147,13 @@ def intersect_book(
     axis = np.zeros(shape, np.int8)
     with np.errstate(divide="ignore", invalid="ignore"):
         for k in range(3):
-            inv = np.float32(1.0) / d_B[k]
+            # a zero direction component would give 0 * inf = nan: nudge it
+            dk = np.where(d_B[k] == 0, np.float32(1e-12), d_B[k])
+            inv = np.float32(1.0) / dk
             t1 = (lo[k] - o_B[k]) * inv
             t2 = (hi[k] - o_B[k]) * inv
             near = np.minimum(t1, t2)
             far = np.maximum(t1, t2)
-            np.nan_to_num(near, copy=False, nan=-np.inf)
-            np.nan_to_num(far, copy=False, nan=np.inf)
             newer = near > s_near
             axis[newer] = k
             s_near = np.maximum(s_near, near)
@@ -205,8 +205,8 @@ def intersect_book(
             py[idx] = np.where(on_arc, qy, py[idx])
             pz[idx] = np.where(on_arc, qz, pz[idx])
     tex = book.texture
-    pz = np.nan_to_num(pz, nan=0.0, posinf=0.0, neginf=0.0)
-    py = np.nan_to_num(py, nan=0.0, posinf=0.0, neginf=0.0)
+    pz = np.where(hit, pz, np.float32(0.0))
+    py = np.where(hit, py, np.float32(0.0))
     row = np.clip((pz / TEXEL_M).astype(np.int32), 0, tex.shape[0] - 1)
     col = np.clip(((py + t / 2) / TEXEL_M).astype(np.int32), 0, tex.shape[1] - 1)
     # a light title on a light cover stays below white (the camera's exposure)
