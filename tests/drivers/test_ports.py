@@ -74,3 +74,44 @@ def test_streaming_thread_follows_a_trajectory_in_wall_time() -> None:
     finally:
         arm.close()
         emulator.stop()
+
+
+def test_socket_urls_reach_a_servo_bus_over_tcp() -> None:
+    import socket
+    import threading
+
+    from drivers.dynamixel import packet as pk
+    from drivers.dynamixel.reader import PacketReader
+    from drivers.emulators.servo_bus import ServoBusModel
+
+    model = ServoBusModel([3])
+    server = socket.create_server(("127.0.0.1", 0))
+    server.settimeout(2.0)
+    port = server.getsockname()[1]
+
+    def serve() -> None:
+        connection, _ = server.accept()
+        connection.settimeout(2.0)
+        reader = PacketReader()
+        with connection:
+            while True:
+                try:
+                    data = connection.recv(4096)
+                except OSError:
+                    return
+                if not data:
+                    return
+                for item in reader.feed(data):
+                    if isinstance(item, pk.Packet):
+                        for reply in model.answer(item):
+                            connection.sendall(reply)
+
+    thread = threading.Thread(target=serve, daemon=True)
+    thread.start()
+    bus = DynamixelBus(f"socket://127.0.0.1:{port}", timeout_s=0.2)
+    try:
+        assert bus.ping_info(3) == (1020, 46)
+    finally:
+        bus.close()
+        thread.join(timeout=2.0)
+        server.close()
