@@ -116,8 +116,8 @@ class ODriveModel:
         if reply is None:
             return None
         body = reply.encode("ascii")
-        if received is not None:
-            body += b" *" + str(od.checksum(body + b" ")).encode("ascii")
+        if received is not None:  # as the firmware's respond(): "text*N", N over the text
+            body += b"*" + str(od.checksum(body)).encode("ascii")
         return body + b"\r\n"
 
     def _axis(self, word: str) -> ODriveAxis | None:
@@ -147,8 +147,7 @@ class ODriveModel:
             value = self._read(args[0])
             return "invalid property" if value is None else f"{value:g}"
         if head == "w" and len(args) >= 2:
-            self._write(args[0], float(args[1]), now)
-            return None
+            return self._write(args[0], float(args[1]), now)
         return "unknown command"
 
     def _split(self, name: str) -> tuple[ODriveAxis, str] | None:
@@ -165,10 +164,10 @@ class ODriveModel:
             return None
         return found[0].props[found[1]]
 
-    def _write(self, name: str, value: float, now: float) -> None:
+    def _write(self, name: str, value: float, now: float) -> str | None:
         found = self._split(name)
         if found is None or found[1] not in found[0].props:
-            return
+            return "invalid property"
         axis, key = found
         if key == "requested_state":
             axis.request_state(int(value), now)
@@ -176,6 +175,7 @@ class ODriveModel:
             axis.props["error"] = int(value)
         elif key not in ("current_state", "encoder.pos_estimate", "encoder.vel_estimate"):
             axis.props[key] = value
+        return None
 
 
 class ODriveEmulator(PtyServer):

@@ -3,7 +3,9 @@
 A command is one line, ``v 0 1.5 0`` (velocity of axis 0 in turns/s, torque feed-forward),
 ``f 0`` (feedback: position in turns and velocity in turns/s), ``r PROPERTY``,
 ``w PROPERTY VALUE`` or ``u 0`` (feed the watchdog). With a checksum the line ends in
-``*N``, N the XOR of every byte before the ``*``; the ODrive then puts one on its reply.
+``*N``, N the decimal XOR of every byte before the ``*``; the ODrive then answers
+``TEXT*N`` with N over TEXT (firmware ``ascii_protocol.cpp``, ``respond``) and silently
+drops a command whose checksum is wrong.
 """
 
 from __future__ import annotations

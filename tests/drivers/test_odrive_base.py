@@ -49,6 +49,8 @@ def test_checksum_lines_round_trip() -> None:
     with pytest.raises(od.BadChecksum):
         od.decode(b"0.5 1.0 *3", with_checksum=True)
     assert od.parse_feedback("1.25 -0.5") == (1.25, -0.5)
+    reply = b"0.5 1.0*" + str(od.checksum(b"0.5 1.0")).encode()  # as the firmware answers
+    assert od.decode(reply, with_checksum=True) == "0.5 1.0"
 
 
 def test_setup_enters_closed_loop_velocity_control_with_watchdog(
