@@ -48,6 +48,9 @@ class HandModel:
         self.model = robot.model
         self.data = robot.model.createData()  # our own, the planner keeps its own
         self.ids = {name: int(robot.model.getFrameId(name)) for name in HAND_FRAMES}
+        self._base = list(robot.base_indices)
+        self._arm = list(robot.arm_indices)
+        self._fingers = list(robot.finger_indices)
         geometry = robot.finger_geometry
         self.geometry = geometry
         self._plate_offsets = {
@@ -59,9 +62,11 @@ class HandModel:
         self, base: Pose2D, arm: FloatArray, gripper_width_m: float, waver: FloatArray
     ) -> HandPoses:
         """The hand frames at a base pose, arm angles and opening, displaced by ``waver``."""
-        q = self.robot.configuration(
-            base=(base.x, base.y, base.yaw), arm=arm, gripper_width_m=gripper_width_m
-        )
+        q = np.zeros(self.model.nq)
+        q[self._base] = (base.x, base.y, base.yaw)
+        q[self._arm] = arm
+        q[self._fingers] = 0.5 * gripper_width_m
+        q.setflags(write=False)
         pin.framesForwardKinematics(self.model, self.data, q)
         frames: dict[str, FloatArray] = {}
         for name, fid in self.ids.items():

@@ -31,8 +31,12 @@ from drivers.sim.truth import BookTruth, WorldTruth, book_truth
 
 #: How far outside its front edge a shelf still counts as the hand's workplace, m.
 NEAR_SHELF_M = 0.15
-#: A pushed book that moved sideways by more than this is stopped by a side panel, m.
+#: How many times the books may give way to the plates within one step.
 MAX_PUSH_ROUNDS = 4
+#: Far from every shelf the world steps this long at once, s.
+QUIET_STEP_S = 0.05
+#: "Far": the fingertips are at least this far from every shelf, m.
+QUIET_M = 0.3
 #: A held book still rests on the board while its bottom is this close to it, m.
 RESTING_M = 0.01
 
@@ -117,24 +121,42 @@ class SimWorld:
     def step_to(self, now_s: float) -> None:
         """Advance the whole world to clock time ``now_s`` (earlier times are ignored)."""
         while self.now_s < now_s - 1e-12:
-            dt = min(self.settings.step_s, now_s - self.now_s)
-            self._substep(dt)
+            step = QUIET_STEP_S if self._quiet(self.hand()) else self.settings.step_s
+            self._substep(min(step, now_s - self.now_s))
+
+    def _quiet(self, hand: HandPoses) -> bool:
+        """Whether nothing can touch anything for a while: no book held and the fingertips
+        more than ``QUIET_M`` from every shelf (then the world takes longer steps)."""
+        if self.held:
+            return False
+        tips = self._tips(hand)
+        for shelf in self.library.shelves.values():
+            sx, sy = shelf.to_shelf(float(tips[0]), float(tips[1]))
+            dx = max(-NEAR_SHELF_M - sx, 0.0, sx - shelf.depth_m)
+            dy = max(abs(sy) - shelf.length_m / 2 - 0.05, 0.0)
+            if math.hypot(dx, dy) < QUIET_M:
+                return False
+        return True
 
     def _substep(self, dt: float) -> None:
         t = self.now_s + dt
         self.base.step(dt)
         proposal = self.arm.proposal(t, dt)
-        hand = self._poses(proposal, self.gripper.opening_m, t)
+        opening = self.gripper.opening_m
+        hand = self._poses(proposal, opening, t)
         blocked = self._resolve_contacts(hand)
-        if blocked and self.arm.status().running:
-            self.arm.block(blocked)
-            self._log(t, blocked)
-            hand = self._poses(self.arm.q, self.gripper.opening_m, t)
-        elif not blocked:
+        if blocked:
+            if self.arm.status().running:
+                self.arm.block(blocked)
+                self._log(t, blocked)
+            hand = self._poses(self.arm.q, opening, t)
+        else:
             self.arm.commit(proposal, t, dt)
         self.now_s = t
+        self._hand = hand
         self.gripper.step(dt)
-        self._hand = None
+        if self.gripper.opening_m != opening:
+            self._hand = None
         self._carry(self.hand())
 
     def _log(self, t: float, text: str) -> None:
