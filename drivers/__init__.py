@@ -1,9 +1,12 @@
 """Device drivers: interfaces, real implementations over serial and OpenCV, emulators, sim.
 
-Skills import only `drivers.interfaces` and `drivers.errors`.
+Skills import only `drivers.interfaces` and `drivers.errors`; the runner builds the devices
+with `build_drivers` (`drivers.factory`, docs/drivers.md), which imports each concrete driver
+only when a configuration names it.
 """
 
 from drivers.errors import ChecksumError, DriverError, DriverTimeout, HardwareFault, LimitError
+from drivers.factory import build_drivers
 from drivers.interfaces import (
     Arm,
     Camera,
@@ -35,4 +38,5 @@ __all__ = [
     "LimitError",
     "MobileBase",
     "Pose2D",
+    "build_drivers",
 ]
