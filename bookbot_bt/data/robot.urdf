@@ -5,14 +5,14 @@
   A two-wheeled base about 0.5 m on a side (its planar pose is three joints: base_x,
   base_y, base_yaw, so that one IK can move base and arm together), a 0.2 m riser, and a
   6-DOF arm of about 1.1 m:
-    j1 shoulder yaw (z), j2 shoulder pitch (y), j3 elbow pitch (y), j4 wrist yaw (z),
-    j5 wrist roll (x, the approach axis), j6 the swing joint (z of the hand).
+    j1 shoulder yaw (z), j2 shoulder pitch (y), j3 elbow pitch (y), j4 wrist roll (x, along
+    the forearm), j5 wrist pitch (y), j6 the swing joint (z of the hand).
   Joints 1 to 5 place and orient the hand; joint 6 swings the gripper. The two flat
   fingers slide symmetrically along the swing axis (finger_left, finger_right: each the
   distance of its inner face from the gripper's mid-plane, 0 to 35 mm, 70 mm opening).
-  In the upright hand (j5 = 0) the gripper is stowed sideways (j6 = -90 deg) out of the
-  camera's view; turning the wrist by -90 deg makes the swing axis horizontal along the
-  shelf and the fingers point up, and j6 then swings them down into the gaps (fig. 13b).
+  In the upright hand (j4 = 0) the gripper is stowed sideways (j6 = -90 deg) out of the
+  camera's view; turning the wrist (j4) by 90 deg makes the swing axis horizontal along
+  the shelf and the fingers point up, and j6 then swings them down into the gaps (fig. 13b).
 
   Frames: hand (on the swing axis), camera (x optical axis, y left, z up), laser
   (0.10 m below the camera, pitched 20 deg up), gripper (fingers along x, sliding along z,
@@ -117,8 +117,8 @@
     <parent link="link3"/>
     <child link="link4"/>
     <origin xyz="0.38 0 0"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="-2.09" upper="2.09" effort="15" velocity="1.5"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-4.7124" upper="4.7124" effort="15" velocity="2.0"/>
   </joint>
 
   <!-- The hand: camera on top, laser projector 0.10 m below it, swing axis at its front. -->
@@ -132,8 +132,8 @@
     <parent link="link4"/>
     <child link="hand_link"/>
     <origin xyz="0.06 0 0"/>
-    <axis xyz="1 0 0"/>
-    <limit lower="-3.1416" upper="3.1416" effort="10" velocity="2.0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-2.36" upper="2.36" effort="10" velocity="1.5"/>
   </joint>
 
   <link name="hand"/>

@@ -29,10 +29,11 @@ MAX_STEP = 0.4
 #: q0 counts as near the target within these errors, and gets the full iteration budget.
 NEAR_M = 0.05
 NEAR_RAD = 0.3
-#: Iteration caps of a far q0, of a closed-form seed and of a random restart.
-FAR_START_ITERATIONS = 12
+#: Iteration caps of a closed-form seed (or a far q0) and of a random restart.
 SEED_ITERATIONS = 25
 RANDOM_ITERATIONS = 30
+#: Ranks seeds by error (m + rad) plus this times their joint distance from q0 (rad).
+SEED_DISTANCE_WEIGHT = 0.02
 #: Half-width of the random base perturbation used for restarts (m, rad).
 BASE_RESTART_SPREAD = 0.3
 
@@ -184,7 +185,7 @@ def solve_ik(
     tol_m: float = 1e-5,
     tol_rad: float = 1e-5,
     max_iterations: int = 60,
-    restarts: int = 12,
+    restarts: int = 40,
     seed: int = 0,
 ) -> FloatArray:
     """See `Robot.ik`."""
@@ -247,20 +248,29 @@ def _starts(
 ) -> Iterator[tuple[np.ndarray, int]]:
     """Starting points and their iteration caps.
 
-    q0 itself (in full when it is near the target, briefly when it is far), then the
-    closed-form seeds nearest q0 first, then random ones.
+    q0 itself with the full budget when it is near the target; then the closed-form
+    seeds (and a far q0), best first; then random ones.
     """
     pin.forwardKinematics(robot.model, robot.data, start)
     current = pin.updateFramePlacement(robot.model, robot.data, frame_id)
     error = pin.log6(current.actInv(target))
     near = np.linalg.norm(error.linear) < NEAR_M and np.linalg.norm(error.angular) < NEAR_RAD
-    yield start.copy(), (1 << 30) if near else FAR_START_ITERATIONS
+    if near:
+        yield start.copy(), 1 << 30
     seeds = robot.seeder.seeds(target, frame_id, start, fixed)
     lower, upper = robot.lower_limits, robot.upper_limits
     free_mask = np.zeros(start.size, dtype=bool)
     free_mask[free] = True
     seeds = [_into_limits(q, lower, upper, robot.revolute_mask & free_mask) for q in seeds]
-    seeds.sort(key=lambda q: _error(robot, target, frame_id, q))
+    if not near:
+        seeds.append(start.copy())
+    # Nearly exact seeds first; among those, the one nearest q0 (the same posture family).
+    seeds.sort(
+        key=lambda q: (
+            _error(robot, target, frame_id, q)
+            + SEED_DISTANCE_WEIGHT * float(np.sum(np.abs(q - start)))
+        )
+    )
     for q in seeds:
         yield q, SEED_ITERATIONS
     for _ in range(restarts):

@@ -34,9 +34,9 @@ FINGER_JOINTS = ("finger_left", "finger_right")
 #: The swing joint (the paper's joint 6).
 SWING_JOINT = "j6"
 #: The wrist roll that is turned by 90 degrees before the swing.
-WRIST_ROLL_JOINT = "j5"
+WRIST_ROLL_JOINT = "j4"
 #: The arm's resting posture: tucked over the base, camera forward, gripper stowed.
-HOME_ARM = (0.0, -1.4, 1.4, 0.0, 0.0, -np.pi / 2)
+HOME_ARM = (0.0, -1.2, 2.2, 0.0, -1.0, -np.pi / 2)
 
 
 def frozen(values: Iterable[float] | FloatArray) -> FloatArray:
@@ -135,8 +135,8 @@ class Robot:
     # --- configurations ----------------------------------------------------------------
     def configuration(
         self,
-        base: Sequence[float] = (0.0, 0.0, 0.0),
-        arm: Sequence[float] = HOME_ARM,
+        base: Sequence[float] | FloatArray = (0.0, 0.0, 0.0),
+        arm: Sequence[float] | FloatArray = HOME_ARM,
         gripper_width_m: float = 0.0,
     ) -> FloatArray:
         """The q of a base pose, six arm angles and a gripper opening (read-only)."""
@@ -217,7 +217,7 @@ class Robot:
         tol_m: float = 1e-5,
         tol_rad: float = 1e-5,
         max_iterations: int = 60,
-        restarts: int = 12,
+        restarts: int = 40,
         seed: int = 0,
     ) -> FloatArray:
         """Joint configuration that puts ``frame`` on ``target`` (pin.SE3, world frame).

@@ -1,11 +1,12 @@
 """Closed-form starting points for IK, from the arm's structure.
 
-The arm is yaw (j1), two pitches (j2, j3) in one vertical plane, then a wrist yaw (j4),
-a roll about the approach axis (j5) and the swing about the hand's z (j6); the links run
-along x. For a target of a frame on the hand or the gripper this gives the wrist point,
-then j1 (two shoulder branches), j2 and j3 (two elbow branches) by the planar two-link
-solution, and the wrist angles by Euler decomposition (two wrist branches when j6 is
-free; j6 itself by a few fixed-point rounds, since the wrist point depends on it). The
+The arm is yaw (j1), two pitches (j2, j3) in one vertical plane, then a roll about the
+forearm (j4), a wrist pitch (j5) and the swing about the hand's z (j6); the links run
+along x. For a target of a frame on the hand or the gripper this gives the wrist centre
+(j5's origin, on j4's axis), then j1 (two shoulder branches), j2 and j3 (two elbow
+branches) by the planar two-link solution, and the wrist angles by Euler decomposition
+(two wrist branches when j6 is free; j6 itself by a few fixed-point rounds, since the
+wrist centre depends on it). The
 seeds are close to exact, so the damped least-squares solver converges from them in a
 few iterations on the branch that respects the joint limits.
 """
@@ -119,32 +120,38 @@ class ArmSeeder:
         elbow: float,
         wrist: float,
     ) -> list[float]:
-        R_hand = np.asarray(T_hand.rotation)
-        wrist_point = np.asarray(T_hand.translation) - R_hand[:, 0] * self.d5
-        v = wrist_point - self.shoulder
+        # The wrist centre: j5's origin, on j4's axis, a3 + d5 from the elbow.
+        v = np.asarray(T_hand.translation) - self.shoulder
         j1 = float(np.arctan2(v[1], v[0]))
         r = float(np.hypot(v[0], v[1]))
         if shoulder_flip:
             j1 = j1 + np.pi if j1 < 0 else j1 - np.pi
             r = -r
         z = float(v[2])
-        c3 = (r * r + z * z - self.a2**2 - self.a3**2) / (2 * self.a2 * self.a3)
+        a3 = self.a3 + self.d5
+        c3 = (r * r + z * z - self.a2**2 - a3**2) / (2 * self.a2 * a3)
         t3 = elbow * float(np.arccos(np.clip(c3, -1.0, 1.0)))
-        t2 = float(
-            np.arctan2(z, r) - np.arctan2(self.a3 * np.sin(t3), self.a2 + self.a3 * np.cos(t3))
-        )
+        inner = np.arctan2(a3 * np.sin(t3), self.a2 + a3 * np.cos(t3))
+        t2 = float(np.arctan2(z, r) - inner)
         j2, j3 = -t2, -t3
         R_link3 = _rz(j1) @ _ry(j2 + j3)
         if chain == "hand":
-            R = R_link3.T @ R_hand
-            j4 = float(np.arctan2(R[1, 0], R[0, 0]))
-            M = _rz(-j4) @ R
-            j5 = float(np.arctan2(M[2, 1], M[1, 1]))
-            return [j1, j2, j3, j4, j5, 0.0]
+            # R = Rx(j4) Ry(j5)
+            R = R_link3.T @ np.asarray(T_hand.rotation)
+            return [
+                j1,
+                j2,
+                j3,
+                float(np.arctan2(R[2, 1], R[1, 1])),
+                float(np.arctan2(R[0, 2], R[0, 0])),
+                0.0,
+            ]
+        # R = Rx(j4) Ry(j5) Rz(j6), X-Y-Z angles (P6 carries no rotation here).
         R = R_link3.T @ np.asarray(T_parent.rotation) @ self.P6.rotation.T
-        # Z-X-Z Euler angles of R = Rz(j4) Rx(j5) Rz(j6) (P6 carries no rotation here).
-        j5 = wrist * float(np.arccos(np.clip(R[2, 2], -1.0, 1.0)))
-        s = 1.0 if wrist > 0 else -1.0
-        j4 = float(np.arctan2(s * R[0, 2], -s * R[1, 2]))
-        j6 = float(np.arctan2(s * R[2, 0], s * R[2, 1]))
+        j5 = float(np.arcsin(np.clip(R[0, 2], -1.0, 1.0)))
+        if wrist < 0:
+            j5 = (np.pi - j5) if j5 >= 0 else (-np.pi - j5)
+        cb = np.cos(j5)
+        j4 = float(np.arctan2(-R[1, 2] / cb, R[2, 2] / cb))
+        j6 = float(np.arctan2(-R[0, 1] / cb, R[0, 0] / cb))
         return [j1, j2, j3, j4, j5, j6]
