@@ -7,13 +7,22 @@ import pytest
 
 from drivers.errors import LimitError
 from drivers.interfaces import JointTrajectory
+from drivers.sim import SimWorld
 from tests.sim.conftest import WorldFactory, run
+
+
+def _inward(world: SimWorld, step: np.ndarray) -> np.ndarray:
+    """The arm's joints moved by ``|step|`` toward the middle of their limits."""
+    q = np.array(world.arm.joint_positions())
+    middle = 0.5 * (world.arm.lower + world.arm.upper)
+    out: np.ndarray = q + np.abs(step) * np.sign(middle - q + 1e-9)
+    return out
 
 
 def test_move_to_reaches_the_goal_within_the_velocity_limits(make_world: WorldFactory) -> None:
     world = make_world()
     arm = world.arm
-    goal = np.array(arm.joint_positions()) + np.array([0.5, -0.3, 0.4, 0.2, -0.6, 0.3])
+    goal = _inward(world, np.array([0.5, 0.3, 0.4, 0.2, 0.6, 0.3]))
     arm.move_to(goal.tolist())
     fastest = np.zeros(6)
     while arm.status().running and world.now_s < 10.0:
@@ -45,18 +54,19 @@ def test_a_trajectory_faster_than_the_limits_is_refused(make_world: WorldFactory
 def test_a_trajectory_is_followed_in_time(make_world: WorldFactory) -> None:
     world = make_world()
     q = np.array(world.arm.joint_positions())
-    rows = np.array([q, q + 0.1, q + 0.2])
+    step = _inward(world, np.full(6, 0.1)) - q
+    rows = np.array([q, q + step, q + 2 * step])
     world.arm.follow(JointTrajectory(world.arm.joint_names, np.array([0.0, 1.0, 2.0]), rows))
     run(world, 1.0)
-    assert np.allclose(world.arm.joint_positions(), q + 0.1, atol=0.02)
+    assert np.allclose(world.arm.joint_positions(), q + step, atol=0.02)
     run(world, 2.0, world.arm)
     assert world.arm.status().done
-    assert np.allclose(world.arm.joint_positions(), q + 0.2, atol=1e-3)
+    assert np.allclose(world.arm.joint_positions(), q + 2 * step, atol=1e-3)
 
 
 def test_stop_holds_the_arm(make_world: WorldFactory) -> None:
     world = make_world()
-    world.arm.move_to((np.array(world.arm.joint_positions()) + 0.5).tolist())
+    world.arm.move_to(_inward(world, np.full(6, 0.5)).tolist())
     run(world, 0.3)
     world.arm.stop()
     held = np.array(world.arm.joint_positions())
