@@ -51,5 +51,5 @@ root:
                     children:
                       - release: {name: Release}
                       - back_off: {name: Back off}
-                      - failure: {name: Attempt failed, reason: the attempt failed; recovered}
+                      - failure: {name: Attempt failed}
       - subtree: {tree: carry_to_desk, with: {speed_mps: $speed_mps}}

@@ -63,7 +63,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="the baseline: one attempt, no verification, no recovery",
     )
-    parser.add_argument("--shelf", default="A1", help="shelf to fetch from (A1)")
+    parser.add_argument("--shelf", default="B1", help="shelf to fetch from (B1)")
     parser.add_argument("--board", type=int, default=1, help="board of the shelf (1)")
     parser.add_argument(
         "--jobs", type=int, default=0, help="trials run in parallel (0 = one per CPU core)"
@@ -86,6 +86,7 @@ class Trial:
     cause: str
     unnoticed: bool
     on_floor: int
+    attempt_failures: tuple[str, ...] = ()
 
 
 def run(args: argparse.Namespace) -> int:
@@ -134,11 +135,13 @@ def trial(tree: str, seed: int, shelf: str, board: int, timeout_s: float) -> Tri
     params: dict[str, Any] = {"shelf": shelf, "board": board, "position_m": y_m, "y_m": y_m}
     if not tree.endswith(".yaml"):
         params["by"] = "position"
-    result = run_tree(
-        tree,
-        params,
-        RunOptions(seed=seed, timeout_s=timeout_s, display="quiet", on_finish=on_finish),
-    )
+    with tempfile.TemporaryDirectory(prefix="bookbot-trial-") as folder:
+        record = Path(folder) / "run.jsonl"
+        options = RunOptions(
+            seed=seed, timeout_s=timeout_s, display="quiet", on_finish=on_finish, record=record
+        )
+        result = run_tree(tree, params, options)
+        failures = skill_failures(record)
     board_state = result.blackboard
     tree_success = result.exit_code == 0
     held_right = bool(judged.get("target_in_gripper")) and not judged.get("others_in_gripper")
@@ -158,10 +161,44 @@ def trial(tree: str, seed: int, shelf: str, board: int, timeout_s: float) -> Tri
         pick_time_s=pick,
         wall_s=result.wall_s,
         clock_s=result.clock_s,
-        cause="" if success else cause_of(result.reason, judged, tree_success),
+        cause=""
+        if success
+        else cause_of(failures[-1] if failures else result.reason, judged, tree_success),
+        attempt_failures=tuple(_generic(f) for f in failures),
         unnoticed=unnoticed,
         on_floor=on_floor,
     )
+
+
+def skill_failures(path: Path) -> list[str]:
+    """ "Node: reason" of every skill that failed during a recorded run, in order."""
+    from bookbot_bt.record import read_recording
+    from bookbot_bt.registry import load_registry
+
+    recording = read_recording(path)
+    registry = load_registry()
+    skills = {
+        str(node["id"]): str(node["name"])
+        for node in recording.nodes
+        if node.get("kind") in registry
+        and not registry.skill_class(str(node["kind"])).__module__.startswith("skills.builtin")
+    }
+    feedback: dict[str, str] = {}
+    out = []
+    for tick in recording.ticks:
+        feedback.update({str(k): str(v) for k, v in (tick.get("feedback") or {}).items()})
+        for change in tick.get("changes") or ():
+            node = str(change.get("id"))
+            if change.get("status") == "FAILURE" and node in skills:
+                out.append(f"{skills[node]}: {feedback.get(node, '')}")
+    return out
+
+
+def _generic(reason: str) -> str:
+    """A reason without its numbers, so that like failures count together."""
+    text = re.sub(r"\([^)]*\)", "", reason)
+    text = re.sub(r"[-+]?\d+(\.\d+)?", "N", text)
+    return re.sub(r"\s+", " ", text).strip()
 
 
 def choose_target(seed: int, shelf_id: str, board: int) -> tuple[str, float]:
@@ -221,10 +258,7 @@ def cause_of(reason: str, judged: Mapping[str, Any], tree_success: bool) -> str:
         place = "target on the shelf"
     if tree_success:
         return f"unnoticed: {place}"
-    skill = reason.split(":", 1)[0].strip() if reason else "no reason"
-    detail = re.sub(r"[-+]?\d+(\.\d+)?", "N", reason.split(":", 1)[1]) if ":" in reason else ""
-    detail = detail.split("(")[0].strip()
-    return f"{skill}: {detail} [{place}]" if detail else f"{skill} [{place}]"
+    return f"{_generic(reason)} [{place}]" if reason else f"no reason [{place}]"
 
 
 def _percentile(values: Sequence[float], q: float) -> float | None:
@@ -243,6 +277,7 @@ def summarise(trials: Sequence[Trial], *, verified: bool) -> dict[str, Any]:
     picks = [t.pick_time_s for t in successes if t.pick_time_s is not None]
     histogram = Counter(t.attempts for t in successes)
     causes = Counter(t.cause for t in trials if not t.success)
+    attempt_causes = Counter(cause for t in trials for cause in t.attempt_failures)
     return {
         "tree": "fetch_book" if verified else "fetch_book_once (no verify, no retry)",
         "trials": n,
@@ -250,6 +285,7 @@ def summarise(trials: Sequence[Trial], *, verified: bool) -> dict[str, Any]:
         "first_attempt_success_rate": round(sum(1 for t in successes if t.attempts == 1) / n, 4),
         "attempts_histogram": {str(k): histogram[k] for k in sorted(histogram)},
         "failure_causes": dict(causes.most_common()),
+        "failed_attempt_causes": dict(attempt_causes.most_common()),
         "unnoticed_failures": sum(1 for t in trials if t.unnoticed),
         "books_on_floor": sum(t.on_floor for t in trials),
         "median_pick_time_s": _round(statistics.median(picks) if picks else None),
@@ -281,9 +317,13 @@ def render(figures: Mapping[str, Any]) -> str:
     ]
     width = max(len(name) for name, _ in rows)
     lines += [f"  {name:<{width}}  {value}" for name, value in rows]
-    if figures["failure_causes"]:
-        lines.append("  failure causes:")
-        lines += [f"    {count:4d}  {cause}" for cause, count in figures["failure_causes"].items()]
+    for key, title in (
+        ("failure_causes", "failed trials, by cause (last failure, and the world's state)"),
+        ("failed_attempt_causes", "failed attempts (all trials), by the skill that noticed"),
+    ):
+        if figures[key]:
+            lines.append(f"  {title}:")
+            lines += [f"    {count:4d}  {cause}" for cause, count in figures[key].items()]
     return "\n".join(lines)
 
 

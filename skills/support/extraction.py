@@ -39,7 +39,7 @@ class ExtractionSettings:
     standoff_m: float = 0.055  # swing axis in front of the spine face
     grasp_height_m: float = 0.015  # swing axis above the stripe
     inclination: float = math.radians(12.0)  # fingers below horizontal at the end
-    raised: float = math.radians(75.0)  # fingers raised by this at the swing's start
+    raised: float = math.radians(92.0)  # fingers above horizontal at the swing's start
     clear_m: float = 0.10  # the approach starts this far further out
     pull_m: float = 0.27  # out of the shelf (books are up to 0.225 m deep)
     lift_m: float = 0.03
@@ -193,13 +193,17 @@ class ExtractionPlanner:
         return {"approach": approach, "insert": insert, "retreat": retreat}
 
     def _raised(self, q_end: FloatArray, j6: int) -> FloatArray:
-        """q_end with the fingers swung up by ``raised`` about joint 6 (within its limits)."""
+        """q_end with the fingers swung up to ``raised`` above horizontal by joint 6 alone.
+
+        Raised past vertical, the plates (30 mm wide) stay in front of every spine while
+        the hand comes in and the fingers open.
+        """
         robot = self.robot
         best: FloatArray | None = None
         best_z = -math.inf
         for sign in (1.0, -1.0):
             q = np.array(q_end)
-            q[j6] += sign * self.settings.raised
+            q[j6] += sign * (self.settings.raised + self.settings.inclination)
             if not robot.lower_limits[j6] <= q[j6] <= robot.upper_limits[j6]:
                 continue
             z = float(robot.fk(q, "finger_left_tip").translation[2])

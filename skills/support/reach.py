@@ -85,11 +85,70 @@ def scan_configuration(
         NoScanPose: no solution within the limits and the pitch bound.
     """
     indices = [robot.index(name) for name in ("j1", "j2", "j3", "j4", "j5")]
-    lower = np.asarray(robot.lower_limits)[indices]
-    upper = np.asarray(robot.upper_limits)[indices]
     target = np.array([spine_x_m, y_m, stripe_height_m, distance_m])
     laser = (float(robot.laser_baseline_m), float(robot.laser_tilt_rad))
+    found: list[tuple[float, FloatArray]] = []
+    problems = []
+    aim = T_world_shelf @ np.array([spine_x_m - distance_m, y_m, stripe_height_m, 1.0])
+    base = [float(q_start[robot.index(name)]) for name in robot.base_joint_names]
+    bearing = math.atan2(aim[1] - base[1], aim[0] - base[0]) - base[2]
+    bearing = math.atan2(math.sin(bearing), math.cos(bearing))
+    for seed in _seeds(q_start, indices, bearing):
+        try:
+            q = _solve(robot, seed, indices, T_world_shelf, target, laser, iterations)
+        except NoScanPose as error:
+            problems.append(str(error))
+            continue
+        R = np.linalg.inv(T_world_shelf)[:3, :3] @ np.asarray(robot.fk(q, "camera").rotation)
+        pitch = math.asin(max(-1.0, min(1.0, -float(R[2, 0]))))
+        found.append((abs(pitch), q))
+    if not found:
+        raise NoScanPose(f"no scan pose at shelf y {y_m * 1e3:+.0f} mm ({problems[0]})")
+    pitch, q = min(found, key=lambda item: item[0])
+    if pitch > MAX_PITCH:
+        raise NoScanPose(
+            f"the scan view at shelf y {y_m * 1e3:+.0f} mm needs a pitch of"
+            f" {math.degrees(pitch):.0f} deg"
+        )
+    return q
+
+
+#: Starting postures of joints 1 to 5 (elbow up and down, folded and stretched).
+SEEDS = (
+    (0.0, -0.3, 0.6, 0.0, 0.0),
+    (0.0, -0.8, 1.6, 0.0, 0.0),
+    (0.0, 0.3, -0.6, 0.0, 0.0),
+    (0.0, -1.2, 2.2, 0.0, 0.0),
+    (0.0, 0.6, 0.3, 0.0, 0.0),
+)
+
+
+def _seeds(q_start: FloatArray, indices: list[int], bearing: float) -> list[FloatArray]:
+    """The present posture, then each of `SEEDS` turned toward the view (j1 = bearing,
+    j4 = -bearing keeps the camera facing the shelf)."""
+    out = [np.array(q_start, dtype=np.float64)]
+    for values in SEEDS:
+        q = np.array(q_start, dtype=np.float64)
+        q[indices] = values
+        q[indices[0]] = bearing
+        q[indices[3]] = -bearing
+        out.append(q)
+    return out
+
+
+def _solve(
+    robot: Any,
+    q_start: FloatArray,
+    indices: list[int],
+    T_world_shelf: FloatArray,
+    target: FloatArray,
+    laser: tuple[float, float],
+    iterations: int,
+) -> FloatArray:
+    lower = np.asarray(robot.lower_limits)[indices]
+    upper = np.asarray(robot.upper_limits)[indices]
     q = np.array(q_start, dtype=np.float64)
+    q[indices] = np.clip(q[indices], lower, upper)
     best: tuple[float, FloatArray] = (math.inf, q.copy())
     for _ in range(iterations):
         r = _residual(robot, q, T_world_shelf, target, laser)
@@ -108,13 +167,5 @@ def scan_configuration(
         q[indices] = np.clip(q[indices] + scale * step, lower, upper)
     error, q = best
     if error > 1e-4:
-        raise NoScanPose(f"no scan pose at shelf y {y_m * 1e3:+.0f} mm (best error {error:.4f})")
-    R = np.linalg.inv(T_world_shelf)[:3, :3] @ np.asarray(robot.fk(q, "camera").rotation)
-    pitch = math.asin(max(-1.0, min(1.0, -float(R[2, 0]))))
-    if abs(pitch) > MAX_PITCH:
-        raise NoScanPose(
-            f"the scan view at shelf y {y_m * 1e3:+.0f} mm needs a pitch of"
-            f" {math.degrees(pitch):.0f} deg"
-        )
-    out: FloatArray = q
-    return out
+        raise NoScanPose(f"best error {error:.4f}")
+    return q
