@@ -4,6 +4,8 @@
   status packets back) through the X-series emulator on a pseudo-terminal: median, p95.
 - arm control rate: `DynamixelArm.update()` (sync read of 6 joints + sync write of the
   streamed set-point) back to back while following a trajectory; target >= 200 Hz.
+Both twice: on the bare pseudo-terminal (bytes move at once) and with the emulator spending
+each byte's time on a 1 Mbaud wire (10 bits a byte; servo return delay 0).
 - codec throughput: encoding and decoding status packets (packets/s, MB/s) and framing a
   stream of them with the `PacketReader`.
 """
@@ -17,6 +19,8 @@ import time
 from typing import Any
 
 CONTROL_TARGET_HZ = 200.0
+#: The servo bus's rate; the "at 1 Mbaud" figures make the emulator spend each byte's wire time.
+WIRE_BAUDRATE = 1_000_000
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -27,13 +31,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     figures = {
-        "sync_read_7": _sync_read(args.samples),
-        "arm_control": _control_rate(args.seconds),
+        "sync_read_7": _sync_read(args.samples, None),
+        "sync_read_7_at_1mbaud": _sync_read(args.samples, WIRE_BAUDRATE),
+        "arm_control": _control_rate(args.seconds, None),
+        "arm_control_at_1mbaud": _control_rate(args.seconds, WIRE_BAUDRATE),
         "codec": _codec(args.packets),
     }
-    ok = figures["arm_control"]["rate_hz"] >= CONTROL_TARGET_HZ
-    figures["arm_control"]["target_hz"] = CONTROL_TARGET_HZ
-    figures["arm_control"]["meets_target"] = ok
+    ok = True
+    for key in ("arm_control", "arm_control_at_1mbaud"):
+        meets = figures[key]["rate_hz"] >= CONTROL_TARGET_HZ
+        figures[key]["target_hz"] = CONTROL_TARGET_HZ
+        figures[key]["meets_target"] = meets
+        ok = ok and meets
     if args.json:
         print(json.dumps(figures, indent=2))
     else:
@@ -46,14 +55,14 @@ def _percentile(values: list[float], fraction: float) -> float:
     return ordered[min(len(ordered) - 1, round(fraction * (len(ordered) - 1)))]
 
 
-def _sync_read(samples: int) -> dict[str, Any]:
+def _sync_read(samples: int, wire_baudrate: int | None) -> dict[str, Any]:
     from drivers.dynamixel import control_table as ct
     from drivers.dynamixel import packet as pk
     from drivers.dynamixel.bus import DynamixelBus
     from drivers.emulators.servo_bus import ServoBusEmulator
 
     ids = [1, 2, 3, 4, 5, 6, 7]
-    emulator = ServoBusEmulator(ids).start()
+    emulator = ServoBusEmulator(ids, wire_baudrate=wire_baudrate).start()
     bus = DynamixelBus(emulator.port_path, timeout_s=0.05)
     try:
         for _ in range(20):  # warm up
@@ -81,7 +90,7 @@ def _sync_read(samples: int) -> dict[str, Any]:
     }
 
 
-def _control_rate(seconds: float) -> dict[str, Any]:
+def _control_rate(seconds: float, wire_baudrate: int | None) -> dict[str, Any]:
     import numpy as np
 
     from drivers.arm import DynamixelArm
@@ -91,7 +100,7 @@ def _control_rate(seconds: float) -> dict[str, Any]:
     from drivers.joints import JointSpec
 
     joints = [JointSpec(f"j{i}", i, -2.0, 2.0, max_velocity_radps=2.0) for i in range(1, 7)]
-    emulator = ServoBusEmulator([1, 2, 3, 4, 5, 6, 7]).start()
+    emulator = ServoBusEmulator([1, 2, 3, 4, 5, 6, 7], wire_baudrate=wire_baudrate).start()
     bus = DynamixelBus(emulator.port_path, timeout_s=0.05)
     arm = DynamixelArm(bus, joints)
     try:
@@ -152,20 +161,25 @@ def _codec(packets: int) -> dict[str, Any]:
 
 
 def _print_table(figures: dict[str, dict[str, Any]]) -> None:
-    sync, control, codec = figures["sync_read_7"], figures["arm_control"], figures["codec"]
-    verdict = "meets" if control["meets_target"] else "MISSES"
-    lines = [
-        "Dynamixel drivers through the X-series emulator on a pseudo-terminal",
-        f"  sync read, {sync['servos']} servos ({sync['samples']} samples): "
-        f"median {sync['median_ms']:.3f} ms, p95 {sync['p95_ms']:.3f} ms, "
-        f"max {sync['max_ms']:.3f} ms, retries {sync['retries']}",
-        f"    (a pty moves bytes at once; at 1 Mbaud the {sync['bytes_on_the_wire']} bytes "
-        f"would add {sync['wire_time_at_1mbaud_ms']:.3f} ms on the wire)",
-        f"  arm control loop ({control['joints']} joints, read + write): "
-        f"{control['rate_hz']:.0f} Hz, p95 cycle {control['cycle_p95_ms']:.3f} ms "
-        f"({verdict} the {control['target_hz']:.0f} Hz target)",
+    lines = ["Dynamixel drivers through the X-series emulator on a pseudo-terminal"]
+    for key, wire in (("sync_read_7", "instant pty"), ("sync_read_7_at_1mbaud", "1 Mbaud wire")):
+        sync = figures[key]
+        lines.append(
+            f"  sync read, {sync['servos']} servos, {wire} ({sync['samples']} samples): "
+            f"median {sync['median_ms']:.3f} ms, p95 {sync['p95_ms']:.3f} ms, "
+            f"max {sync['max_ms']:.3f} ms, retries {sync['retries']}"
+        )
+    for key, wire in (("arm_control", "instant pty"), ("arm_control_at_1mbaud", "1 Mbaud wire")):
+        control = figures[key]
+        verdict = "meets" if control["meets_target"] else "MISSES"
+        lines.append(
+            f"  arm control loop, {control['joints']} joints, {wire}: {control['rate_hz']:.0f} Hz,"
+            f" p95 cycle {control['cycle_p95_ms']:.3f} ms ({verdict} {control['target_hz']:.0f} Hz)"
+        )
+    codec = figures["codec"]
+    lines.append(
         f"  codec ({codec['packet_bytes']}-byte status packets): "
         f"encode {codec['encode_packets_per_s']:,}/s, decode {codec['decode_packets_per_s']:,}/s, "
-        f"stream framing {codec['reader_packets_per_s']:,}/s ({codec['reader_mb_per_s']} MB/s)",
-    ]
+        f"stream framing {codec['reader_packets_per_s']:,}/s ({codec['reader_mb_per_s']} MB/s)"
+    )
     print("\n".join(lines))

@@ -12,6 +12,7 @@ import contextlib
 import os
 import select
 import threading
+import time
 import tty
 from typing import TypeVar
 
@@ -26,9 +27,11 @@ class PtyServer:
     #: Seconds the loop waits for input before it checks whether to stop.
     POLL_S = 0.05
 
-    def __init__(self, name: str = "emulator") -> None:
+    def __init__(self, name: str = "emulator", *, wire_baudrate: int | None = None) -> None:
         self.name = name
         self.faults = FaultQueue()
+        #: When set, each request and reply takes its time on the wire (10 bits a byte).
+        self.wire_baudrate = wire_baudrate
         self._master, self._slave = os.openpty()
         tty.setraw(self._slave)
         self.port_path = os.ttyname(self._slave)
@@ -88,6 +91,7 @@ class PtyServer:
             if not data:
                 continue
             self.received += len(data)
+            self._wire(len(data))
             for reply in self.handle(data):
                 outgoing = apply(
                     self.faults.next(),
@@ -98,9 +102,17 @@ class PtyServer:
                 if outgoing is not None and not self._send(outgoing):
                     return
 
+    def _wire(self, size: int) -> None:
+        """Wait the time ``size`` bytes take on a wire at ``wire_baudrate``."""
+        if self.wire_baudrate:
+            end = time.perf_counter() + size * 10 / self.wire_baudrate
+            while time.perf_counter() < end:  # sleep() overshoots by far more than 100 µs
+                time.sleep(0)
+
     def _send(self, outgoing: Outgoing) -> bool:
         if outgoing.delay_s and self._stop.wait(outgoing.delay_s):
             return False
+        self._wire(len(outgoing.data))
         with self._lock:
             if self._master < 0:
                 return False

@@ -94,9 +94,14 @@ class ServoBusEmulator(PtyServer):
     """A `ServoBusModel` behind a pseudo-terminal (`port_path`)."""
 
     def __init__(
-        self, ids: Iterable[int], *, clock: Clock | None = None, name: str = "dynamixel"
+        self,
+        ids: Iterable[int],
+        *,
+        clock: Clock | None = None,
+        name: str = "dynamixel",
+        wire_baudrate: int | None = None,
     ) -> None:
-        super().__init__(name)
+        super().__init__(name, wire_baudrate=wire_baudrate)
         self.model = ServoBusModel(ids, clock=clock)
         self._reader = PacketReader()
 

@@ -19,3 +19,7 @@ def test_bench_reports_the_three_figures(capsys: pytest.CaptureFixture[str]) -> 
     )  # 14 + 7 ids; 11 + 4 bytes each
     assert figures["arm_control"]["cycles"] > 0 and figures["arm_control"]["retries"] == 0
     assert figures["codec"]["packets"] == 50
+    slow, fast = figures["sync_read_7_at_1mbaud"], figures["sync_read_7"]
+    assert slow["median_ms"] >= slow["wire_time_at_1mbaud_ms"]  # the wire time was spent
+    assert fast["samples"] == slow["samples"]
+    assert "meets_target" in figures["arm_control_at_1mbaud"]
