@@ -11,7 +11,7 @@ from bookbot_bt.errors import ConfigError
 from drivers.dynamixel import control_table as ct
 from drivers.dynamixel.bus import DynamixelBus
 from drivers.emulators.servo_bus import ServoBusEmulator
-from drivers.errors import HardwareFault, LimitError
+from drivers.errors import DriverError, HardwareFault, LimitError
 from drivers.gripper import DynamixelGripper
 from drivers.gripper_geometry import FingerGeometry
 from drivers.interfaces import GoalState
@@ -111,3 +111,14 @@ def test_bad_config_names_the_key(bus: DynamixelBus) -> None:
     with pytest.raises(ConfigError) as caught:
         DynamixelGripper.from_params(bus, {"closed_ticks": 1024})
     assert caught.value.key == "devices.gripper.id"
+
+
+def test_vanished_port_raises_driver_error(
+    gripper: DynamixelGripper, servo_emulator: ServoBusEmulator, sim_clock: SimClock
+) -> None:
+    gripper.open_to(0.05)
+    servo_emulator.vanish()
+    sim_clock.advance(0.1)
+    with pytest.raises(DriverError):
+        gripper.status()
+    assert gripper.status().state is GoalState.IDLE  # cancelled on the way out
