@@ -60,7 +60,11 @@ class PacketError(ValueError):
 
 
 class CrcMismatch(PacketError):
-    """A packet whose CRC does not match its contents."""
+    """A packet whose CRC does not match its contents; ``device_id`` is its (unsure) id."""
+
+    def __init__(self, message: str, device_id: int = -1) -> None:
+        super().__init__(message)
+        self.device_id = device_id
 
 
 def stuff(body: bytes) -> bytes:
@@ -152,7 +156,7 @@ def decode(packet: bytes) -> Packet:
     expected = crc16(packet[:-2])
     received = packet[-2] | (packet[-1] << 8)
     if expected != received:
-        raise CrcMismatch(f"CRC 0x{received:04x}, expected 0x{expected:04x}")
+        raise CrcMismatch(f"CRC 0x{received:04x}, expected 0x{expected:04x}", packet[4])
     body = unstuff(packet[7:-2])
     if not body:
         raise PacketError("no instruction")

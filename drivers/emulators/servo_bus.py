@@ -2,7 +2,8 @@
 
 It answers ping, read, write, sync read, sync write and reboot for each of its ids the way
 the servos do: one status packet per servo, in the order the sync read lists them, with the
-error byte set by the servo model. Faults (`PtyServer.faults`) apply to each status packet.
+error byte set by the servo model. Faults (`PtyServer.faults`) apply to each status packet;
+an instruction with a bad CRC (or one `corrupt_requests` marks) draws a CRC error status.
 """
 
 from __future__ import annotations
@@ -18,6 +19,8 @@ from drivers.emulators.xservo import ERR_DATA_LENGTH, XServo
 
 #: Error number of an instruction the emulator does not know.
 ERR_INSTRUCTION = 0x02
+#: Error number of an instruction that arrived with a bad CRC.
+ERR_CRC = 0x03
 
 
 class ServoBusModel:
@@ -104,6 +107,7 @@ class ServoBusEmulator(PtyServer):
         super().__init__(name, wire_baudrate=wire_baudrate)
         self.model = ServoBusModel(ids, clock=clock)
         self._reader = PacketReader()
+        self._corrupt = 0
 
     @property
     def servos(self) -> dict[int, XServo]:
@@ -114,9 +118,21 @@ class ServoBusEmulator(PtyServer):
         with self.model.lock:
             self.model.servos[device_id].overload()
 
+    def corrupt_requests(self, count: int = 1) -> None:
+        """Treat the next ``count`` instructions as if they arrived with a bad CRC."""
+        with self.model.lock:
+            self._corrupt += count
+
     def handle(self, data: bytes) -> list[bytes]:
         replies: list[bytes] = []
         for item in self._reader.feed(data):
             if isinstance(item, pk.Packet) and not item.is_status:
+                if self._corrupt and item.device_id in self.model.servos:
+                    with self.model.lock:
+                        self._corrupt -= 1
+                    replies.append(pk.encode_status(item.device_id, ERR_CRC))
+                    continue
                 replies.extend(self.model.answer(item))
+            elif isinstance(item, pk.CrcMismatch) and item.device_id in self.model.servos:
+                replies.append(pk.encode_status(item.device_id, ERR_CRC))  # as a servo does
         return replies

@@ -109,3 +109,14 @@ def test_closed_bus_refuses(bus: DynamixelBus) -> None:
     bus.close()
     with pytest.raises(DriverError, match="closed"):
         bus.ping(1)
+
+
+def test_servo_reported_crc_error_is_retried(
+    bus: DynamixelBus, servo_emulator: ServoBusEmulator
+) -> None:
+    servo_emulator.corrupt_requests(1)
+    assert bus.read(5, ct.PRESENT_POSITION.address, 4) == le(2048, 4)
+    assert bus.stats.retries == 1
+    servo_emulator.corrupt_requests(3)
+    with pytest.raises(ChecksumError, match="reported a CRC error"):
+        bus.ping(5)
