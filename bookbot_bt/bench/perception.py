@@ -6,8 +6,9 @@ the frames), seen from wavering scan poses, it scores both methods ("fit", the d
 and "paper") against the renderer's ground truth: recall, precision, boundary, lean and
 thickness errors (median, 95th percentile). It times `locate_books` per frame pair and
 the bare image passes it cannot avoid (undistorting both frames and one Sobel pass) in the
-same run, on one core. It also measures the stripe-centre estimators on flat boards at
-known distances, on the distorted frame (points undistorted) and on undistorted frames.
+same run, on one core (CPU time, OpenCV on one thread). It also measures the
+stripe-centre estimators on flat boards at known distances, on the distorted frame
+(points undistorted) and on undistorted frames.
 """
 
 from __future__ import annotations
@@ -26,11 +27,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _best_time(fn: Any, repeats: int = 3) -> float:
+    """The least CPU time (s) of a few runs: OpenCV runs on one thread, so this is one
+    core's work, unaffected by other processes sharing the machine."""
     best = math.inf
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         fn()
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.process_time() - start)
     return best
 
 
@@ -101,9 +104,9 @@ def run(args: argparse.Namespace) -> int:
     times: dict[str, list[float]] = {"fit": [], "paper": [], "bare": [], "render": []}
     for i in range(max(args.scenes, 1)):
         scene, T, options, rng = bench_scene(args.seed, i, sensor.width)
-        start = time.perf_counter()
+        start = time.process_time()
         laser, plain = render_pair(scene, T, sensor, rng, options)
-        times["render"].append(time.perf_counter() - start)
+        times["render"].append(time.process_time() - start)
         truths = ground_truth(scene, T, sensor)
 
         def bare(laser: Any = laser, plain: Any = plain) -> None:

@@ -74,6 +74,9 @@ def split_surfaces(
     runs = [(int(a), int(b)) for a, b in itertools.pairwise(bounds)]
     out: list[tuple[int, int]] = []
     for start, stop in runs:
+        if stop - start < 8 or np.ptp(points[start:stop, 0]) < GROOVE_DEPTH_M:
+            out.append((start, stop))  # too short, or too flat for a groove or a corner
+            continue
         for a, b in split_grooves(points, start, stop):
             out.extend(split_corners(points, a, b))
     return out
@@ -145,6 +148,15 @@ def split_grooves(points: FloatArray, start: int, stop: int) -> list[tuple[int, 
     return out
 
 
+def _line(u: FloatArray, x: FloatArray) -> tuple[float, float]:
+    """Least-squares slope and intercept of x over u."""
+    um, xm = float(u.mean()), float(x.mean())
+    du = u - um
+    suu = float(du @ du)
+    slope = float(du @ (x - xm)) / suu if suu > 0 else 0.0
+    return slope, xm - slope * um
+
+
 def fit_face(points: FloatArray, start: int, stop: int) -> Face:
     """The depth line of a surface, fitted to its inner part (away from rounded edges)."""
     y, x = points[start:stop, 1], points[start:stop, 0]
@@ -156,12 +168,12 @@ def fit_face(points: FloatArray, start: int, stop: int) -> Face:
     yi, xi = y[inner], x[inner]
     y_mid = 0.5 * (y[0] + y[-1])
     if len(yi) >= 2 and np.ptp(yi) > 1e-6:
-        slope, x0 = np.polyfit(yi - y_mid, xi, 1)
+        slope, x0 = _line(yi - y_mid, xi)
         # one pass of outlier rejection (titles do not move the stripe; noise might)
         resid = xi - (x0 + slope * (yi - y_mid))
         keep = np.abs(resid) < max(3 * float(np.std(resid)), 2e-4)
         if keep.sum() >= 3:
-            slope, x0 = np.polyfit(yi[keep] - y_mid, xi[keep], 1)
+            slope, x0 = _line(yi[keep] - y_mid, xi[keep])
     else:
         slope, x0 = 0.0, float(np.median(xi))
     return Face(start, stop, float(x0), float(slope), float(y_mid))

@@ -53,11 +53,21 @@ class EdgeFit:
 
 
 def _gather(grad: NDArray[np.float32], rows: FloatArray, cols: FloatArray) -> FloatArray:
+    """Nearest-pixel samples; samples off the image read 0."""
     h, w = grad.shape
-    r = np.clip(np.rint(rows).astype(np.intp), 0, h - 1)
-    c = np.clip(np.rint(cols).astype(np.intp), 0, w - 1)
-    inside = (rows >= 0) & (rows <= h - 1) & (cols >= 0) & (cols <= w - 1)
-    out: FloatArray = np.where(inside, grad[r, c], 0.0)
+    r = np.rint(rows).astype(np.intp)
+    c = np.rint(cols).astype(np.intp)
+    inside = (r >= 0) & (r < h) & (c >= 0) & (c < w)
+    flat = np.clip(r, 0, h - 1) * w + np.clip(c, 0, w - 1)
+    out: FloatArray = np.where(inside, grad.ravel()[flat], np.float32(0.0))
+    return out
+
+
+def _gather_int(grad: NDArray[np.float32], r: NDArray[np.intp], c: NDArray[np.intp]) -> FloatArray:
+    """Samples at integer pixels, clamped to the image."""
+    h, w = grad.shape
+    flat = np.clip(r, 0, h - 1) * w + np.clip(c, 0, w - 1)
+    out: FloatArray = grad.ravel()[flat]
     return out
 
 
@@ -85,14 +95,15 @@ def fit_edge_slopes(
         return EdgeFit(z, z.copy(), np.zeros(0, np.int64), z.copy())
     coarse_rows = _rows()[::3]
     tan = np.tan(COARSE_ANGLES)
-    # (edge, angle, offset, row)
-    c = (
-        cols[:, None, None, None]
-        + COARSE_OFFSETS[None, None, :, None]
-        + tan[None, :, None, None] * coarse_rows[None, None, None, :]
-    )
-    r = np.broadcast_to(rows[:, None, None, None] + coarse_rows, c.shape)
-    g = _gather(grad, r, c) * signs[:, None, None, None]
+    # integer offsets (angle, offset, row) from the rounded anchor
+    table = np.rint(
+        COARSE_OFFSETS[None, :, None] + tan[:, None, None] * coarse_rows[None, None, :]
+    ).astype(np.intp)
+    base_c = np.rint(cols).astype(np.intp)
+    base_r = np.rint(rows).astype(np.intp)
+    c = base_c[:, None, None, None] + table[None]
+    r = base_r[:, None, None, None] + coarse_rows.astype(np.intp)[None, None, None, :]
+    g = _gather_int(grad, r, c) * signs[:, None, None, None].astype(np.float32)
     score = np.maximum(g, 0.0).sum(axis=3).reshape(n, -1)
     best = np.argmax(score, axis=1)
     slope = tan[best // len(COARSE_OFFSETS)]
@@ -148,17 +159,22 @@ def _paper_offsets() -> tuple[FloatArray, FloatArray]:
     return dcol, drow
 
 
-def paper_edge_slopes(edges: NDArray[np.uint8], cols: FloatArray, rows: FloatArray) -> FloatArray:
-    """The paper's slope d col / d row at each boundary point on a binary edge image."""
+def paper_edge_slopes(
+    edges: NDArray[np.uint8], cols: FloatArray, rows: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """The paper's slope d col / d row at each boundary point on a binary edge image, and
+    the number of edge pixels in the best rectangle."""
     cols = np.asarray(cols, np.float64)
     rows = np.asarray(rows, np.float64)
     if len(cols) == 0:
-        return np.zeros(0)
+        return np.zeros(0), np.zeros(0)
     dcol, drow = _paper_offsets()
     binary = (edges > 0).astype(np.float32)
     out = np.zeros(len(cols))
+    support = np.zeros(len(cols))
     for i, (c, r) in enumerate(zip(cols, rows, strict=True)):
         counts = _gather(binary, r + drow, c + dcol).sum(axis=1)
         best = np.flatnonzero(counts == counts.max())
         out[i] = np.tan(PAPER_ANGLES[best].mean())
-    return out
+        support[i] = counts.max()
+    return out, support

@@ -173,10 +173,13 @@ def analyse(
         y_left, y_right = y_l, y_r
         a_l, a_r = anchors(y_left), anchors(y_right)
         binary = (np.abs(grad) > PAPER_EDGE_THRESHOLD).astype(np.uint8)
-        k = paper_edge_slopes(
+        k, support = paper_edge_slopes(
             binary, np.concatenate([a_l[:, 0], a_r[:, 0]]), np.concatenate([a_l[:, 1], a_r[:, 1]])
         )
-        lean = np.arctan(0.5 * (k[:n] + k[n:]) * ratio)
+        # a book's two boundaries: their mean, or the better supported when they disagree
+        agree = np.abs(np.arctan(k[:n]) - np.arctan(k[n:])) < math.radians(3.0)
+        better = np.where(support[:n] >= support[n:], k[:n], k[n:])
+        lean = np.arctan(np.where(agree, 0.5 * (k[:n] + k[n:]), better) * ratio)
         lines = tuple(
             (
                 (float(a_l[i, 0]), float(k[i]), float(a_l[i, 1])),

@@ -91,3 +91,13 @@ def test_the_face_line_ignores_the_rounded_ends() -> None:
     face = fit_face(np.column_stack([x, y, np.zeros(len(y))]), 0, len(y))
     assert abs(face.slope - 0.1) < 0.01
     assert abs(face.depth_at(0.0) - 0.25) < 5e-5
+
+
+def test_a_spine_face_running_on_into_its_side_face_is_split_at_the_corner() -> None:
+    face = _face(0.05, 0.02, 0.25)
+    y = np.linspace(0.0199, 0.0150, 12)
+    side = np.column_stack([0.25 + (0.02 - y) * 6.0, y, np.zeros(len(y))])  # steep: a side
+    pts = _points(face, side, _face(0.004, -0.03, 0.25))
+    faces = spine_faces(pts, split_surfaces(pts))
+    assert len(faces) == 2
+    assert abs(pts[faces[0].stop - 1, 1] - 0.02) < 0.001

@@ -69,7 +69,7 @@ def test_the_papers_rotated_rectangle_is_within_two_degrees(angle_deg: float) ->
     image = _band(slope, 200.0, 240.0, seed=5)
     grad = cv2.Sobel(image, cv2.CV_32F, 1, 0, ksize=3)
     edges = (np.abs(grad) > 80).astype(np.uint8)
-    k = paper_edge_slopes(edges, np.array([200.0, 240.0]), np.array([220.0, 220.0]))
+    k, _ = paper_edge_slopes(edges, np.array([200.0, 240.0]), np.array([220.0, 220.0]))
     assert np.degrees(np.abs(np.arctan(k) - math.radians(angle_deg))).max() <= 2.0
 
 
