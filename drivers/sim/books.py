@@ -64,10 +64,25 @@ class SimBook:
     moved_m: float = 0.0
     tipped_s: float = -1.0  # when a finger last tipped it (-1: never)
     history: list[str] = field(default_factory=list)
+    _bounds: tuple[FloatArray, FloatArray, FloatArray] | None = field(
+        default=None, repr=False, compare=False
+    )
 
     def section(self) -> FloatArray:
         """Cross-section (4 x 2, y-z) in the shelf frame."""
         return section(self.T_shelf_book, self.thickness_m, self.height_m)
+
+    def bounds(self) -> tuple[FloatArray, FloatArray]:
+        """The box's axis-aligned bounds (low, high) in the shelf frame (cached per pose)."""
+        cached = self._bounds
+        if cached is not None and cached[0] is self.T_shelf_book:
+            return cached[1], cached[2]
+        d, t, h = self.depth_m, self.thickness_m / 2, self.height_m
+        corners = np.array([[x, y, z] for x in (0.0, d) for y in (-t, t) for z in (0.0, h)])
+        points = corners @ self.T_shelf_book[:3, :3].T + self.T_shelf_book[:3, 3]
+        low, high = points.min(axis=0), points.max(axis=0)
+        self._bounds = (self.T_shelf_book, low, high)
+        return low, high
 
     @property
     def spine_x_m(self) -> float:

@@ -19,6 +19,7 @@ these, in this order (docs/simulation.md, "Grasping by geometry"):
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -56,6 +57,19 @@ class PlateSamples:
     cell_m2: float
 
 
+@functools.lru_cache(maxsize=16)
+def _grid(length_m: float, width_m: float, step_m: float, faces: tuple[float, ...]) -> FloatArray:
+    """Sample points of a plate's faces in its own frame (length x, width y, faces at z)."""
+    nx = max(2, round(length_m / step_m) + 1)
+    ny = max(2, round(width_m / step_m) + 1)
+    xs = np.linspace(-length_m / 2, length_m / 2, nx)
+    ys = np.linspace(-width_m / 2, width_m / 2, ny)
+    gx, gy = (a.ravel() for a in np.meshgrid(xs, ys, indexing="ij"))
+    out = np.concatenate([np.stack([gx, gy, np.full(gx.shape, z)], axis=1) for z in faces])
+    out.setflags(write=False)
+    return out
+
+
 def plate_samples(
     name: str,
     T_shelf_plate: FloatArray,
@@ -71,27 +85,14 @@ def plate_samples(
     grid (for closing on books) is built only when ``inner_step_m`` is given.
     """
 
-    def grid(step: float) -> tuple[FloatArray, FloatArray]:
-        nx = max(2, round(length_m / step) + 1)
-        ny = max(2, round(width_m / step) + 1)
-        xs = np.linspace(-length_m / 2, length_m / 2, nx)
-        ys = np.linspace(-width_m / 2, width_m / 2, ny)
-        gx, gy = np.meshgrid(xs, ys, indexing="ij")
-        return gx.ravel(), gy.ravel()
-
     R, t = T_shelf_plate[:3, :3], T_shelf_plate[:3, 3]
-    gx, gy = grid(PLATE_STEP_M)
-    faces = [
-        np.stack([gx, gy, np.full(gx.shape, z)], axis=1)
-        for z in (-thickness_m / 2, thickness_m / 2)
-    ]
-    points = np.concatenate(faces) @ R.T + t
+    both_faces = _grid(length_m, width_m, PLATE_STEP_M, (-thickness_m / 2, thickness_m / 2))
+    points = both_faces @ R.T + t
     inward = R[:, 2] * inward_sign
     if inner_step_m is None:
         return PlateSamples(name, points, np.zeros((0, 3)), inward, 0.0)
-    fx, fy = grid(inner_step_m)
-    inner_local = np.stack([fx, fy, np.full(fx.shape, inward_sign * thickness_m / 2)], axis=1)
-    inner = inner_local @ R.T + t
+    face = _grid(length_m, width_m, inner_step_m, (inward_sign * thickness_m / 2,))
+    inner = face @ R.T + t
     return PlateSamples(name, points, inner, inward, inner_step_m * inner_step_m)
 
 

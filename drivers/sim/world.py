@@ -471,13 +471,8 @@ class SimWorld:
 
 def _near(book: SimBook, low: FloatArray, high: FloatArray, margin_m: float = 0.01) -> bool:
     """Whether a book's bounding box comes within ``margin_m`` of the box [low, high]."""
-    section = book.section()
-    if section[:, 0].min() > high[1] + margin_m or section[:, 0].max() < low[1] - margin_m:
-        return False
-    if section[:, 1].max() < low[2] - margin_m:
-        return False
-    x0 = book.spine_x_m - book.height_m  # a leaning or tipped book reaches this far at most
-    return not (x0 > high[0] + margin_m or book.spine_x_m + book.depth_m + book.height_m < low[0])
+    book_low, book_high = book.bounds()
+    return bool(np.all(book_low <= high + margin_m) and np.all(book_high >= low - margin_m))
 
 
 def _resting(book: SimBook, shelf: Shelf) -> bool:
