@@ -184,9 +184,13 @@ class DynamixelBus:
                 if isinstance(item, pk.PacketError):
                     bad_crc += isinstance(item, pk.CrcMismatch)
                     continue
-                if item.is_status and item.device_id in ids and len(item.params) == length:
-                    replies[item.device_id] = item
+                if not item.is_status or item.device_id not in ids:
+                    continue
+                if item.error_number:  # an error status carries no data: raise at once
                     self._check(item)
+                if len(item.params) == length:
+                    self._check(item)
+                    replies[item.device_id] = item
             if not data or time.monotonic() > deadline:
                 break
         self.stats.discarded_bytes = self._reader.discarded
