@@ -21,7 +21,9 @@ class LocateSpine(Skill):
     within ``tolerance_m``). ``by: column`` takes the book under image column
     ``column_px`` of a view (what a remote user clicks). On a retry (``follow``), when an
     earlier attempt chose a target, the book that overlaps it most is taken again, since
-    a failed attempt may have pushed books and shifted their count.
+    a failed attempt may have pushed books and shifted their count; and whatever is taken
+    on a retry must measure the first choice's thickness, so a neighbour that moved into
+    the target's place is never taken for it.
     """
 
     spec = SkillSpec(
@@ -48,6 +50,14 @@ class LocateSpine(Skill):
                 float, 0.05, unit="m", low=0.005, high=0.06, description="what the hand holds"
             ),
             "follow": Param(bool, True, description="on a retry, keep the earlier target"),
+            "thickness_tolerance_m": Param(
+                float,
+                0.004,
+                unit="m",
+                low=0.0,
+                high=0.02,
+                description="on a retry, the book must measure the first target's thickness",
+            ),
         },
         reads={
             "/shelf/books": "the merged books, left to right",
@@ -56,6 +66,7 @@ class LocateSpine(Skill):
         writes={
             "/target/book": "the target's pose-feature (skills.support.books.ShelfBook)",
             "/target/index": "its index among the books seen whole, from the left",
+            "/target/first": "the target as first chosen (a retry must find the same book)",
         },
     )
 
@@ -64,15 +75,26 @@ class LocateSpine(Skill):
         if not books:
             return self._fail("no books on the blackboard (scan_shelf first)")
         previous = self.read("/target/book")
+        chosen: ShelfBook | None = None
         if bool(self.params["follow"]) and isinstance(previous, ShelfBook):
-            chosen = max(books, key=lambda book: book.overlap_m(previous))
-            if chosen.overlap_m(previous) <= 0.0:
-                return self._fail(f"the earlier target ({previous.describe()}) is gone")
-        else:
+            nearest = max(books, key=lambda book: book.overlap_m(previous))
+            if nearest.overlap_m(previous) > 0.0:
+                chosen = nearest
+        if chosen is None:
             found = self._choose(books)
             if isinstance(found, str):
                 return self._fail(found)
             chosen = found
+        first = self.read("/target/first")
+        if isinstance(first, ShelfBook):
+            off_m = abs(chosen.thickness_m - first.thickness_m)
+            if off_m > float(self.params["thickness_tolerance_m"]):
+                return self._fail(
+                    f"the book there is {chosen.thickness_m * 1e3:.1f} mm thick, the target"
+                    f" was {first.thickness_m * 1e3:.1f} mm: not the same book"
+                )
+        else:
+            self.write("/target/first", chosen)
         if chosen.thickness_m > float(self.params["max_thickness_m"]):
             return self._fail(f"the book is {chosen.thickness_m * 1e3:.0f} mm thick, too thick")
         index = books.index(chosen)

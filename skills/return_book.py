@@ -38,6 +38,7 @@ class ReturnBook(ArmSkill):
             PLAN_KEY: "the return plan (skills.support.planner.ArmPlan)",
             EXECUTED_KEY: "the plan's phases run so far",
             "/target/book": "cleared (None) once the book is back",
+            "/target/first": "cleared (None) once the book is back",
         },
         uses_robot=True,
     )
@@ -78,4 +79,5 @@ class ReturnBook(ArmSkill):
         )
         yield from self.run_phases(plan, ["retreat"])
         self.write("/target/book", None)
+        self.write("/target/first", None)
         self.feedback_message = f"book back at shelf y {y_m * 1e3:+.0f} mm"

@@ -158,3 +158,23 @@ def test_without_a_scan_it_fails(rig: Rig) -> None:
     status, node = locate(rig)
     assert status == Status.FAILURE
     assert "scan_shelf" in node.feedback_message
+
+
+def test_retry_without_overlap_falls_back_but_refuses_another_thickness(
+    rig: Rig, shelf: tuple[ShelfBook, ...]
+) -> None:
+    assert locate(rig, by="index", book=3)[0] == Status.SUCCESS
+    first = blackboard("/target/first")
+    assert first is shelf[3]
+    # The target vanished (pushed deep); by index the choice now lands on another book.
+    put("/target/book", shelf[9])  # a stale target that overlaps nothing of the new list
+    rig.books = [b for i, b in enumerate(rig.books) if i != 9]
+    rescan = rig.tree(ScanShelf("scan", {"shelf": "A1", "views": 3}))
+    assert rig.run(rescan)[-1] == Status.SUCCESS
+    status, node = locate(rig, by="index", book=1, thickness_tolerance_m=0.001)
+    # book 1 is 43 mm wide, the first target 40 mm: not taken for it
+    assert status == Status.FAILURE
+    assert "not the same book" in node.feedback_message
+    status, node = locate(rig, by="index", book=0, thickness_tolerance_m=0.001)
+    assert status == Status.SUCCESS  # book 0 is 40 mm, like the first target
+    assert blackboard("/target/first") is first
