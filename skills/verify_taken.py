@@ -41,10 +41,14 @@ class VerifyTaken(ScanningSkill):
             "/target/book": "the target's pose-feature",
             "/shelf/id": "the shelf scanned",
             "/shelf/board": "the board scanned",
+            "/target/index": "the target's index from the left",
+            "/fetch/attempts": "the attempts so far",
+            "/nav/arrived_s": "when the base reached the shelf",
         },
         writes={
             "/fetch/verified_s": "clock time the book was verified",
             "/fetch/verify": "what the check found (a one-line report)",
+            "/result/summary": "the run's result line: which book, attempts, pick time",
         },
         uses_robot=True,
     )
@@ -61,9 +65,9 @@ class VerifyTaken(ScanningSkill):
             self._report(
                 f"holding {width_m * 1e3:.1f} mm, the book is {book.thickness_m * 1e3:.1f} mm"
             )
+        shelf = self.read("/shelf/id")
+        board = self.read("/shelf/board")
         if bool(self.params["look"]):
-            shelf = self.read("/shelf/id")
-            board = self.read("/shelf/board")
             if shelf is None or board is None:
                 raise SkillFailed("no scanned shelf on the blackboard (scan_shelf first)")
             shot = yield from self.look(
@@ -82,7 +86,17 @@ class VerifyTaken(ScanningSkill):
             if still:
                 self._report(f"the book is still on the shelf ({still[0].describe()})")
         self.write("/fetch/verify", f"holding {width_m * 1e3:.1f} mm; the place is empty")
-        self.write("/fetch/verified_s", self.clock.now())
+        now_s = self.clock.now()
+        self.write("/fetch/verified_s", now_s)
+        attempts = int(self.read("/fetch/attempts", 0) or 0)
+        arrived_s = self.read("/nav/arrived_s")
+        picked = f", picked in {now_s - float(arrived_s):.1f} s" if arrived_s is not None else ""
+        self.write(
+            "/result/summary",
+            f"book {self.read('/target/index', '?')} of {shelf}/{board} ({book.describe()})"
+            f" verified in the hand after {attempts} attempt{'s' if attempts != 1 else ''}"
+            f"{picked}",
+        )
         self.feedback_message = "verified: the book is in the hand"
 
     def _report(self, message: str) -> None:
