@@ -3,7 +3,8 @@
 For ``--scenes`` seeded random shelves (books A5 to A4, 12 to 50 mm thick, gaps of 0 to
 40 mm, leaning up to 25 degrees, rounded edges, titles, a ghost reflection in a third of
 the frames), seen from wavering scan poses, it scores both methods ("fit", the default,
-and "paper") against the renderer's ground truth: recall, precision, boundary, lean and
+and "paper", with the laser-off frame; and "fit" on the laser frame alone) against the
+renderer's ground truth: recall, precision, boundary, lean and
 thickness errors (median, 95th percentile). It times `locate_books` per frame pair and
 the bare image passes it cannot avoid (undistorting both frames and one Sobel pass) in the
 same run, on one core (CPU time, OpenCV on one thread). It also measures the
@@ -100,8 +101,8 @@ def run(args: argparse.Namespace) -> int:
 
     cv2.setNumThreads(1)
     sensor = SensorModel.from_yaml(args.sensor or DATA_DIR / "sensor.yaml")
-    scores = {"fit": Score(), "paper": Score()}
-    times: dict[str, list[float]] = {"fit": [], "paper": [], "bare": [], "render": []}
+    scores = {"fit": Score(), "paper": Score(), "laser_only": Score()}
+    times: dict[str, list[float]] = {m: [] for m in (*scores, "bare", "render")}
     for i in range(max(args.scenes, 1)):
         scene, T, options, rng = bench_scene(args.seed, i, sensor.width)
         start = time.process_time()
@@ -115,11 +116,14 @@ def run(args: argparse.Namespace) -> int:
             cv2.Sobel(rect, cv2.CV_32F, 1, 0, ksize=3)
 
         times["bare"].append(_best_time(bare))
-        for method, score in scores.items():
-            books = locate_books(laser, sensor, plain, method=method)
-            score.add(books, truths)
-            times[method].append(
-                _best_time(lambda m=method, a=laser, b=plain: locate_books(a, sensor, b, method=m))
+        for key, score in scores.items():
+            method = "fit" if key == "laser_only" else key
+            scene_image = None if key == "laser_only" else plain
+            score.add(locate_books(laser, sensor, scene_image, method=method), truths)
+            times[key].append(
+                _best_time(
+                    lambda m=method, a=laser, b=scene_image: locate_books(a, sensor, b, method=m)
+                )
             )
     bare_ms = float(np.median(times["bare"]) * 1e3)
     report: dict[str, Any] = {
@@ -151,10 +155,11 @@ def run(args: argparse.Namespace) -> int:
         ("ms per frame pair", "ms_per_frame_pair", "{:.2f}", None),
         ("ratio to the bare passes", "ratio_to_bare", "{:.2f}", "<= 4"),
     ]
-    print(f"  {'measure':30} {'fit':>10} {'paper':>10}   target")
+    print(f"  {'measure':30} {'fit':>10} {'paper':>10} {'laser only':>11}   target")
     for label, key, fmt, target in rows:
-        values = [fmt.format(report[m][key]) for m in ("fit", "paper")]
-        print(f"  {label:30} {values[0]:>10} {values[1]:>10}   {target or ''}")
+        values = [fmt.format(report[m][key]) for m in scores]
+        print(f"  {label:30} {values[0]:>10} {values[1]:>10} {values[2]:>11}   {target or ''}")
+    print("  (fit and paper use the laser-off frame; laser only: method fit without it)")
     print("  stripe estimators on flat boards: depth error median / p95 (mm), ms")
     for name, figures in report["stripe_estimators"].items():
         print(

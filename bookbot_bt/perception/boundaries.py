@@ -26,6 +26,11 @@ GROOVE_DEPTH_M = 0.0012
 #: A surface turns a corner where its depth slope dx/dy changes by more than CORNER_TURN
 #: within 2 mm, one side being flatter than CORNER_FLAT_SLOPE (a face toward the camera).
 CORNER_TURN = 1.5
+#: Faces up to MERGE_GAP_M apart are one spine when one depth line (within MERGE_DEPTH_M)
+#: runs through both and neither facing end bends away by MERGE_BEND_M (no rounded edge).
+MERGE_GAP_M = 0.012
+MERGE_DEPTH_M = 0.0006
+MERGE_BEND_M = 0.00035
 CORNER_FLAT_SLOPE = 0.4
 
 
@@ -202,7 +207,32 @@ def spine_faces(
     if not faces:
         return []
     front = min(face.x0_m for face in faces)
-    return [face for face in faces if face.x0_m <= front + max_behind_m]
+    kept = [face for face in faces if face.x0_m <= front + max_behind_m]
+    return merge_breaks(points, kept)
+
+
+def merge_breaks(points: FloatArray, faces: list[Face]) -> list[Face]:
+    """Join neighbouring faces that are one spine with its stripe broken (a dark title):
+    one depth line runs through both and neither facing end bends away as a rounded
+    edge does."""
+    out: list[Face] = []
+    for face in faces:
+        if out and _one_spine(points, out[-1], face):
+            out[-1] = fit_face(points, out[-1].start, face.stop)
+        else:
+            out.append(face)
+    return out
+
+
+def _one_spine(points: FloatArray, left: Face, right: Face) -> bool:
+    x_a, y_a = points[left.stop - 1, 0], points[left.stop - 1, 1]
+    x_b, y_b = points[right.start, 0], points[right.start, 1]
+    if y_a - y_b > MERGE_GAP_M or abs(left.slope - right.slope) > 0.1:
+        return False
+    bend_a = x_a - left.depth_at(y_a)
+    bend_b = x_b - right.depth_at(y_b)
+    across = max(abs(left.depth_at(y_b) - x_b), abs(right.depth_at(y_a) - x_a))
+    return bool(max(bend_a, bend_b) < MERGE_BEND_M and across < MERGE_DEPTH_M)
 
 
 def paper_boundaries(points: FloatArray) -> list[Boundary]:

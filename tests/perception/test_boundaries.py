@@ -101,3 +101,16 @@ def test_a_spine_face_running_on_into_its_side_face_is_split_at_the_corner() -> 
     faces = spine_faces(pts, split_surfaces(pts))
     assert len(faces) == 2
     assert abs(pts[faces[0].stop - 1, 1] - 0.02) < 0.001
+
+
+def test_a_stripe_broken_by_a_dark_title_stays_one_spine() -> None:
+    left = _face(0.05, 0.021, 0.25)
+    right = _face(0.017, -0.01, 0.25)  # 3.5 mm without stripe, no rounded edge on either side
+    faces = spine_faces(_points(left, right), split_surfaces(_points(left, right)))
+    assert len(faces) == 1
+    # the same break with the ends bending away (rounded edges): two books
+    bent_l, bent_r = left.copy(), right.copy()
+    bent_l[-3:, 0] += [0.0004, 0.0009, 0.0016]
+    bent_r[:3, 0] += [0.0016, 0.0009, 0.0004]
+    pts = _points(bent_l, bent_r)
+    assert len(spine_faces(pts, split_surfaces(pts))) == 2
