@@ -94,7 +94,9 @@ def solve_grasp(
         raise PlanningError(
             f"cannot stand off in front of the book: {error}", phase=phase
         ) from error
-    move_in = tuple(line_path(robot, q_pre, "gripper", T_up, fixed=fixed, phase=phase))
+    line = line_path(robot, q_pre, "gripper", T_up, fixed=fixed, phase=phase)
+    # The line ends on T_up, where q_up already is: end on it, so the swing is j6 alone.
+    move_in = (*line[:-1], q_up)
     q_approach = _wrist_unturned(robot, q_pre, phase)
     return GraspGeometry(T_grasp, q_grasp, q_up, q_pre, q_approach, move_in, pull_axis)
 

@@ -158,7 +158,7 @@ class Robot:
             float(sum(q[i] for i in self.finger_indices)),
         )
 
-    def home(self, base: Sequence[float] = (0.0, 0.0, 0.0)) -> FloatArray:
+    def home(self, base: Sequence[float] | FloatArray = (0.0, 0.0, 0.0)) -> FloatArray:
         """The resting posture at a base pose, gripper closed."""
         return self.configuration(base, HOME_ARM, 0.0)
 
