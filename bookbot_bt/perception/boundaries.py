@@ -191,8 +191,10 @@ def spine_faces(
     min_width_m: float = 0.005,
     max_slope: float = 0.6,
     max_behind_m: float = 0.04,
+    merge: bool = True,
 ) -> list[Face]:
-    """The surfaces that are spine faces, left to right."""
+    """The surfaces that are spine faces, left to right; ``merge`` joins the two pieces of
+    a spine whose stripe a dark title broke (the paper's rules alone do not)."""
     faces = []
     for start, stop in surfaces:
         if stop - start < 4:
@@ -208,13 +210,13 @@ def spine_faces(
         return []
     front = min(face.x0_m for face in faces)
     kept = [face for face in faces if face.x0_m <= front + max_behind_m]
-    return merge_breaks(points, kept)
+    return merge_breaks(points, kept) if merge else kept
 
 
 def merge_breaks(points: FloatArray, faces: list[Face]) -> list[Face]:
     """Join neighbouring faces that are one spine with its stripe broken (a dark title):
-    one depth line runs through both and neither facing end bends away as a rounded
-    edge does."""
+    one depth line runs through both, nothing else is seen between them, and neither
+    facing end bends away as a rounded edge does."""
     out: list[Face] = []
     for face in faces:
         if out and _one_spine(points, out[-1], face):
@@ -229,6 +231,9 @@ def _one_spine(points: FloatArray, left: Face, right: Face) -> bool:
     x_b, y_b = points[right.start, 0], points[right.start, 1]
     if y_a - y_b > MERGE_GAP_M or abs(left.slope - right.slope) > 0.1:
         return False
+    between = points[left.stop : right.start]
+    if len(between) and np.any(np.abs(between[:, 0] - left.depth_at(y_a)) > 0.001):
+        return False  # something else is seen in the gap: it is a real one
     bend_a = x_a - left.depth_at(y_a)
     bend_b = x_b - right.depth_at(y_b)
     across = max(abs(left.depth_at(y_b) - x_b), abs(right.depth_at(y_a) - x_a))
@@ -238,7 +243,7 @@ def _one_spine(points: FloatArray, left: Face, right: Face) -> bool:
 def paper_boundaries(points: FloatArray) -> list[Boundary]:
     """The paper's boundaries of y-sorted points: one per 2-5 mm gap (or groove), and
     one edge on each side of a gap over 5 mm (or of a depth step)."""
-    faces = spine_faces(points, split_surfaces(points))
+    faces = spine_faces(points, split_surfaces(points), merge=False)
     out: list[Boundary] = []
     for left, right in itertools.pairwise(faces):
         y_a, y_b = points[left.stop - 1, 1], points[right.start, 1]

@@ -111,7 +111,7 @@ def analyse(
     order = np.argsort(-points[ok, 1], kind="stable")
     points, pixels = points[ok][order], pixels[ok][order]
     stripe_cols = stripe.cols[ok][order]
-    faces = spine_faces(points, split_surfaces(points))
+    faces = spine_faces(points, split_surfaces(points), merge=method == "fit")
     empty = Perception((), stripe, pixels, points, tuple(faces))
     if not faces:
         return empty

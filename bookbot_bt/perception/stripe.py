@@ -14,7 +14,7 @@ centre is then estimated on a window around that maximum by one of ``ESTIMATORS`
 - ``"peak"``: the integer row of the maximum (no sub-pixel step).
 
 Without a laser-off frame, the signal is the laser frame minus the cover's level beside
-the stripe in the same column (the lower of the means of 4 rows above and 4 below), and
+the stripe in the same column (the higher of the means of 4 rows above and 4 below), and
 the same share decides where a dark cover still has a stripe.
 When the laser-off frame is given, the signal is (laser - laser-off) / laser-off, the
 laser's share of the light, which the cover's albedo and its title do not change: dark
@@ -96,7 +96,8 @@ def extract_stripe(
         flank = np.arange(HALF_WINDOW + 2, HALF_WINDOW + 6)
         above = laser[np.clip(peak_rows[None, :] - flank[:, None], 0, height - 1), cols]
         below = laser[np.clip(peak_rows[None, :] + flank[:, None], 0, height - 1), cols]
-        background = np.minimum(above.mean(axis=0), below.mean(axis=0))
+        # both sides must be darker than a stripe: a title's edge is not one
+        background = np.maximum(above.mean(axis=0), below.mean(axis=0))
         diff = np.maximum(laser_win.astype(np.float64) - background[None, :], 0.0)
         ratio = diff / np.maximum(background[None, :], 8.0)
         found |= (diff.max(axis=0) >= MIN_DIFF) & (ratio.max(axis=0) >= MIN_RATIO)

@@ -56,7 +56,7 @@ def test_a_weaker_second_reflection_in_the_same_column_is_ignored() -> None:
     assert np.abs(stripe.rows - centre[stripe.cols.astype(int)]).max() < 0.5
 
 
-def test_columns_without_a_stripe_give_no_point() -> None:
+def test_columns_without_a_stripe_give_no_point() -> None:  # nor the laser-off frame
     laser, plain, _ = _frames(400.0)
     laser[:, 300:350] = plain[:, 300:350]
     stripe = extract_stripe(laser, 200, plain)
@@ -66,12 +66,13 @@ def test_columns_without_a_stripe_give_no_point() -> None:
     assert len(extract_stripe(plain, 200)) == 0  # the laser-off frame has none
 
 
-def test_a_dark_title_does_not_break_the_stripe_when_the_laser_off_frame_is_given() -> None:
+def test_a_dark_title_does_not_break_the_stripe() -> None:
     albedo = np.ones((H, W))
-    albedo[:, 200:260] = 0.4  # dark ink across the stripe
+    albedo[:, 200:260] = 0.4  # dark ink across the stripe: the laser frame stays below 200
     laser, plain, centre = _frames(250.0, albedo=albedo)
-    alone = extract_stripe(laser, 200)
-    assert not set(alone.cols.astype(int).tolist()) & set(range(205, 255))
+    assert laser[:, 205:255].max() < 200
+    alone = extract_stripe(laser, 200)  # the cover's level beside the stripe tells
+    assert set(range(200, 260)) <= set(alone.cols.astype(int).tolist())
     both = extract_stripe(laser, 200, plain)
     assert set(range(200, 260)) <= set(both.cols.astype(int).tolist())
     ink = (both.cols >= 200) & (both.cols < 260)
