@@ -89,3 +89,45 @@ def test_ground_truth_lists_books_left_to_right_with_their_thickness(
     for t in truths:
         assert math.isclose(t.thickness, scene.books[t.index].thickness_m)
         assert t.col_left < t.col_right
+
+
+def test_random_shelves_hold_books_of_the_issue_without_overlaps() -> None:
+    for seed in range(5):
+        scene = random_shelf(np.random.default_rng(seed))
+        assert len(scene.books) >= 10
+        for book in scene.books:
+            assert 0.012 <= book.thickness_m <= 0.050
+            assert 0.2 <= book.height_m <= 0.31
+            assert abs(book.lean) <= math.radians(25.0) + 1e-9
+            corners = book.corners()
+            assert corners[:, 2].min() > -1e-9  # standing on the board
+            assert abs(corners[:, 1]).max() <= scene.shelf_length_m / 2
+        # neighbours do not overlap at the board, listed left (+y) to right
+        for left, right in zip(scene.books[:-1], scene.books[1:], strict=True):
+            low_left = left.corners()[left.corners()[:, 2] < 1e-6, 1].min()
+            low_right = right.corners()[right.corners()[:, 2] < 1e-6, 1].max()
+            assert low_right <= low_left + 1e-9
+
+
+def test_a_ghost_reflection_adds_a_weaker_second_stripe(sensor: SensorModel) -> None:
+    scene = _one_book_scene()
+    T = scan_pose(0.0)
+    (truth,) = ground_truth(scene, T, sensor)
+    col = round(0.5 * (truth.col_left + truth.col_right))
+    clean = RenderOptions(noise_sigma=0.0)
+    ghosted = RenderOptions(
+        noise_sigma=0.0, ghost_gain=0.4, ghost_shift_px=20, ghost_cols=(col - 5, col + 5)
+    )
+    a, _ = render_pair(scene, T, sensor, np.random.default_rng(0), clean)
+    b, _ = render_pair(scene, T, sensor, np.random.default_rng(0), ghosted)
+    row = round(truth.row)
+    assert int(b[row + 20, col]) - int(a[row + 20, col]) > 30
+    assert int(b[row + 20, col]) < int(b[row, col])
+    assert int(b[row + 20, col + 15]) == int(a[row + 20, col + 15])  # only in its columns
+
+
+def test_a_moved_book_keeps_its_title(sensor: SensorModel) -> None:
+    book = BookBox(translation(0.0, 0.0, 0.0), 0.03, 0.25, 0.18, title_seed=5)
+    moved = book.moved(translation(0.001, 0.02, 0.0))
+    assert np.array_equal(book.texture, moved.texture)
+    assert moved.T_shelf_book[1, 3] == 0.02
