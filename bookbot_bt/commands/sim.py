@@ -5,6 +5,11 @@ robot from its start along the route graph to the shelf, puts the camera in the 
 (the kinematics package's `plan_scan_pose`) and writes ``laser_on.png``, ``laser_off.png``
 (the frames the camera gives there), ``library.png`` (the library from above with the
 robot and the path it drove) and ``books.json`` (the true poses of the board's books).
+
+``bookbot sim render --record run.jsonl --at 120 --at 300 -o DIR`` re-runs a recorded
+simulated run (the simulation is deterministic: same tree, parameters, seed and tick rate
+give the same run) up to each tick and writes ``tick_0120_laser_on.png``,
+``..._laser_off.png``, ``..._library.png`` and ``..._truth.json`` as things stood there.
 """
 
 from __future__ import annotations
@@ -39,10 +44,28 @@ def register(subparsers: Any) -> None:
         "--y-m", type=float, default=0.0, metavar="Y", help="camera position along the shelf, m"
     )
     render.add_argument("--config", metavar="robot.yaml", help="robot configuration")
+    render.add_argument(
+        "--record",
+        metavar="FILE",
+        help="instead: re-run a recorded simulated run (same tree, parameters, seed, rate) "
+        "and render its frames at the ticks given with --at",
+    )
+    render.add_argument(
+        "--at", type=int, action="append", default=[], metavar="TICK", help="a tick of --record"
+    )
     render.set_defaults(handler=handle_render)
 
 
 def handle_render(args: argparse.Namespace) -> int:
+    if args.record:
+        return _render_recording(args)
+    if args.at:
+        print("bookbot: --at needs --record", file=sys.stderr)
+        return 2
+    return _render_shelf(args)
+
+
+def _render_shelf(args: argparse.Namespace) -> int:
     import cv2
     import numpy as np
 
@@ -120,4 +143,78 @@ def handle_render(args: argparse.Namespace) -> int:
         f"{shelf.id}/{args.board}: {len(books)} books, seed {world.settings.seed}, "
         f"drove {world.base.travelled_m:.2f} m in {world.now_s:.1f} s of clock"
     )
+    return 0
+
+
+def _render_recording(args: argparse.Namespace) -> int:
+    import hashlib
+
+    import cv2
+
+    from bookbot_bt.config import load_config
+    from bookbot_bt.loader import resolve_tree
+    from bookbot_bt.record import read_recording
+    from bookbot_bt.runner import RunOptions, run_tree
+    from drivers.sim.topdown import draw_library
+
+    recording = read_recording(args.record)
+    header = recording.header
+    if header.get("seed") is None:
+        print(f"bookbot: {args.record}: not a simulated run (no seed)", file=sys.stderr)
+        return 2
+    last = (
+        int(recording.end["ticks"])
+        if recording.end
+        else max((int(t["tick"]) for t in recording.ticks), default=0)
+    )
+    ticks = sorted(set(args.at))
+    if not ticks or ticks[0] < 1 or ticks[-1] > last:
+        print(f"bookbot: give --at ticks between 1 and {last}", file=sys.stderr)
+        return 2
+    tree = str(header["tree"])
+    text = resolve_tree(tree).read_text()
+    if hashlib.sha256(text.encode()).hexdigest() != header.get("sha256"):
+        print(f"bookbot: warning: {tree} changed since the recording", file=sys.stderr)
+    out = Path(args.output)
+    out.mkdir(parents=True, exist_ok=True)
+    config = load_config(args.config).with_sim(seed=int(header["seed"]))
+    for tick in ticks:
+        captured: dict[str, Any] = {}
+
+        def keep(drivers: Any, _blackboard: Any, captured: dict[str, Any] = captured) -> None:
+            world = drivers.world
+            laser, plain = world.camera.render_pair(world.hand()["camera"])
+            captured.update(laser=laser, plain=plain, top=draw_library(world), truth=world.truth())
+
+        run_tree(
+            tree,
+            dict(header.get("parameters", {})),
+            RunOptions(
+                config=config,
+                rate_hz=float(header.get("rate_hz", 20.0)),
+                display="quiet",
+                max_ticks=tick,
+                on_finish=keep,
+            ),
+        )
+        stem = out / f"tick_{tick:04d}"
+        cv2.imwrite(f"{stem}_laser_on.png", captured["laser"])
+        cv2.imwrite(f"{stem}_laser_off.png", captured["plain"])
+        cv2.imwrite(f"{stem}_library.png", captured["top"])
+        truth = captured["truth"]
+        summary = {
+            "tick": tick,
+            "clock_s": round(truth.time_s, 3),
+            "base": [
+                round(truth.base_pose.x, 4),
+                round(truth.base_pose.y, 4),
+                round(truth.base_pose.yaw, 4),
+            ],
+            "in_gripper": [b.id for b in truth.in_gripper],
+            "holding": truth.holding,
+            "on_floor": [b.id for b in truth.on_floor],
+            "events": list(truth.events),
+        }
+        Path(f"{stem}_truth.json").write_text(json.dumps(summary, indent=2) + "\n")
+        print(f"{stem}_*.png, {stem}_truth.json (clock {truth.time_s:.2f} s)")
     return 0

@@ -35,3 +35,19 @@ def test_bad_input_exits_2(
 ) -> None:
     assert main(["sim", "render", "-o", str(tmp_path), *argv]) == 2
     assert capsys.readouterr().err.strip()
+
+
+def test_a_recorded_run_is_rendered_at_chosen_ticks(tmp_path: Path) -> None:
+    record = tmp_path / "run.jsonl"
+    main(["run", "fetch_book", "--seed", "1", "--quiet", "--timeout", "3", "--record", str(record)])
+    first, second = tmp_path / "a", tmp_path / "b"
+    argv = ["sim", "render", "--record", str(record), "--at", "20", "--at", "50"]
+    assert main([*argv, "-o", str(first)]) == 0
+    assert main([*argv, "-o", str(second)]) == 0
+    for name in ("tick_0020_laser_on.png", "tick_0050_library.png", "tick_0050_truth.json"):
+        assert (first / name).read_bytes() == (second / name).read_bytes()
+    early = json.loads((first / "tick_0020_truth.json").read_text())
+    later = json.loads((first / "tick_0050_truth.json").read_text())
+    assert early["clock_s"] < later["clock_s"]
+    assert early["base"] != later["base"]  # the base is driving to the shelf
+    assert main([*argv[:4], "--at", "100000", "-o", str(first)]) == 2
