@@ -5,6 +5,8 @@ from __future__ import annotations
 from skills.spec import Param, SkillSpec
 from skills.support.arm import EXECUTED_KEY, PLAN_KEY, ArmSkill
 from skills.support.books import ShelfBook
+from skills.support.context import shelf_place
+from skills.support.planner import ShelfPlace
 from skills.support.steps import SkillFailed, Steps
 
 
@@ -29,7 +31,11 @@ class AlignHand(ArmSkill):
                 description="finger clearance the plan leaves beside the book",
             ),
         },
-        reads={"/target/book": "the target's pose-feature"},
+        reads={
+            "/target/book": "the target's pose-feature",
+            "/shelf/id": "the shelf scanned",
+            "/shelf/board": "the board scanned",
+        },
         writes={
             PLAN_KEY: "the extraction plan (skills.support.planner.ArmPlan)",
             EXECUTED_KEY: "the plan's phases run so far",
@@ -37,6 +43,12 @@ class AlignHand(ArmSkill):
         },
         uses_robot=True,
     )
+
+    def shelf(self) -> ShelfPlace:
+        shelf, board = self.read("/shelf/id"), self.read("/shelf/board")
+        if shelf is None or board is None:
+            raise SkillFailed("no scanned shelf on the blackboard (scan_shelf first)")
+        return shelf_place(self.config, str(shelf), int(board))
 
     def steps(self) -> Steps:
         book = self.read("/target/book")
@@ -49,6 +61,7 @@ class AlignHand(ArmSkill):
             self.base_pose(),
             self.q_arm(),
             margin_m=float(self.params["margin_m"]),
+            shelf=self.shelf(),
         )
         self.write(PLAN_KEY, plan)
         self.write(EXECUTED_KEY, [])

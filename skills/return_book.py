@@ -5,6 +5,7 @@ from __future__ import annotations
 from skills.spec import Param, SkillSpec
 from skills.support.arm import EXECUTED_KEY, PLAN_KEY, ArmSkill
 from skills.support.books import ShelfBook, View, whole
+from skills.support.context import shelf_place
 from skills.support.gaps import gap_at, slot_pose
 from skills.support.steps import SkillFailed, Steps
 
@@ -14,8 +15,8 @@ class ReturnBook(ArmSkill):
 
     Needs a fresh scan of the board (``/shelf/books``) to find the gap the book left:
     FAILURE when a book now stands there or the gap is too narrow. The kinematics plan
-    the reverse of the extraction ("approach", "insert" by joint 6, then "retreat" after
-    the fingers open); the target is cleared once the book is back.
+    the reverse of the extraction ("approach", "lower", "insert", then "swing_up" by
+    joint 6 and "retreat" after the fingers open); the target is cleared once the book is back.
     """
 
     spec = SkillSpec(
@@ -33,6 +34,8 @@ class ReturnBook(ArmSkill):
             "/target/book": "where the book was taken from",
             "/shelf/books": "a fresh scan of the board",
             "/shelf/views": "the views of that scan",
+            "/shelf/id": "the shelf scanned",
+            "/shelf/board": "the board scanned",
         },
         writes={
             PLAN_KEY: "the return plan (skills.support.planner.ArmPlan)",
@@ -67,17 +70,23 @@ class ReturnBook(ArmSkill):
         y_m = min(max(target.y_center_m, gap.y_right_m + half), gap.y_left_m - half)
         view = min(views, key=lambda v: abs(v.y_m - y_m))
         slot = slot_pose(view, y_m, width_m, target.spine_x_m)
+        shelf, board = self.read("/shelf/id"), self.read("/shelf/board")
         plan = self.planner().insertion(
-            slot, view.T_world_camera, self.base_pose(), self.q_arm(), margin_m=margin_m
+            slot,
+            view.T_world_camera,
+            self.base_pose(),
+            self.q_arm(),
+            margin_m=margin_m,
+            shelf=shelf_place(self.config, str(shelf), int(board)),
         )
         self.write(PLAN_KEY, plan)
         self.write(EXECUTED_KEY, [])
-        yield from self.run_phases(plan, ["approach", "insert"])
+        yield from self.run_phases(plan, ["approach", "lower", "insert"])
         open_m = width_m + float(self.params["open_margin_m"])
         yield from self.await_goal(
             gripper, lambda: gripper.open_to(open_m), f"letting go at {open_m * 1e3:.0f} mm"
         )
-        yield from self.run_phases(plan, ["retreat"])
+        yield from self.run_phases(plan, ["swing_up", "retreat"])
         self.write("/target/book", None)
         self.write("/target/first", None)
         self.feedback_message = f"book back at shelf y {y_m * 1e3:+.0f} mm"

@@ -15,6 +15,7 @@ from skills.support.steps import SkillFailed
 if TYPE_CHECKING:
     from bookbot_bt.library import LibraryMap
     from bookbot_bt.perception.sensor import SensorModel
+    from skills.support.planner import ShelfPlace
 
 
 def library_map(config: Any) -> LibraryMap:
@@ -45,6 +46,19 @@ def _sensor(path: str) -> SensorModel:
     from bookbot_bt.perception.sensor import SensorModel
 
     return SensorModel.from_yaml(path)
+
+
+def shelf_place(config: Any, shelf_id: str, board: int) -> ShelfPlace:
+    """The board of the map as the planner's collision model needs it."""
+    from skills.support.planner import ShelfPlace
+
+    shelf = library_map(config).shelf(shelf_id)
+    return ShelfPlace(
+        T_world_shelf=shelf.T_world_shelf(board),
+        length_m=shelf.length_m,
+        depth_m=shelf.depth_m,
+        clearance_m=shelf.board(board).clearance_m,
+    )
 
 
 def require(value: Any, what: str) -> Any:

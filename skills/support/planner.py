@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 EXTRACTION_PHASES = ("approach", "open", "swing_down", "grasp", "pull", "lift", "carry")
 
 #: The phases of putting a book back.
-RETURN_PHASES = ("approach", "insert", "release", "retreat")
+RETURN_PHASES = ("approach", "lower", "insert", "release", "swing_up", "retreat")
 
 
 @dataclass(frozen=True, eq=False)
@@ -46,6 +46,21 @@ class ArmPlan:
 
     def phase(self, name: str) -> JointTrajectory | None:
         return self.phases.get(name)
+
+
+@dataclass(frozen=True, eq=False)
+class ShelfPlace:
+    """The board a plan works at, for the planner's collision model.
+
+    Attributes:
+        T_world_shelf: 4 x 4 pose of the board's shelf frame.
+        length_m, depth_m: of the board; clearance_m: free height above it.
+    """
+
+    T_world_shelf: FloatArray
+    length_m: float
+    depth_m: float
+    clearance_m: float
 
 
 @runtime_checkable
@@ -81,6 +96,7 @@ class Planner(Protocol):
         q_arm: FloatArray,
         *,
         margin_m: float,
+        shelf: ShelfPlace,
     ) -> ArmPlan:
         """The paper's extraction of a book seen from ``T_world_camera``, from ``q_arm``."""
         ...
@@ -93,6 +109,7 @@ class Planner(Protocol):
         q_arm: FloatArray,
         *,
         margin_m: float,
+        shelf: ShelfPlace,
     ) -> ArmPlan:
         """Putting the held book back where ``book`` was seen (joint 6 inserts it)."""
         ...

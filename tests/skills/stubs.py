@@ -283,6 +283,7 @@ class StubPlanner:
         q_arm: FloatArray,
         *,
         margin_m: float,
+        shelf: object,
     ) -> ArmPlan:
         self.extractions.append(book)
         return self._plan(("approach", "swing_down", "pull", "lift"), q_arm, "extraction")
@@ -295,9 +296,11 @@ class StubPlanner:
         q_arm: FloatArray,
         *,
         margin_m: float,
+        shelf: object,
     ) -> ArmPlan:
         self.insertions.append(book)
-        return self._plan(("approach", "insert", "retreat"), q_arm, "return")
+        phases = ("approach", "lower", "insert", "swing_up", "retreat")
+        return self._plan(phases, q_arm, "return")
 
     def named_pose(self, name: str) -> FloatArray:
         self._check()

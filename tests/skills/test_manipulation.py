@@ -365,7 +365,7 @@ def test_return_book_inserts_into_the_gap_and_lets_go(rig: Rig, target: ShelfBoo
     slot = rig.planner.insertions[0]
     assert abs(slot.y_left - slot.y_right - target.thickness_m - 0.001) < 1e-6  # type: ignore[attr-defined]
     assert rig.gripper.script.commands[-1][0] == "open_to"
-    assert blackboard("/plan/executed") == ["approach", "insert", "retreat"]
+    assert blackboard("/plan/executed") == ["approach", "lower", "insert", "swing_up", "retreat"]
     assert blackboard("/target/book") is None
 
 

@@ -1,0 +1,84 @@
+"""The trees end to end on the simulation, judged by the simulated world's ground truth.
+
+Few and bounded: each run takes a couple of seconds of wall time.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from bookbot_bt.bench.fetch_book import BASELINE_TREE, choose_target, judge, trial
+from bookbot_bt.runner import RunOptions, run_tree
+from drivers.sim.geometry import extent_at
+
+pytestmark = pytest.mark.slow
+
+
+def test_fetch_book_takes_the_chosen_book_and_verifies_it() -> None:
+    result = trial("fetch_book", seed=1, shelf="B1", board=1, timeout_s=300.0)
+    assert result.tree_success and result.success
+    assert result.attempts == 1
+    assert not result.unnoticed and result.on_floor == 0
+    assert result.pick_time_s is not None and result.pick_time_s < 30.0
+
+
+def test_the_default_run_ends_with_a_result_line() -> None:
+    world: dict[str, Any] = {}
+
+    def on_finish(drivers: Any, blackboard: Any) -> None:
+        world["truth"] = drivers.world.truth()
+
+    result = run_tree("fetch_book", {}, RunOptions(display="quiet", on_finish=on_finish))
+    assert result.exit_code == 0
+    summary = result.summary()
+    assert "book 2 of B1/1" in summary and "after 1 attempt" in summary
+    held = world["truth"].in_gripper
+    assert len(held) == 1
+    target = result.blackboard["/target/book"]
+    assert abs(held[0].thickness_m - target.thickness_m) < 0.003
+
+
+def test_scan_shelf_lists_the_books_in_view_where_they_are() -> None:
+    truth: dict[str, Any] = {}
+
+    def on_finish(drivers: Any, blackboard: Any) -> None:
+        truth["books"] = drivers.world.board_books("B1", 1)
+
+    result = run_tree(
+        "scan_shelf",
+        {"shelf": "B1", "board": 1, "views": 1},
+        RunOptions(seed=3, display="quiet", on_finish=on_finish),
+    )
+    assert result.exit_code == 0
+    found = [b for b in result.blackboard["/shelf/books"] if not b.partial]
+    assert len(found) >= 4
+    spans = []
+    for book in truth["books"]:
+        low, high = extent_at(book.section(), np.array([0.11]))
+        spans.append((float(high[0]), float(low[0])))
+    for book in found:
+        left, right = min(spans, key=lambda s: abs(s[0] - book.y_left_m))
+        assert abs(left - book.y_left_m) < 0.003
+        assert abs(right - book.y_right_m) < 0.003
+
+
+def test_the_baseline_tree_runs_one_attempt_without_verifying(tmp_path: Any) -> None:
+    path = tmp_path / "fetch_book_once.yaml"
+    path.write_text(BASELINE_TREE)
+    target, y_m = choose_target(1, "B1", 1)
+    judged: dict[str, Any] = {}
+
+    def on_finish(drivers: Any, blackboard: Any) -> None:
+        judged.update(judge(drivers.world, target))
+
+    result = run_tree(
+        str(path),
+        {"shelf": "B1", "board": 1, "position_m": y_m, "y_m": y_m},
+        RunOptions(seed=1, display="quiet", on_finish=on_finish),
+    )
+    assert result.exit_code == 0
+    assert "/fetch/verified_s" not in result.blackboard
+    assert judged["target_in_gripper"] and not judged["others_in_gripper"]
