@@ -2,16 +2,10 @@
 
 The pipeline (issue 3): stripe per column on the distorted frame, its points undistorted
 and triangulated on the laser plane, surfaces and spine faces by the paper's gap rules,
-spine edges corrected for the rounded spine edges, inclination on the rectified image's
-vertical edges, one :class:`BookPose` per book, left to right.
-
-The rounded-edge correction (method ``"fit"``): the stripe fades on the rounded edge of
-a spine, so its last point lies on the edge's arc, ``delta`` behind the face's depth
-line. For an arc of radius ``r`` that point sits at angle ``phi`` with
-``cos(phi) = 1 - delta / r``, and the true edge lies ``r (1 - sin(phi))`` further out (in
-the laser plane, stretched by ``1 / cos(lean)``). Method ``"paper"`` keeps the paper's
-boundaries (the middle of a 2 to 5 mm gap, the stripe's end beside an empty space) and
-its rotated-rectangle inclination.
+spine edges corrected for the rounded spine edges and inclination on the rectified
+image's vertical edges (:mod:`bookbot_bt.perception.edges`), one :class:`BookPose` per
+book, left to right. Method ``"paper"`` keeps the paper's boundaries and its
+rotated-rectangle inclination as a baseline.
 """
 
 from __future__ import annotations
@@ -24,14 +18,9 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from bookbot_bt.perception.boundaries import (
-    BOUNDARY_GAP_M,
-    Face,
-    spine_faces,
-    split_surfaces,
-)
+from bookbot_bt.perception.boundaries import Face, spine_faces, split_surfaces
+from bookbot_bt.perception.edges import fit_edges, join_unsupported, paper_edges, plane_z
 from bookbot_bt.perception.frames_check import check_frame
-from bookbot_bt.perception.inclination import EdgeFit, fit_edge_slopes, paper_edge_slopes
 from bookbot_bt.perception.pose import BookPose
 from bookbot_bt.perception.sensor import SensorModel
 from bookbot_bt.perception.stripe import Stripe, extract_stripe
@@ -39,7 +28,6 @@ from bookbot_bt.perception.stripe import Stripe, extract_stripe
 FloatArray = NDArray[np.float64]
 METHODS = ("fit", "paper")
 BORDER_PX = 4
-PAPER_EDGE_THRESHOLD = 80.0
 
 
 @dataclass(frozen=True)
@@ -63,19 +51,6 @@ class Perception:
     edge_lines: tuple[tuple[tuple[float, float, float], tuple[float, float, float]], ...] = field(
         default=()
     )
-
-
-def _plane_z(sensor: SensorModel, x: FloatArray, y: FloatArray) -> FloatArray:
-    n, d = sensor.laser_normal, sensor.laser_offset_m
-    out: FloatArray = (d - n[0] * x - n[1] * y) / n[2]
-    return out
-
-
-def _arc_correction(delta_m: FloatArray, radius_m: float) -> FloatArray:
-    """How far beyond a stripe end at depth offset ``delta_m`` the true edge lies."""
-    cos_phi = np.clip(1.0 - delta_m / radius_m, 0.0, 1.0)
-    out: FloatArray = radius_m * (1.0 - np.sqrt(1.0 - cos_phi**2))
-    return out
 
 
 def analyse(
@@ -116,91 +91,39 @@ def analyse(
     if not faces:
         return empty
 
+    grad: NDArray[np.float32] = np.asarray(cv2.Sobel(rect_scene, cv2.CV_32F, 1, 0, ksize=3))
+    if method == "fit":
+        edges = fit_edges(points, faces, sensor, grad, edge_radius_m)
+        joined = join_unsupported(points, faces, edges)
+        if len(joined) < len(faces):
+            faces = joined
+            edges = fit_edges(points, faces, sensor, grad, edge_radius_m)
+    else:
+        edges = paper_edges(points, faces, sensor, grad)
     n = len(faces)
+    y_left, y_right, lean = edges.y_left, edges.y_right, edges.lean
+    a_l, a_r = edges.anchors_left, edges.anchors_right
+    # cut by the border: the stripe reaches it, or an edge lies within BORDER_PX of it
+    first_col, last_col = BORDER_PX, sensor.width - 1 - BORDER_PX
     starts = np.array([f.start for f in faces])
     stops = np.array([f.stop for f in faces]) - 1
-    y_l, y_r = points[starts, 1], points[stops, 1]
-    x_l, x_r = points[starts, 0], points[stops, 0]
-    first_col, last_col = BORDER_PX, sensor.width - 1 - BORDER_PX
-    cut_l = (stripe_cols[starts] < first_col) | (stripe_cols[starts] > last_col)
-    cut_r = (stripe_cols[stops] < first_col) | (stripe_cols[stops] > last_col)
-    if method == "fit":
-        d_l = x_l - np.array([f.depth_at(y) for f, y in zip(faces, y_l, strict=True)])
-        d_r = x_r - np.array([f.depth_at(y) for f, y in zip(faces, y_r, strict=True)])
-        corr_l = _arc_correction(d_l, edge_radius_m)
-        corr_r = _arc_correction(d_r, edge_radius_m)
-    else:
-        corr_l = corr_r = np.zeros(n)
-        # the paper's boundaries: the middle of a gap of up to 5 mm between neighbours
-        for i in range(n - 1):
-            gap = y_r[i] - y_l[i + 1]
-            if gap <= BOUNDARY_GAP_M and abs(x_r[i] - x_l[i + 1]) < 0.01:
-                mid = 0.5 * (y_r[i] + y_l[i + 1])
-                y_r[i] = y_l[i + 1] = mid
-
-    def anchors(y_edge: FloatArray) -> FloatArray:
-        x_edge = np.array([f.depth_at(y) for f, y in zip(faces, y_edge, strict=True)])
-        pts = np.column_stack([x_edge, y_edge, _plane_z(sensor, x_edge, y_edge)])
-        return sensor.to_rectified(pts)
-
-    grad: NDArray[np.float32] = np.asarray(cv2.Sobel(rect_scene, cv2.CV_32F, 1, 0, ksize=3))
-    ratio = sensor.fy / sensor.fx
-    if method == "fit":
-        a_l = anchors(y_l + corr_l)
-        a_r = anchors(y_r - corr_r)
-        fits = fit_edge_slopes(
-            grad,
-            np.concatenate([a_l[:, 0], a_r[:, 0]]),
-            np.concatenate([a_l[:, 1], a_r[:, 1]]),
-            np.concatenate([np.ones(n), -np.ones(n)]),
-        )
-        slopes = _combine(fits, n)
-        lean = np.arctan(slopes * ratio)
-        stretch = 1.0 / np.maximum(np.cos(lean), 0.3)
-        y_left = y_l + corr_l * stretch
-        y_right = y_r - corr_r * stretch
-        for i in range(n - 1):  # corrected neighbours must not overlap
-            if y_right[i] < y_left[i + 1]:
-                y_right[i] = y_left[i + 1] = 0.5 * (y_right[i] + y_left[i + 1])
-        lines = tuple(
-            (
-                (float(fits.col0[i]), float(fits.slope[i]), float(a_l[i, 1])),
-                (float(fits.col0[n + i]), float(fits.slope[n + i]), float(a_r[i, 1])),
-            )
-            for i in range(n)
-        )
-    else:
-        y_left, y_right = y_l, y_r
-        a_l, a_r = anchors(y_left), anchors(y_right)
-        binary = (np.abs(grad) > PAPER_EDGE_THRESHOLD).astype(np.uint8)
-        k, support = paper_edge_slopes(
-            binary, np.concatenate([a_l[:, 0], a_r[:, 0]]), np.concatenate([a_l[:, 1], a_r[:, 1]])
-        )
-        # a book's two boundaries: their mean, or the better supported when they disagree
-        agree = np.abs(np.arctan(k[:n]) - np.arctan(k[n:])) < math.radians(3.0)
-        better = np.where(support[:n] >= support[n:], k[:n], k[n:])
-        lean = np.arctan(np.where(agree, 0.5 * (k[:n] + k[n:]), better) * ratio)
-        lines = tuple(
-            (
-                (float(a_l[i, 0]), float(k[i]), float(a_l[i, 1])),
-                (float(a_r[i, 0]), float(k[n + i]), float(a_r[i, 1])),
-            )
-            for i in range(n)
-        )
-    a_l, a_r = anchors(y_left), anchors(y_right)
-    # cut by the border: the stripe reaches it, or an edge lies within BORDER_PX of it
-    edge_cols = sensor.distort_pixels(np.vstack([a_l, a_r]))[:, 0]
-    near = (edge_cols < BORDER_PX) | (edge_cols > sensor.width - 1 - BORDER_PX)
-    near |= ~np.isfinite(edge_cols)
-    cut_l |= near[:n]
-    cut_r |= near[n:]
+    edge_cols = np.concatenate(
+        [
+            sensor.distort_pixels(np.vstack([a_l, a_r]))[:, 0],
+            stripe_cols[starts],
+            stripe_cols[stops],
+        ]
+    )
+    near = (edge_cols < first_col) | (edge_cols > last_col) | ~np.isfinite(edge_cols)
+    cut_l = near[:n] | near[2 * n : 3 * n]
+    cut_r = near[n : 2 * n] | near[3 * n :]
     books = []
     for i, face in enumerate(faces):
         y_mid = 0.5 * (y_left[i] + y_right[i])
         x_mid = face.depth_at(y_mid)
         mid_px = sensor.to_rectified(
             np.array(
-                [[x_mid, y_mid, float(_plane_z(sensor, np.array([x_mid]), np.array([y_mid]))[0])]]
+                [[x_mid, y_mid, float(plane_z(sensor, np.array([x_mid]), np.array([y_mid]))[0])]]
             )
         )[0]
         books.append(
@@ -216,18 +139,7 @@ def analyse(
                 row=float(mid_px[1]),
             )
         )
-    return Perception(tuple(books), stripe, pixels, points, tuple(faces), lines)
-
-
-def _combine(fits: EdgeFit, n: int) -> FloatArray:
-    """One slope per book from its left (first n) and right (last n) edge lines."""
-    k_l, k_r = fits.slope[:n], fits.slope[n:]
-    w_l, w_r = fits.weight[:n], fits.weight[n:]
-    agree = np.abs(np.arctan(k_l) - np.arctan(k_r)) < math.radians(3.0)
-    mean = (w_l * k_l + w_r * k_r) / np.maximum(w_l + w_r, 1e-12)
-    best = np.where(w_l >= w_r, k_l, k_r)
-    out: FloatArray = np.where(agree, mean, best)
-    return out
+    return Perception(tuple(books), stripe, pixels, points, tuple(faces), edges.lines)
 
 
 def locate_books(

@@ -1,0 +1,187 @@
+"""Spine edges and inclination of the spine faces (steps 5 and 6 of the pipeline).
+
+Method ``"fit"``: the stripe fades on the rounded edge of a spine, so its last point lies
+on the edge's arc, ``delta`` behind the face's depth line. For an arc of radius ``r`` that
+point sits at angle ``phi`` with ``cos(phi) = 1 - delta / r``, and the true edge lies
+``r (1 - sin(phi))`` further out (in the laser plane, stretched by ``1 / cos(lean)``).
+The edges' lines in the image give the lean; two neighbouring faces whose facing edges
+have no straight image edge (fewer than ``MIN_EDGE_ROWS`` rows support a line) and one
+depth line are one spine whose stripe a title broke, and are joined.
+Method ``"paper"``: the paper's boundaries (the middle of a 2 to 5 mm gap, the stripe's
+end beside an empty space) and its rotated-rectangle inclination.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from bookbot_bt.perception.boundaries import BOUNDARY_GAP_M, MERGE_GAP_M, Face, fit_face
+from bookbot_bt.perception.inclination import EdgeFit, fit_edge_slopes, paper_edge_slopes
+from bookbot_bt.perception.sensor import SensorModel
+
+FloatArray = NDArray[np.float64]
+Line = tuple[float, float, float]
+PAPER_EDGE_THRESHOLD = 80.0
+#: An image edge line needs this many of its 72 rows to be a spine's edge.
+MIN_EDGE_ROWS = 50
+
+
+@dataclass(frozen=True)
+class Edges:
+    """The edges of n spine faces at the laser line (m, rad) and in the image (px).
+
+    Attributes:
+        y_left, y_right: the edges' y in C.
+        lean: each book's lean.
+        anchors_left, anchors_right: rectified (col, row) of the edges at the stripe (n, 2).
+        lines: per face, the rectified lines (col0, slope, row0) of its two edges.
+        support_left, support_right: rows supporting each edge line ("fit" only).
+    """
+
+    y_left: FloatArray
+    y_right: FloatArray
+    lean: FloatArray
+    anchors_left: FloatArray
+    anchors_right: FloatArray
+    lines: tuple[tuple[Line, Line], ...]
+    support_left: NDArray[np.int64]
+    support_right: NDArray[np.int64]
+
+
+def plane_z(sensor: SensorModel, x: FloatArray, y: FloatArray) -> FloatArray:
+    """z of the laser plane at (x, y) in C."""
+    n, d = sensor.laser_normal, sensor.laser_offset_m
+    out: FloatArray = (d - n[0] * x - n[1] * y) / n[2]
+    return out
+
+
+def arc_correction(delta_m: FloatArray, radius_m: float) -> FloatArray:
+    """How far beyond a stripe end at depth offset ``delta_m`` the true edge lies."""
+    cos_phi = np.clip(1.0 - delta_m / radius_m, 0.0, 1.0)
+    out: FloatArray = radius_m * (1.0 - np.sqrt(1.0 - cos_phi**2))
+    return out
+
+
+def anchors(sensor: SensorModel, faces: list[Face], y_edge: FloatArray) -> FloatArray:
+    """Rectified pixels of the faces' points at ``y_edge`` on the laser line; (n, 2)."""
+    x_edge = np.array([f.depth_at(y) for f, y in zip(faces, y_edge, strict=True)])
+    pts = np.column_stack([x_edge, y_edge, plane_z(sensor, x_edge, y_edge)])
+    return sensor.to_rectified(pts)
+
+
+def _ends(points: FloatArray, faces: list[Face]) -> tuple[FloatArray, ...]:
+    starts = np.array([f.start for f in faces])
+    stops = np.array([f.stop for f in faces]) - 1
+    return points[starts, 1], points[stops, 1], points[starts, 0], points[stops, 0]
+
+
+def combine_slopes(fits: EdgeFit, n: int) -> FloatArray:
+    """One slope per book from its left (first n) and right (last n) edge lines."""
+    k_l, k_r = fits.slope[:n], fits.slope[n:]
+    w_l, w_r = fits.weight[:n], fits.weight[n:]
+    agree = np.abs(np.arctan(k_l) - np.arctan(k_r)) < math.radians(3.0)
+    mean = (w_l * k_l + w_r * k_r) / np.maximum(w_l + w_r, 1e-12)
+    best = np.where(w_l >= w_r, k_l, k_r)
+    out: FloatArray = np.where(agree, mean, best)
+    return out
+
+
+def fit_edges(
+    points: FloatArray,
+    faces: list[Face],
+    sensor: SensorModel,
+    grad: NDArray[np.float32],
+    edge_radius_m: float,
+) -> Edges:
+    """Corrected edges and edge-line leans of the faces (method "fit")."""
+    n = len(faces)
+    y_l, y_r, x_l, x_r = _ends(points, faces)
+    d_l = x_l - np.array([f.depth_at(y) for f, y in zip(faces, y_l, strict=True)])
+    d_r = x_r - np.array([f.depth_at(y) for f, y in zip(faces, y_r, strict=True)])
+    corr_l = arc_correction(d_l, edge_radius_m)
+    corr_r = arc_correction(d_r, edge_radius_m)
+    a_l = anchors(sensor, faces, y_l + corr_l)
+    a_r = anchors(sensor, faces, y_r - corr_r)
+    fits = fit_edge_slopes(
+        grad,
+        np.concatenate([a_l[:, 0], a_r[:, 0]]),
+        np.concatenate([a_l[:, 1], a_r[:, 1]]),
+        np.concatenate([np.ones(n), -np.ones(n)]),
+    )
+    lean = np.arctan(combine_slopes(fits, n) * sensor.fy / sensor.fx)
+    stretch = 1.0 / np.maximum(np.cos(lean), 0.3)
+    y_left = y_l + corr_l * stretch
+    y_right = y_r - corr_r * stretch
+    for i in range(n - 1):  # corrected neighbours must not overlap
+        if y_right[i] < y_left[i + 1]:
+            y_right[i] = y_left[i + 1] = 0.5 * (y_right[i] + y_left[i + 1])
+    lines = tuple(
+        (
+            (float(fits.col0[i]), float(fits.slope[i]), float(a_l[i, 1])),
+            (float(fits.col0[n + i]), float(fits.slope[n + i]), float(a_r[i, 1])),
+        )
+        for i in range(n)
+    )
+    return Edges(
+        y_left,
+        y_right,
+        lean,
+        anchors(sensor, faces, y_left),
+        anchors(sensor, faces, y_right),
+        lines,
+        fits.inliers[:n],
+        fits.inliers[n:],
+    )
+
+
+def join_unsupported(points: FloatArray, faces: list[Face], edges: Edges) -> list[Face]:
+    """Join neighbours whose facing edges have no image edge line and one depth line."""
+    out = [faces[0]]
+    for i in range(1, len(faces)):
+        left, right = out[-1], faces[i]
+        y_a, y_b = points[left.stop - 1, 1], points[right.start, 1]
+        weak = max(edges.support_right[i - 1], edges.support_left[i]) < MIN_EDGE_ROWS
+        between = points[left.stop : right.start]
+        clear = not len(between) or bool(
+            np.all(np.abs(between[:, 0] - left.depth_at(y_a)) < 0.0015)
+        )
+        one_line = abs(left.depth_at(y_b) - right.depth_at(y_b)) < 0.0015
+        if weak and clear and one_line and y_a - y_b < MERGE_GAP_M:
+            out[-1] = fit_face(points, left.start, right.stop)
+        else:
+            out.append(right)
+    return out
+
+
+def paper_edges(
+    points: FloatArray, faces: list[Face], sensor: SensorModel, grad: NDArray[np.float32]
+) -> Edges:
+    """The paper's boundaries and rotated-rectangle leans of the faces."""
+    n = len(faces)
+    y_l, y_r, x_l, x_r = _ends(points, faces)
+    y_l, y_r = y_l.copy(), y_r.copy()
+    for i in range(n - 1):  # the middle of a gap of up to 5 mm between neighbours
+        if y_r[i] - y_l[i + 1] <= BOUNDARY_GAP_M and abs(x_r[i] - x_l[i + 1]) < 0.01:
+            y_r[i] = y_l[i + 1] = 0.5 * (y_r[i] + y_l[i + 1])
+    a_l, a_r = anchors(sensor, faces, y_l), anchors(sensor, faces, y_r)
+    binary = (np.abs(grad) > PAPER_EDGE_THRESHOLD).astype(np.uint8)
+    k, support = paper_edge_slopes(
+        binary, np.concatenate([a_l[:, 0], a_r[:, 0]]), np.concatenate([a_l[:, 1], a_r[:, 1]])
+    )
+    # a book's two boundaries: their mean, or the better supported when they disagree
+    agree = np.abs(np.arctan(k[:n]) - np.arctan(k[n:])) < math.radians(3.0)
+    better = np.where(support[:n] >= support[n:], k[:n], k[n:])
+    lean = np.arctan(np.where(agree, 0.5 * (k[:n] + k[n:]), better) * sensor.fy / sensor.fx)
+    lines = tuple(
+        (
+            (float(a_l[i, 0]), float(k[i]), float(a_l[i, 1])),
+            (float(a_r[i, 0]), float(k[n + i]), float(a_r[i, 1])),
+        )
+        for i in range(n)
+    )
+    none = np.zeros(n, np.int64)
+    return Edges(y_l, y_r, lean, a_l, a_r, lines, none, none.copy())
