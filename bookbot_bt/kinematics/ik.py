@@ -34,6 +34,8 @@ SEED_ITERATIONS = 25
 RANDOM_ITERATIONS = 30
 #: Ranks seeds by error (m + rad) plus this times their joint distance from q0 (rad).
 SEED_DISTANCE_WEIGHT = 0.02
+#: Starting values of j6 for the second round of closed-form seeds (rad).
+SWING_SEEDS = (-2.0, -1.0, 0.0, 1.0, 2.0)
 #: Half-width of the random base perturbation used for restarts (m, rad).
 BASE_RESTART_SPREAD = 0.3
 
@@ -273,6 +275,17 @@ def _starts(
     )
     for q in seeds:
         yield q, SEED_ITERATIONS
+    # The wrist centre of a gripper-side frame depends on j6: seed again from other j6.
+    j6 = robot.index("j6")
+    if j6 in free and robot.seeder.chain(frame_id) == "gripper":
+        for value in SWING_SEEDS:
+            other = start.copy()
+            other[j6] = value
+            for q in robot.seeder.seeds(target, frame_id, other, fixed):
+                yield (
+                    _into_limits(q, lower, upper, robot.revolute_mask & free_mask),
+                    SEED_ITERATIONS,
+                )
     for _ in range(restarts):
         q = start.copy()
         for i in free:

@@ -13,6 +13,7 @@ few iterations on the branch that respects the joint limits.
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -23,16 +24,6 @@ if TYPE_CHECKING:
 
 #: Fixed-point rounds for j6 (the wrist point moves with it).
 SWING_ROUNDS = 3
-
-
-def _rz(angle: float) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _ry(angle: float) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
 class ArmSeeder:
@@ -49,9 +40,11 @@ class ArmSeeder:
         self.a3 = float(place[self.jid["j4"]].translation[0])
         self.d5 = float(place[self.jid["j5"]].translation[0])
         self.P6 = pin.SE3(place[self.jid["j6"]])
+        self.d6 = float(self.P6.translation[0])
         self.base_joint = int(model.parents[self.jid["j1"]])
 
-    def _chain(self, frame_id: int) -> str:
+    def chain(self, frame_id: int) -> str:
+        """ "hand" for a frame fixed to the hand, "gripper" past j6, "" otherwise."""
         model = self.robot.model
         joint = model.frames[frame_id].parentJoint
         while joint > 0:
@@ -66,7 +59,7 @@ class ArmSeeder:
         self, target: Any, frame_id: int, q0: np.ndarray, fixed: set[int]
     ) -> list[np.ndarray]:
         """Seeds for ``target`` of frame ``frame_id``; base and fingers as in ``q0``."""
-        chain = self._chain(frame_id)
+        chain = self.chain(frame_id)
         if not chain:
             return []
         robot, model, data = self.robot, self.robot.model, self.robot.data
@@ -101,57 +94,46 @@ class ArmSeeder:
         wrist: float,
         j6: float,
     ) -> list[float]:
+        p = np.asarray(T_j1_parent.translation)
+        R_parent = np.asarray(T_j1_parent.rotation)
         if chain == "hand":
-            return self._solve(T_j1_parent, T_j1_parent, chain, shoulder_flip, elbow, wrist)
-        P6_inverse = self.P6.inverse()
+            j1, j2, j3, R_link3 = self._arm(p, shoulder_flip, elbow)
+            # R = Rx(j4) Ry(j5)
+            R = R_link3.T @ R_parent
+            return [j1, j2, j3, math.atan2(R[2, 1], R[1, 1]), math.atan2(R[0, 2], R[0, 0]), 0.0]
+        d6 = self.d6
         angles: list[float] = []
         for _ in range(SWING_ROUNDS):
-            T_hand = T_j1_parent * pin.SE3(_rz(-j6), np.zeros(3)) * P6_inverse
-            angles = self._solve(T_hand, T_j1_parent, chain, shoulder_flip, elbow, wrist)
-            j6 = angles[5]
+            # The hand's x is the gripper's x turned back by j6 about z.
+            hand_x = R_parent[:, 0] * math.cos(j6) - R_parent[:, 1] * math.sin(j6)
+            j1, j2, j3, R_link3 = self._arm(p - d6 * hand_x, shoulder_flip, elbow)
+            # R = Rx(j4) Ry(j5) Rz(j6), X-Y-Z angles (j6's placement carries no rotation).
+            R = R_link3.T @ R_parent
+            j5 = math.asin(min(1.0, max(-1.0, float(R[0, 2]))))
+            if wrist < 0:
+                j5 = (math.pi - j5) if j5 >= 0 else (-math.pi - j5)
+            cb = math.cos(j5)
+            j4 = math.atan2(-R[1, 2] / cb, R[2, 2] / cb)
+            j6 = math.atan2(-R[0, 1] / cb, R[0, 0] / cb)
+            angles = [j1, j2, j3, j4, j5, j6]
         return angles
 
-    def _solve(
-        self,
-        T_hand: Any,
-        T_parent: Any,
-        chain: str,
-        shoulder_flip: bool,
-        elbow: float,
-        wrist: float,
-    ) -> list[float]:
-        # The wrist centre: j5's origin, on j4's axis, a3 + d5 from the elbow.
-        v = np.asarray(T_hand.translation) - self.shoulder
-        j1 = float(np.arctan2(v[1], v[0]))
-        r = float(np.hypot(v[0], v[1]))
+    def _arm(
+        self, wrist_centre: np.ndarray, shoulder_flip: bool, elbow: float
+    ) -> tuple[float, float, float, np.ndarray]:
+        """j1, j2, j3 that put j5's origin on ``wrist_centre``, and link 3's rotation."""
+        vx, vy, z = (float(c) for c in wrist_centre - self.shoulder)
+        j1 = math.atan2(vy, vx)
+        r = math.hypot(vx, vy)
         if shoulder_flip:
-            j1 = j1 + np.pi if j1 < 0 else j1 - np.pi
+            j1 = j1 + math.pi if j1 < 0 else j1 - math.pi
             r = -r
-        z = float(v[2])
-        a3 = self.a3 + self.d5
-        c3 = (r * r + z * z - self.a2**2 - a3**2) / (2 * self.a2 * a3)
-        t3 = elbow * float(np.arccos(np.clip(c3, -1.0, 1.0)))
-        inner = np.arctan2(a3 * np.sin(t3), self.a2 + a3 * np.cos(t3))
-        t2 = float(np.arctan2(z, r) - inner)
+        a2, a3 = self.a2, self.a3 + self.d5
+        c3 = (r * r + z * z - a2 * a2 - a3 * a3) / (2 * a2 * a3)
+        t3 = elbow * math.acos(min(1.0, max(-1.0, c3)))
+        t2 = math.atan2(z, r) - math.atan2(a3 * math.sin(t3), a2 + a3 * math.cos(t3))
         j2, j3 = -t2, -t3
-        R_link3 = _rz(j1) @ _ry(j2 + j3)
-        if chain == "hand":
-            # R = Rx(j4) Ry(j5)
-            R = R_link3.T @ np.asarray(T_hand.rotation)
-            return [
-                j1,
-                j2,
-                j3,
-                float(np.arctan2(R[2, 1], R[1, 1])),
-                float(np.arctan2(R[0, 2], R[0, 0])),
-                0.0,
-            ]
-        # R = Rx(j4) Ry(j5) Rz(j6), X-Y-Z angles (P6 carries no rotation here).
-        R = R_link3.T @ np.asarray(T_parent.rotation) @ self.P6.rotation.T
-        j5 = float(np.arcsin(np.clip(R[0, 2], -1.0, 1.0)))
-        if wrist < 0:
-            j5 = (np.pi - j5) if j5 >= 0 else (-np.pi - j5)
-        cb = np.cos(j5)
-        j4 = float(np.arctan2(-R[1, 2] / cb, R[2, 2] / cb))
-        j6 = float(np.arctan2(-R[0, 1] / cb, R[0, 0] / cb))
-        return [j1, j2, j3, j4, j5, j6]
+        c1, s1 = math.cos(j1), math.sin(j1)
+        cp, sp = math.cos(j2 + j3), math.sin(j2 + j3)
+        R_link3 = np.array([[c1 * cp, -s1, c1 * sp], [s1 * cp, c1, s1 * sp], [-sp, 0.0, cp]])
+        return j1, j2, j3, R_link3
