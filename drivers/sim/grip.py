@@ -9,10 +9,11 @@ area of its inner face whose rays meet a book within ``compliance_m`` of the fir
 contact (the pads' give), so a book tilted against the pads, or caught only at a corner,
 gives a small patch.
 
-A grasp is *clean* when exactly one book is between the fingers and both patches are at
-least ``min_patch_m2``; it then holds while the pads' friction ``2 * friction * force``
-carries the book's weight. Any other grasp is *off-centre*: the board still carries the
-book, but once the book leaves the board it slips out of the fingers and falls.
+A grasp is *clean* when both patches are at least ``min_patch_m2`` (the world adds: no
+finger tipped the book during this approach, and the pads' friction ``2 * friction *
+force`` carries the weight); it then holds, two books squeezed together as a stack. Any
+other grasp is *off-centre*: the board still carries the book, but once the book leaves
+the board it slips out of the fingers and falls.
 """
 
 from __future__ import annotations
@@ -50,9 +51,13 @@ class GripResult:
     patch_right_m2: float
 
     def clean(self, min_patch_m2: float) -> bool:
-        """One book, both patches large enough."""
+        """Something between the fingers and both patches large enough.
+
+        Two books squeezed together count too: they come out as a stack (a wrong grasp
+        that only a check of the width can tell).
+        """
         return (
-            len(self.books) == 1
+            bool(self.books)
             and self.patch_left_m2 >= min_patch_m2
             and self.patch_right_m2 >= min_patch_m2
         )

@@ -128,11 +128,15 @@ class GraspRig:
     ) -> None:
         """Open, come down over ``book`` (offset sideways) until the fingertips are
         ``depth_m`` below its top, grasp, pull out 0.3 m."""
-        w = self.world
         y = float(book.T_shelf_book[1, 3]) + offset_m
-        x = book.spine_x_m + 0.02
-        top = book.height_m
-        w.gripper.open_to(book.thickness_m + margin_m)
+        self.attempt_at(
+            y, book.spine_x_m + 0.02, book.height_m, book.thickness_m + margin_m, depth_m
+        )
+
+    def attempt_at(self, y: float, x: float, top: float, opening_m: float, depth_m: float) -> None:
+        """The same at shelf (x, y) over books ``top`` high, with the fingers ``opening_m``."""
+        w = self.world
+        w.gripper.open_to(opening_m)
         run(w, 3.0, w.gripper)
         w.place_robot(w.base.true_pose, self.solve(x, y, top + 0.03))
         down = [(x, y, top + 0.03 - (0.03 + depth_m) * k / 8) for k in range(1, 9)]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from drivers.sim.books import SimBook
@@ -137,3 +139,28 @@ def test_the_same_seed_gives_the_same_outcome(make_world: WorldFactory) -> None:
         poses = {b.id: b.T_world_book.tobytes() for b in truth.books.values()}
         outcomes.append((truth.events, poses, truth.gripper_width_m, world.arm.q.tobytes()))
     assert outcomes[0] == outcomes[1]
+
+
+def test_two_books_squeezed_together_come_out_as_a_stack(make_world: WorldFactory) -> None:
+    world = make_world(seed=0, waver_mm=0.0)
+    rig = GraspRig(world, "A1", 1)
+    books = world.board_books("A1", 1)
+    pair = next(
+        (a, b)
+        for a, b in itertools.pairwise(books)
+        if abs(lean_of(a.T_shelf_book)) < 1e-9
+        and abs(lean_of(b.T_shelf_book)) < 1e-9
+        and abs(a.section()[:, 0].min() - b.section()[:, 0].max()) < 1e-6  # touching
+        and a.thickness_m + b.thickness_m < 0.06
+        and abs(a.height_m - b.height_m) < 0.04
+    )
+    left_face = pair[0].section()[:, 0].max()
+    right_face = pair[1].section()[:, 0].min()
+    width = left_face - right_face
+    x = max(pair[0].spine_x_m, pair[1].spine_x_m) + 0.02
+    top = min(pair[0].height_m, pair[1].height_m)
+    rig.attempt_at(0.5 * (left_face + right_face), x, top, width + 0.003, 0.05)
+    truth = world.truth()
+    assert sorted(b.id for b in truth.in_gripper) == sorted(b.id for b in pair)
+    assert truth.holding and truth.grasp_clean
+    assert abs(world.gripper.width() - width) < 1e-3
