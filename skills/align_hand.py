@@ -15,7 +15,7 @@ class AlignHand(ArmSkill):
 
     The plan (section 3.2) comes from the kinematics: the hand in front of the book at the
     book's lean, then the later phases that `open_gripper`, `swing_down`, `grasp` and
-    `extract` run. Each run counts one attempt (``/fetch/attempts``).
+    `extract` run.
     """
 
     spec = SkillSpec(
@@ -39,7 +39,6 @@ class AlignHand(ArmSkill):
         writes={
             PLAN_KEY: "the extraction plan (skills.support.planner.ArmPlan)",
             EXECUTED_KEY: "the plan's phases run so far",
-            "/fetch/attempts": "how many times the hand approached a book in this run",
         },
         uses_robot=True,
     )
@@ -54,7 +53,6 @@ class AlignHand(ArmSkill):
         book = self.read("/target/book")
         if not isinstance(book, ShelfBook):
             raise SkillFailed("no target book on the blackboard (locate_spine first)")
-        self.write("/fetch/attempts", int(self.read("/fetch/attempts", 0) or 0) + 1)
         plan = self.planner().extraction(
             book.pose,
             book.view.T_world_camera,

@@ -85,6 +85,8 @@ class LocateSpine(Skill):
             if isinstance(found, str):
                 return self._fail(found)
             chosen = found
+        if chosen.thickness_m > float(self.params["max_thickness_m"]):
+            return self._fail(f"the book is {chosen.thickness_m * 1e3:.0f} mm thick, too thick")
         first = self.read("/target/first")
         if isinstance(first, ShelfBook):
             off_m = abs(chosen.thickness_m - first.thickness_m)
@@ -95,8 +97,6 @@ class LocateSpine(Skill):
                 )
         else:
             self.write("/target/first", chosen)
-        if chosen.thickness_m > float(self.params["max_thickness_m"]):
-            return self._fail(f"the book is {chosen.thickness_m * 1e3:.0f} mm thick, too thick")
         index = books.index(chosen)
         self.write("/target/book", chosen)
         self.write("/target/index", index)

@@ -41,6 +41,7 @@ class ScanShelf(ScanningSkill):
             "settle_s": Param(
                 float, 0.05, unit="s", low=0.0, high=1.0, description="wait after a laser switch"
             ),
+            "attempt": Param(bool, False, description="this scan starts a fetch attempt: count it"),
         },
         reads={"/nav/shelf": "the shelf the base stands at"},
         writes={
@@ -48,11 +49,14 @@ class ScanShelf(ScanningSkill):
             "/shelf/board": "the board scanned",
             "/shelf/books": "the merged books, left to right (skills.support.books.ShelfBook)",
             "/shelf/views": "the views taken (skills.support.books.View)",
+            "/fetch/attempts": "fetch attempts started in this run (scans with attempt: true)",
         },
         uses_robot=True,
     )
 
     def steps(self) -> Steps:
+        if bool(self.params["attempt"]):
+            self.write("/fetch/attempts", int(self.read("/fetch/attempts", 0) or 0) + 1)
         shelf = str(self.params["shelf"]) or str(self.read("/nav/shelf", "") or "")
         if not shelf:
             raise SkillFailed("no shelf given and navigate has not brought us to one")

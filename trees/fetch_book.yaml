@@ -31,7 +31,7 @@ root:
                 - sequence:
                     name: One attempt
                     children:
-                      - scan_shelf: {name: Scan, board: $board, views: $views}
+                      - scan_shelf: {name: Scan, board: $board, views: $views, attempt: true}
                       - locate_spine:
                           name: Locate spine
                           by: $by

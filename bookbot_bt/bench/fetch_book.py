@@ -38,7 +38,7 @@ root:
     name: Fetch book once
     children:
       - navigate: {name: Drive to shelf, shelf: $shelf, y_m: $y_m}
-      - scan_shelf: {name: Scan, board: $board}
+      - scan_shelf: {name: Scan, board: $board, attempt: true}
       - locate_spine: {name: Locate spine, by: position, position_m: $position_m}
       - align_hand: {name: Align hand}
       - open_gripper: {name: Open gripper}

@@ -59,10 +59,7 @@ def test_align_plans_and_runs_the_approach(rig: Rig, target: ShelfBook) -> None:
     aligned(rig)
     assert rig.planner.extractions == [target.pose]
     assert blackboard("/plan/executed") == ["approach"]
-    assert blackboard("/fetch/attempts") == 1
     assert len(follows(rig)) == 1
-    aligned(rig)
-    assert blackboard("/fetch/attempts") == 2
 
 
 def test_align_without_a_target_fails(rig: Rig) -> None:

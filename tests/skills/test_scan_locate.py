@@ -59,6 +59,13 @@ def test_navigate_then_scan_uses_the_shelf_navigate_reached(rig: Rig) -> None:
     root = rig.tree(Navigate("nav", {"shelf": "A1"}), ScanShelf("scan", {}))
     assert rig.run(root)[-1] == Status.SUCCESS
     assert blackboard("/shelf/id") == "A1"
+    assert blackboard("/fetch/attempts") is None
+
+
+def test_a_scan_that_starts_an_attempt_counts_it(rig: Rig) -> None:
+    for count in (1, 2):
+        assert scanned(rig, views=1, attempt=True)[-1] == Status.SUCCESS
+        assert blackboard("/fetch/attempts") == count
 
 
 def test_no_books_is_a_failure(rig: Rig) -> None:
