@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from bookbot_bt.perception.boundaries import BOUNDARY_GAP_M, MERGE_GAP_M, Face, fit_face
+from bookbot_bt.perception.boundaries import BOUNDARY_GAP_M, Face, fit_face
 from bookbot_bt.perception.inclination import EdgeFit, fit_edge_slopes, paper_edge_slopes
 from bookbot_bt.perception.sensor import SensorModel
 
@@ -28,6 +28,8 @@ Line = tuple[float, float, float]
 PAPER_EDGE_THRESHOLD = 80.0
 #: An image edge line needs this many of its 72 rows to be a spine's edge.
 MIN_EDGE_ROWS = 50
+#: The widest stripe break (a title's dark letters) joined on image evidence, m.
+JOIN_GAP_M = 0.03
 
 
 @dataclass(frozen=True)
@@ -150,7 +152,7 @@ def join_unsupported(points: FloatArray, faces: list[Face], edges: Edges) -> lis
             np.all(np.abs(between[:, 0] - left.depth_at(y_a)) < 0.0015)
         )
         one_line = abs(left.depth_at(y_b) - right.depth_at(y_b)) < 0.0015
-        if weak and clear and one_line and y_a - y_b < MERGE_GAP_M:
+        if weak and clear and one_line and y_a - y_b < JOIN_GAP_M:
             out[-1] = fit_face(points, left.start, right.stop)
         else:
             out.append(right)

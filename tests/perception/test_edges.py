@@ -1,0 +1,38 @@
+"""The rounded-edge correction and the joining of a spine whose stripe a title broke."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bookbot_bt.perception.boundaries import fit_face
+from bookbot_bt.perception.edges import Edges, arc_correction, join_unsupported
+
+
+def test_the_arc_correction_puts_the_edge_at_the_arcs_end() -> None:
+    rng = np.random.default_rng(0)
+    radius = 0.003
+    phi = rng.uniform(0.0, np.pi / 2, 100)
+    delta = radius * (1 - np.cos(phi))  # depth of a stripe end on the arc at angle phi
+    beyond = arc_correction(delta, radius)
+    assert np.allclose(radius * np.sin(phi) + beyond, radius)  # lands on the true edge
+    assert np.all(np.diff(arc_correction(np.linspace(0, radius, 20), radius)) <= 0)
+
+
+def _edges(support: int, n: int = 2) -> Edges:
+    z = np.zeros(n)
+    s = np.full(n, support, np.int64)
+    return Edges(z, z, z, np.zeros((n, 2)), np.zeros((n, 2)), (), s, s.copy())
+
+
+def test_faces_with_no_image_edge_between_them_are_one_spine() -> None:
+    y = np.concatenate([np.arange(0.05, 0.02, -0.0005), np.arange(0.012, -0.01, -0.0005)])
+    points = np.column_stack([np.full(len(y), 0.25), y, np.zeros(len(y))])
+    split = int(np.argmax(y < 0.015))
+    faces = [fit_face(points, 0, split), fit_face(points, split, len(y))]
+    (joined,) = join_unsupported(points, faces, _edges(support=12))
+    assert (joined.start, joined.stop) == (0, len(y))
+    assert len(join_unsupported(points, faces, _edges(support=70))) == 2  # real edges
+    deeper = points.copy()
+    deeper[split:, 0] += 0.004  # a step in depth: two books
+    faces = [fit_face(deeper, 0, split), fit_face(deeper, split, len(y))]
+    assert len(join_unsupported(deeper, faces, _edges(support=12))) == 2
