@@ -82,3 +82,19 @@ def test_the_baseline_tree_runs_one_attempt_without_verifying(tmp_path: Any) -> 
     assert result.exit_code == 0
     assert "/fetch/verified_s" not in result.blackboard
     assert judged["target_in_gripper"] and not judged["others_in_gripper"]
+
+
+def test_fetch_and_return_puts_the_book_back_where_it_stood() -> None:
+    world: dict[str, Any] = {}
+
+    def on_finish(drivers: Any, blackboard: Any) -> None:
+        world["truth"] = drivers.world.truth()
+
+    result = run_tree("fetch_and_return", {}, RunOptions(display="quiet", on_finish=on_finish))
+    assert result.exit_code == 0
+    truth = world["truth"]
+    assert truth.in_gripper == () and truth.on_floor == ()
+    assert result.blackboard["/target/book"] is None
+    # Every book of the board stands within a few millimetres of where it was generated.
+    board = truth.shelf_books("B1", 1)
+    assert board and max(book.displacement_m for book in board) < 0.01
