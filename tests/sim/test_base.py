@@ -24,8 +24,9 @@ def test_base_follows_the_route_and_arrives_within_tolerance(make_world: WorldFa
     assert world.base.status().done
     belief, true = world.base.odometry(), world.base.true_pose
     assert belief.distance_to(goal) < 0.01
-    # the truth is off by the drift of the last line since the last map fix, a few mm
-    assert true.distance_to(goal) < 0.015
+    # the truth is off by the drift along the last line since the last map fix: still
+    # within the tolerance (docs/simulation.md: at most 9 mm over 60 routes)
+    assert true.distance_to(goal) < 0.01
     assert abs(math.remainder(true.yaw - goal.yaw, 2 * math.pi)) < math.radians(1.0)
     assert top_speed == pytest.approx(0.3, abs=1e-9)
     # the route is about 4.45 m; at 0.3 m/s with the turns it takes some 20 s
