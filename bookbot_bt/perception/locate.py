@@ -86,6 +86,8 @@ def analyse(
     order = np.argsort(-points[ok, 1], kind="stable")
     points, pixels = points[ok][order], pixels[ok][order]
     stripe_cols = stripe.cols[ok][order]
+    pixels.setflags(write=False)
+    points.setflags(write=False)
     faces = spine_faces(points, split_surfaces(points), merge=method == "fit")
     empty = Perception((), stripe, pixels, points, tuple(faces))
     if not faces:
