@@ -133,3 +133,17 @@ def test_book_pose_json_has_units_in_the_names() -> None:
     data = pose.to_json()
     assert data["lean_deg"] == pytest.approx(10.0)
     assert {"y_left_m", "y_right_m", "spine_x_m", "thickness_m", "partial"} <= set(data)
+
+
+def test_undistorting_the_frames_first_gives_the_same_books(
+    sensor: SensorModel, rendered: list[tuple[Any, Any, Any]]
+) -> None:
+    laser, plain, _ = rendered[1]
+    default = locate_books(laser, sensor, plain)
+    frames_first = locate_books(laser, sensor, plain, undistort_frames=True)
+    assert len(default) == len(frames_first)
+    for a, b in zip(default, frames_first, strict=True):
+        assert abs(a.y_left - b.y_left) < 0.001 and abs(a.y_right - b.y_right) < 0.001
+        assert abs(a.lean - b.lean) < math.radians(0.5)
+    with pytest.raises(ValueError, match="estimator"):
+        locate_books(laser, sensor, plain, estimator="median")
