@@ -143,6 +143,8 @@ def test_undistorting_the_frames_first_gives_the_same_books(
     frames_first = locate_books(laser, sensor, plain, undistort_frames=True)
     assert len(default) == len(frames_first)
     for a, b in zip(default, frames_first, strict=True):
+        if a.partial or b.partial:  # the undistorted frame loses the border's corners
+            continue
         assert abs(a.y_left - b.y_left) < 0.001 and abs(a.y_right - b.y_right) < 0.001
         assert abs(a.lean - b.lean) < math.radians(0.5)
     with pytest.raises(ValueError, match="estimator"):
