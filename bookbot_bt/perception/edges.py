@@ -4,7 +4,9 @@ Method ``"fit"``: the stripe fades on the rounded edge of a spine, so its last p
 on the edge's arc, ``delta`` behind the face's depth line. For an arc of radius ``r`` that
 point sits at angle ``phi`` with ``cos(phi) = 1 - delta / r``, and the true edge lies
 ``r (1 - sin(phi))`` further out (in the laser plane, stretched by ``1 / cos(lean)``).
-The edges' lines in the image give the lean; two neighbouring faces whose facing edges
+The edges' lines in the image give the lean, corrected for the books' tilt toward the
+camera (its pitch to the shelf), which the two parallel edges of each book reveal through
+their vanishing point (the median over the frame's books); two neighbouring faces whose facing edges
 have no straight image edge (fewer than ``MIN_EDGE_ROWS`` rows support a line) and one
 depth line are one spine whose stripe a title broke, and are joined.
 Method ``"paper"``: the paper's boundaries (the middle of a 2 to 5 mm gap, the stripe's
@@ -28,6 +30,9 @@ Line = tuple[float, float, float]
 PAPER_EDGE_THRESHOLD = 80.0
 #: An image edge line needs this many of its 72 rows to be a spine's edge.
 MIN_EDGE_ROWS = 50
+#: The smallest tilt of the books toward the camera (e_x / e_z, about 1.2 degrees) worth
+#: correcting for: below it the vanishing points' noise (about 0.01) would add more error.
+MIN_TILT = 0.02
 #: The widest stripe break (a title's dark letters) joined on image evidence, m.
 JOIN_GAP_M = 0.03
 
@@ -68,11 +73,16 @@ def arc_correction(delta_m: FloatArray, radius_m: float) -> FloatArray:
     return out
 
 
+def edge_points(faces: list[Face], sensor: SensorModel, y_edge: FloatArray) -> FloatArray:
+    """3-D points of the faces at ``y_edge`` on the laser line, in C; (n, 3)."""
+    x_edge = np.array([f.depth_at(y) for f, y in zip(faces, y_edge, strict=True)])
+    out: FloatArray = np.column_stack([x_edge, y_edge, plane_z(sensor, x_edge, y_edge)])
+    return out
+
+
 def anchors(sensor: SensorModel, faces: list[Face], y_edge: FloatArray) -> FloatArray:
     """Rectified pixels of the faces' points at ``y_edge`` on the laser line; (n, 2)."""
-    x_edge = np.array([f.depth_at(y) for f, y in zip(faces, y_edge, strict=True)])
-    pts = np.column_stack([x_edge, y_edge, plane_z(sensor, x_edge, y_edge)])
-    return sensor.to_rectified(pts)
+    return sensor.to_rectified(edge_points(faces, sensor, y_edge))
 
 
 def _ends(points: FloatArray, faces: list[Face]) -> tuple[FloatArray, ...]:
@@ -81,9 +91,53 @@ def _ends(points: FloatArray, faces: list[Face]) -> tuple[FloatArray, ...]:
     return points[starts, 1], points[stops, 1], points[starts, 0], points[stops, 0]
 
 
-def combine_slopes(fits: EdgeFit, n: int) -> FloatArray:
-    """One slope per book from its left (first n) and right (last n) edge lines."""
-    k_l, k_r = fits.slope[:n], fits.slope[n:]
+def _plane_normals(sensor: SensorModel, fits: EdgeFit, rows: FloatArray) -> FloatArray:
+    """Normals of the planes through the camera centre and each edge's image line; (m, 3)."""
+    top = np.column_stack([fits.col0 - 40 * fits.slope, rows - 40])
+    bottom = np.column_stack([fits.col0 + 40 * fits.slope, rows + 40])
+    out: FloatArray = np.cross(sensor.rays(top), sensor.rays(bottom))
+    return out
+
+
+def frame_tilt(sensor: SensorModel, fits: EdgeFit, rows: FloatArray, n: int) -> float:
+    """The books' axes' tilt toward the camera, e_x / e_z, common to the frame (the
+    camera's pitch to the shelf): from the vanishing points of each book's two edges
+    (parallel in space), the median over the books whose edges are both well supported;
+    0 unless three books agree on a tilt clearly above the estimate's noise."""
+    good = (fits.inliers[:n] >= MIN_EDGE_ROWS + 10) & (fits.inliers[n:] >= MIN_EDGE_ROWS + 10)
+    if not good.any():
+        return 0.0
+    m = _plane_normals(sensor, fits, rows)
+    axis = np.cross(m[:n][good], m[n:][good])
+    axis = axis[np.abs(axis[:, 2]) > 1e-12]
+    if len(axis) == 0:
+        return 0.0
+    tilt = np.clip(axis[:, 0] / axis[:, 2], -0.3, 0.3)
+    if len(tilt) < 3:
+        return 0.0
+    middle = float(np.median(tilt))
+    spread = 1.25 * float(np.median(np.abs(tilt - middle))) / math.sqrt(len(tilt))
+    # only a tilt clearly above the estimate's own noise is worth correcting for
+    return middle if abs(middle) > 2.0 * spread + MIN_TILT else 0.0
+
+
+def tan_leans(
+    sensor: SensorModel, slopes: FloatArray, points: FloatArray, tilt: float
+) -> FloatArray:
+    """tan(lean) of edges with image slopes d col / d row through 3-D points (m, 3) in C,
+    for books whose axis (e_x, e_y, e_z) has e_x / e_z = ``tilt``: from the projection
+    k = (fx / fy) (e_y x - y e_x) / (e_z x - z e_x); with tilt 0, SENSOR.md's tan(a) fy / fx."""
+    x, y, z = points[:, 0], points[:, 1], points[:, 2]
+    k = slopes * sensor.fy / sensor.fx
+    out: FloatArray = k * (1.0 - z * tilt / x) + y * tilt / x
+    return out
+
+
+def combine_slopes(fits: EdgeFit, n: int, slopes: FloatArray | None = None) -> FloatArray:
+    """One value per book from its left (first n) and right (last n) edges' ``slopes``
+    (default: the image slopes), weighted by the lines' support."""
+    both = fits.slope if slopes is None else slopes
+    k_l, k_r = both[:n], both[n:]
     w_l, w_r = fits.weight[:n], fits.weight[n:]
     agree = np.abs(np.arctan(k_l) - np.arctan(k_r)) < math.radians(3.0)
     mean = (w_l * k_l + w_r * k_r) / np.maximum(w_l + w_r, 1e-12)
@@ -114,7 +168,12 @@ def fit_edges(
         np.concatenate([a_l[:, 1], a_r[:, 1]]),
         np.concatenate([np.ones(n), -np.ones(n)]),
     )
-    lean = np.arctan(combine_slopes(fits, n) * sensor.fy / sensor.fx)
+    rows = np.concatenate([a_l[:, 1], a_r[:, 1]])
+    tilt = frame_tilt(sensor, fits, rows, n)
+    points_3d = np.vstack(
+        [edge_points(faces, sensor, y_l + corr_l), edge_points(faces, sensor, y_r - corr_r)]
+    )
+    lean = np.arctan(combine_slopes(fits, n, tan_leans(sensor, fits.slope, points_3d, tilt)))
     stretch = 1.0 / np.maximum(np.cos(lean), 0.3)
     y_left = y_l + corr_l * stretch
     y_right = y_r - corr_r * stretch

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from bookbot_bt.perception import SensorModel
 from bookbot_bt.perception.boundaries import fit_face
-from bookbot_bt.perception.edges import Edges, arc_correction, join_unsupported
+from bookbot_bt.perception.edges import Edges, arc_correction, join_unsupported, tan_leans
 
 
 def test_the_arc_correction_puts_the_edge_at_the_arcs_end() -> None:
@@ -36,3 +37,17 @@ def test_faces_with_no_image_edge_between_them_are_one_spine() -> None:
     deeper[split:, 0] += 0.004  # a step in depth: two books
     faces = [fit_face(deeper, 0, split), fit_face(deeper, split, len(y))]
     assert len(join_unsupported(deeper, faces, _edges(support=12))) == 2
+
+
+def test_tan_lean_inverts_the_projection_of_a_tilted_edge(sensor: SensorModel) -> None:
+    rng = np.random.default_rng(2)
+    for _ in range(50):
+        lean, tilt = rng.uniform(-0.45, 0.45), rng.uniform(-0.1, 0.1)
+        axis = np.array([tilt, np.tan(lean), 1.0])
+        start = np.array([rng.uniform(0.2, 0.3), rng.uniform(-0.1, 0.1), rng.uniform(-0.02, 0)])
+        ends = sensor.to_rectified(np.stack([start - 1e-4 * axis, start + 1e-4 * axis]))
+        slope = (ends[1, 0] - ends[0, 0]) / (ends[1, 1] - ends[0, 1])  # d col / d row
+        got = tan_leans(sensor, np.array([slope]), start[None, :], tilt)[0]
+        assert abs(got - np.tan(lean)) < 1e-6
+        if abs(start[1] * tilt / start[0]) > 0.005:  # ignoring the tilt is visibly wrong
+            assert abs(tan_leans(sensor, np.array([slope]), start[None, :], 0.0)[0] - got) > 0.004
