@@ -59,13 +59,11 @@ class HitBuffer:
         closer = s < best
         if not closer.any():
             return
-        best[closer] = s[closer]
+        np.copyto(best, s, where=closer)
         for store, value in zip((self.nx, self.ny, self.nz), normal, strict=False):
-            view = store[window]
-            view[closer] = value[closer] if isinstance(value, np.ndarray) else value
-        view = self.albedo[window]
-        view[closer] = albedo[closer] if isinstance(albedo, np.ndarray) else albedo
-        self.obj[window][closer] = obj
+            np.copyto(store[window], value, where=closer)
+        np.copyto(self.albedo[window], albedo, where=closer)
+        np.copyto(self.obj[window], np.int16(obj), where=closer)
 
 
 def _rect(
