@@ -47,7 +47,12 @@ class LocateSpine(Skill):
                 float, 0.01, unit="m", low=0.0, high=0.1, description="slack for by: position"
             ),
             "max_thickness_m": Param(
-                float, 0.05, unit="m", low=0.005, high=0.06, description="what the hand holds"
+                float,
+                0.053,
+                unit="m",
+                low=0.005,
+                high=0.065,
+                description="thickest book taken (50 mm books, plus the measuring error)",
             ),
             "follow": Param(bool, True, description="on a retry, keep the earlier target"),
             "thickness_tolerance_m": Param(

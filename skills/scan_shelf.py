@@ -12,9 +12,12 @@ class ScanShelf(ScanningSkill):
     """Survey a board: per view the scan pose, a laser-on and a laser-off frame, the books.
 
     The views are spaced ``spacing_m`` apart along the shelf, centred on where the base
-    stands (plus ``offset_m``). Their books are merged into one list in the board's shelf
-    frame, left to right; a book seen in two views is one book. FAILURE when no book is
-    found at all, or when a device, the planner or perception fails.
+    stands (plus ``offset_m``); with ``closer_m`` each place is also looked at from nearer,
+    since a boundary between touching books missed from one distance is often seen from
+    another. The books are merged into one list in the board's shelf frame, left to
+    right; a book seen in two views is one book, and a split beats a missed boundary.
+    FAILURE when no book is found at all, or when a device, the planner or perception
+    fails.
     """
 
     spec = SkillSpec(
@@ -37,6 +40,14 @@ class ScanShelf(ScanningSkill):
             ),
             "distance_m": Param(
                 float, 0.25, unit="m", low=0.15, high=0.4, description="camera to spines"
+            ),
+            "closer_m": Param(
+                float,
+                0.0,
+                unit="m",
+                low=0.0,
+                high=0.4,
+                description="also look from this distance at each view (0 = no second look)",
             ),
             "settle_s": Param(
                 float, 0.05, unit="s", low=0.0, high=1.0, description="wait after a laser switch"
@@ -68,16 +79,16 @@ class ScanShelf(ScanningSkill):
         aims = [centre + spacing * (0.5 * (count - 1) - i) for i in range(count)]
         books: tuple[ShelfBook, ...] = ()
         views: list[View] = []
+        distances = [float(self.params["distance_m"])]
+        if float(self.params["closer_m"]) > 0.0:
+            distances.append(float(self.params["closer_m"]))
         for i, y_m in enumerate(aims):
-            shot = yield from self.look(
-                shelf,
-                board,
-                y_m,
-                float(self.params["distance_m"]),
-                float(self.params["settle_s"]),
-            )
-            views.append(shot.view)
-            books = merge(books, shot.books)
+            for distance_m in distances:
+                shot = yield from self.look(
+                    shelf, board, y_m, distance_m, float(self.params["settle_s"])
+                )
+                views.append(shot.view)
+                books = merge(books, shot.books)
             self.feedback_message = f"view {i + 1}/{count}: {len(books)} books so far"
         self.write("/shelf/id", shelf)
         self.write("/shelf/board", board)

@@ -12,6 +12,8 @@ parameters:
   stand_m: {type: float, default: 0.85, unit: m, low: 0.3, description: base centre to the shelf's front edge}
   y_m: {type: float, default: 0.0, unit: m, description: where to stand along the shelf (shelf y)}
   views: {type: int, default: 1, low: 1, description: views per scan along the shelf}
+  spacing_m: {type: float, default: 0.18, unit: m, low: 0.01, description: distance between the views}
+  closer_m: {type: float, default: 0.19, unit: m, low: 0.0, description: second look from this distance (0 = none)}
   attempts: {type: int, default: 3, low: 1, description: attempts before giving up}
   margin_m: {type: float, default: 0.004, unit: m, low: 0.0, description: opening beyond the thickness}
   speed_mps: {type: float, default: 0.3, unit: m/s, low: 0.01, high: 0.3, description: driving speed}
@@ -31,7 +33,8 @@ root:
                 - sequence:
                     name: One attempt
                     children:
-                      - scan_shelf: {name: Scan, board: $board, views: $views, attempt: true}
+                      - scan_shelf: {name: Scan, board: $board, views: $views, spacing_m: $spacing_m,
+                                     closer_m: $closer_m, attempt: true}
                       - locate_spine:
                           name: Locate spine
                           by: $by

@@ -139,15 +139,35 @@ def same_book(a: ShelfBook, b: ShelfBook, min_overlap: float = 0.5) -> bool:
     return narrower > 0.0 and a.overlap_m(b) >= min_overlap * narrower
 
 
+def inside(part: ShelfBook, book: ShelfBook, min_overlap: float = 0.8) -> bool:
+    """Whether ``part`` lies within ``book`` (``min_overlap`` of its own span)."""
+    return part.width_m > 0.0 and part.overlap_m(book) >= min_overlap * part.width_m
+
+
 def merge(books: Sequence[ShelfBook], new: Sequence[ShelfBook]) -> tuple[ShelfBook, ...]:
     """``books`` with the observations of a new view added, left to right.
 
-    An observation that is the same book as a listed one replaces it when it is better
-    (whole rather than partial, nearer the view's centre); either way the book's ``seen``
-    count grows. Other observations are new books.
+    A missed boundary (two touching books seen as one) is the likelier error of a view,
+    so a split wins: a listed book that holds two or more whole observations of the new
+    view is replaced by them, and a new observation that holds two or more listed books
+    is dropped for them. Otherwise an observation that is the same book as a listed one
+    replaces it when it is better (whole rather than partial, nearer the view's centre);
+    either way the book's ``seen`` count grows. Other observations are new books.
     """
     merged = list(books)
-    for observation in new:
+    fresh = list(new)
+    for book in list(merged):
+        parts = [o for o in fresh if not o.partial and inside(o, book)]
+        if len(parts) >= 2:
+            merged.remove(book)
+            merged.extend(replace(part, seen=part.seen + book.seen) for part in parts)
+            fresh = [o for o in fresh if o not in parts]
+    for observation in fresh:
+        held = [book for book in merged if not book.partial and inside(book, observation)]
+        if len(held) >= 2:
+            for book in held:
+                merged[merged.index(book)] = replace(book, seen=book.seen + 1)
+            continue
         match = next((i for i, book in enumerate(merged) if same_book(book, observation)), None)
         if match is None:
             merged.append(observation)

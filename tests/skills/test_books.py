@@ -1,0 +1,63 @@
+"""Merging views: a book seen twice is one book; a split beats a missed boundary."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bookbot_bt.perception.pose import BookPose
+from drivers.interfaces import Pose2D
+from skills.support.books import ShelfBook, View, merge, to_shelf
+
+
+def view_at(y_m: float) -> View:
+    T = np.eye(4)
+    T[:3, 3] = (-0.25, y_m, 0.1)
+    return View(T, T, Pose2D(0.0, 0.0, 0.0), np.zeros(6), y_m, 0.0)
+
+
+def seen(view: View, *spans_mm: tuple[float, float], partial: bool = False) -> list[ShelfBook]:
+    """Observations of shelf-frame spans (mm) from ``view``."""
+    out = []
+    for left, right in spans_mm:
+        y_l, y_r = left / 1e3 - view.y_m, right / 1e3 - view.y_m
+        pose = BookPose(y_l, y_r, 0.25, 0.0, y_l - y_r, partial=partial)
+        out.append(to_shelf(pose, view))
+    return out
+
+
+def spans(books: tuple[ShelfBook, ...]) -> list[tuple[int, int]]:
+    return [(round(b.y_left_m * 1e3), round(b.y_right_m * 1e3)) for b in books]
+
+
+def test_a_book_seen_in_two_views_is_one_book() -> None:
+    a, b = view_at(0.0), view_at(0.1)
+    books = merge((), seen(a, (60, 30), (30, 0)))
+    books = merge(books, seen(b, (61, 30), (120, 70)))
+    assert spans(books) == [(120, 70), (61, 30), (30, 0)] or spans(books) == [
+        (120, 70),
+        (60, 30),
+        (30, 0),
+    ]
+    assert [book.seen for book in books] == [1, 2, 1]
+
+
+def test_a_split_in_a_later_view_replaces_a_merged_book() -> None:
+    a, b = view_at(0.0), view_at(0.0)
+    books = merge((), seen(a, (60, 0)))  # two touching books seen as one
+    books = merge(books, seen(b, (60, 35), (35, 0)))
+    assert spans(books) == [(60, 35), (35, 0)]
+
+
+def test_a_merged_book_in_a_later_view_does_not_undo_a_split() -> None:
+    a, b = view_at(0.0), view_at(0.0)
+    books = merge((), seen(a, (60, 35), (35, 0)))
+    books = merge(books, seen(b, (60, 0)))
+    assert spans(books) == [(60, 35), (35, 0)]
+    assert [book.seen for book in books] == [2, 2]
+
+
+def test_a_whole_view_of_a_cut_book_replaces_the_partial_one() -> None:
+    a, b = view_at(0.0), view_at(0.1)
+    books = merge((), seen(a, (140, 130), partial=True))
+    books = merge(books, seen(b, (140, 110)))
+    assert spans(books) == [(140, 110)] and not books[0].partial
