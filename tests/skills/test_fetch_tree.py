@@ -68,4 +68,4 @@ def test_three_failed_attempts_fail_the_tree_with_the_hand_clear(rig: Rig) -> No
     assert blackboard("/fetch/verified_s") is None
     assert blackboard("/plan/executed") == []  # every attempt was backed out of
     assert rig.gripper.script.commands[-1][0] == "open_to"
-    assert np.allclose(rig.arm.q[1], 0.25)  # last at the third scan pose, not in the shelf
+    assert np.allclose(rig.arm.q[1], 0.19)  # at the last (nearer) scan pose, not in the shelf
