@@ -43,7 +43,7 @@ class BookSpec:
     title: str = ""
 
     def problems(self) -> list[str]:
-        """What is out of the paper's range, as (key, message) phrased messages."""
+        """What is out of the paper's range, one message per problem (empty: none)."""
         found = []
         if not MIN_THICKNESS_M <= self.thickness_m <= MAX_THICKNESS_M:
             found.append(f"thickness_mm must be 8 to 50, got {self.thickness_m * 1e3:g}")
