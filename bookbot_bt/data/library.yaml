@@ -8,7 +8,7 @@ name: default
 home: {x_m: 0.3, y_m: 0.0, yaw_deg: 0.0}     # the desk where fetched books are brought
 poses:
   charger: {x_m: 0.3, y_m: -2.8, yaw_deg: 180.0}
-stand_distance_m: 0.65                        # base centre to shelf front when scanning
+stand_distance_m: 0.55                        # base centre to shelf front when scanning
 board_thickness_m: 0.02
 shelves:
   - {id: A1, pose: {x_m: 1.5, y_m: 1.2, yaw_deg: 90}, length_m: 0.9, depth_m: 0.30,
