@@ -167,7 +167,7 @@
     <child link="gripper_link"/>
     <origin xyz="0.14 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.62" upper="2.62" effort="10" velocity="2.0"/>
+    <limit lower="-3.05" upper="3.05" effort="10" velocity="2.0"/>
   </joint>
   <link name="gripper"/>
   <joint name="gripper_frame" type="fixed">

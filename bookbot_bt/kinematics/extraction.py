@@ -30,7 +30,7 @@ import numpy as np
 from bookbot_bt.kinematics.book import BookFeature, BookTarget, book_box, book_target
 from bookbot_bt.kinematics.collision import CollisionChecker
 from bookbot_bt.kinematics.errors import PlanningError
-from bookbot_bt.kinematics.grasp import arm_fixed, solve_grasp
+from bookbot_bt.kinematics.grasp import approach_path, arm_fixed, solve_grasp
 from bookbot_bt.kinematics.motion import Phase, arm_phase, gripper_phase, line_path
 from bookbot_bt.kinematics.robot import FloatArray, Robot
 from bookbot_bt.kinematics.shelf import ShelfModel
@@ -97,6 +97,7 @@ def plan_extraction(
     margin_m: float = 0.004,
     insert_m: float = 0.06,
     standoff_m: float = 0.05,
+    approach_clearance_m: float = 0.08,
     swing_rad: float = np.pi / 2,
     squeeze_m: float = 0.002,
     pull_m: float = 0.25,
@@ -120,6 +121,8 @@ def plan_extraction(
         margin_m: opening beyond the thickness (half on each side of the book).
         insert_m: how far past the spine the fingertips reach.
         standoff_m: gripper distance out from its grasp place before it moves in.
+        approach_clearance_m: the approach ends with a straight line this long along the
+            shelf's normal.
         swing_rad: joint 6's swing from fingers-up to fingers-in.
         squeeze_m: closing below the thickness when grasping.
         pull_m, lift_m, carry_back_m, carry_up_m: lengths of the last three moves.
@@ -158,7 +161,14 @@ def plan_extraction(
             robot,
             "approach",
             "hand in front of the book at its lean, gripper stowed",
-            [q_now, q_approach],
+            approach_path(
+                robot,
+                q_now,
+                q_approach,
+                geometry.pull_axis,
+                clearance_m=approach_clearance_m,
+                phase="approach",
+            ),
             speed_scale=speed_scale,
         )
     ]
@@ -176,7 +186,7 @@ def plan_extraction(
             robot,
             "swing_down",
             "turn the wrist 90 deg, move in fingers up, swing down into the gaps by j6",
-            [q, *geometry.move_in, geometry.q_grasp],
+            [q, *geometry.turn[1:], *geometry.move_in[1:], geometry.q_grasp],
             speed_scale=speed_scale,
         )
     )

@@ -11,7 +11,7 @@ For a located book it solves, with the base held where it is:
 - ``q_pre``: the gripper ``standoff_m`` further out along the shelf's normal, fingers up;
 - ``q_approach``: ``q_pre`` with the hand turned back by 90 degrees about its approach
   axis (mostly the wrist roll j4): the hand in front of the book at its lean, the
-  gripper stowed along the shelf.
+  gripper stowed along the shelf; ``turn`` is the path from it to ``q_pre``.
 """
 
 from __future__ import annotations
@@ -37,6 +37,7 @@ class GraspGeometry:
     q_up: FloatArray
     q_pre: FloatArray
     q_approach: FloatArray
+    turn: tuple[FloatArray, ...]
     move_in: tuple[FloatArray, ...]
     pull_axis: FloatArray
 
@@ -97,8 +98,42 @@ def solve_grasp(
     line = line_path(robot, q_pre, "gripper", T_up, fixed=fixed, phase=phase)
     # The line ends on T_up, where q_up already is: end on it, so the swing is j6 alone.
     move_in = (*line[:-1], q_up)
-    q_approach = _wrist_unturned(robot, q_pre, phase)
-    return GraspGeometry(T_grasp, q_grasp, q_up, q_pre, q_approach, move_in, pull_axis)
+    turn = _wrist_turn(robot, q_pre, phase)
+    return GraspGeometry(T_grasp, q_grasp, q_up, q_pre, turn[0], turn, move_in, pull_axis)
+
+
+def approach_path(
+    robot: Robot,
+    q_now: FloatArray,
+    q_approach: FloatArray,
+    pull_axis: FloatArray,
+    *,
+    clearance_m: float,
+    phase: str,
+) -> list[FloatArray]:
+    """From ``q_now`` to a point ``clearance_m`` out from the approach pose, then straight in.
+
+    Both stretches are straight lines of the gripper frame, the last one along the shelf's
+    normal, so the hand does not sweep through the board or a book that stands out of
+    the row.
+    """
+    fixed = arm_fixed(robot)
+    T_app = robot.fk(q_approach, "gripper")
+    T_far = _shifted(T_app, -clearance_m * np.asarray(pull_axis))
+    # Solved outward from the approach pose, so the arm stays on the same branch.
+    outward = line_path(robot, q_approach, "gripper", T_far, fixed=fixed, phase=phase)
+    q_far = outward[-1]
+    try:
+        # The gripper on a straight line (and a slerp) from where it is, when it can...
+        first = line_path(
+            robot, q_now, "gripper", robot.fk(q_far, "gripper"), fixed=fixed, phase=phase
+        )
+        if float(np.max(np.abs(first[-1] - q_far))) > 1e-3:
+            raise PlanningError("the line ends on another branch", phase=phase)
+        first[-1] = q_far
+    except PlanningError:
+        first = [frozen(q_now), q_far]  # ...else a joint-space move, checked all the same.
+    return [*first, *outward[::-1][1:]]
 
 
 def _swung_up(robot: Robot, q_grasp: FloatArray, swing_rad: float, phase: str) -> FloatArray:
@@ -122,29 +157,28 @@ def _swung_up(robot: Robot, q_grasp: FloatArray, swing_rad: float, phase: str) -
     return best[1]
 
 
-def _wrist_unturned(robot: Robot, q_pre: FloatArray, phase: str) -> FloatArray:
-    """q_pre with the hand turned back 90 degrees about its approach axis (x).
+def _wrist_turn(robot: Robot, q_pre: FloatArray, phase: str) -> tuple[FloatArray, ...]:
+    """The hand turning 90 degrees about its approach axis (x) into ``q_pre``.
 
-    The gripper keeps its place on the hand; of the two turns, the one that leaves the
-    hand nearest upright (camera above the swing axis) is taken.
+    Solved backwards from ``q_pre`` as a rotation of the gripper frame (whose origin is on
+    that axis) in small steps, so the arm stays on its branch; of the two turns, the one
+    that starts with the hand nearest upright (camera above the swing axis) is taken.
+    Returns the path from the approach pose to ``q_pre``.
     """
-    j4 = robot.index(WRIST_ROLL_JOINT)
     T_hand = robot.fk(q_pre, "hand")
     T_hand_gripper = T_hand.actInv(robot.fk(q_pre, "gripper"))
-    best: tuple[float, FloatArray] | None = None
+    best: tuple[float, list[FloatArray]] | None = None
     problems = []
     for sign in (1.0, -1.0):
-        turned = T_hand * pin.SE3(_rot_x(sign * np.pi / 2), np.zeros(3))
-        seed = np.array(q_pre)
-        seed[j4] += sign * np.pi / 2
+        turned = T_hand * pin.SE3(_rot_x(sign * np.pi / 2), np.zeros(3)) * T_hand_gripper
         try:
-            q = robot.ik(turned * T_hand_gripper, "gripper", q0=seed, fixed=arm_fixed(robot))
-        except NoIKSolution as error:
+            path = line_path(robot, q_pre, "gripper", turned, fixed=arm_fixed(robot), phase=phase)
+        except PlanningError as error:
             problems.append(str(error))
             continue
-        upright = float(robot.fk(q, "hand").rotation[2, 2])
+        upright = float(robot.fk(path[-1], "hand").rotation[2, 2])
         if best is None or upright > best[0]:
-            best = (upright, q)
+            best = (upright, path)
     if best is None:
         raise PlanningError(f"the wrist cannot turn 90 deg: {'; '.join(problems)}", phase=phase)
-    return best[1]
+    return tuple(best[1][::-1])

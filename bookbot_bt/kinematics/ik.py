@@ -11,6 +11,7 @@ solver did not converge.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
@@ -40,6 +41,7 @@ SWING_SEEDS = (-2.0, -1.0, 0.0, 1.0, 2.0)
 BASE_RESTART_SPREAD = 0.3
 
 
+@functools.lru_cache(maxsize=256)
 def _chain_reach_m(robot: Robot, frame_id: int, from_joint: int) -> float:
     """Upper bound of the distance from joint ``from_joint``'s origin to the frame."""
     model = robot.model

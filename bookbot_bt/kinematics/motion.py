@@ -13,8 +13,10 @@ from bookbot_bt.kinematics.errors import NoIKSolution, PlanningError
 from bookbot_bt.kinematics.robot import FloatArray, Robot, frozen
 from bookbot_bt.kinematics.trajectory import ArmTrajectory, time_path
 
-#: Spacing of the IK waypoints along a straight line of the gripper (m).
+#: Spacing of the IK waypoints along a straight line of the gripper (m), and of its
+#: turning (rad).
 LINE_STEP_M = 0.025
+LINE_STEP_RAD = 0.1
 #: A line step whose joints move more than this is halved (rad)...
 SMOOTH_RAD = 0.12
 #: ...at most this many times; past that, a jump above LINE_JUMP_RAD is refused.
@@ -65,7 +67,8 @@ def line_path(
     T_start = robot.fk(q_start, frame)
     delta = pin.log6(T_start.actInv(T_end)).vector
     length = float(np.linalg.norm(T_end.translation - T_start.translation))
-    count = max(1, int(np.ceil(length / step_m)))
+    angle = float(np.linalg.norm(delta[3:]))
+    count = max(1, int(np.ceil(length / step_m)), int(np.ceil(angle / LINE_STEP_RAD)))
     path = [frozen(q_start)]
     for i in range(count):
         path.extend(

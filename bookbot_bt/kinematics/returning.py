@@ -124,7 +124,7 @@ def plan_return(
     state = robot.split(q)
     with_width = [
         robot.configuration(robot.split(p).base, robot.split(p).arm, state.gripper_width_m)
-        for p in (geometry.q_up, *geometry.move_in[::-1], geometry.q_approach)
+        for p in (*geometry.move_in[::-1], *geometry.turn[::-1][1:])
     ]
     phases.append(
         arm_phase(

@@ -27,7 +27,7 @@ from bookbot_bt.kinematics.robot import FloatArray, Robot
 from bookbot_bt.kinematics.shelf import ShelfModel
 
 #: Where the base stands by default: its centre this far in front of the board's edge...
-BASE_STANDOFF_M = 0.92
+BASE_STANDOFF_M = 0.88
 #: ...and this far along the shelf (S's +y) from the scanned place.
 BASE_LEAD_M = 0.0
 #: The arm's posture that seeds the scan IK: turned to the shelf, hand level.

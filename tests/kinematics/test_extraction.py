@@ -74,8 +74,8 @@ def test_hand_in_front_of_the_book_at_its_lean(
     # within a few degrees (the turn itself puts it exactly there, see below); its x
     # faces the shelf.
     assert abs(float(hand.rotation[:, 1] @ normal)) > np.cos(np.radians(5.0))
-    turned = robot.fk(plan.phase("swing_down").waypoints[1], "hand")
-    assert float(turned.rotation[:, 2] @ normal) == pytest.approx(1.0, abs=1e-6)
+    turned = [robot.fk(q, "hand") for q in plan.phase("swing_down").waypoints]
+    assert max(float(T.rotation[:, 2] @ normal) for T in turned) == pytest.approx(1.0, abs=1e-6)
     shelf_x = pin.SE3(scene.T_world_shelf).rotation[:, 0]
     assert float(hand.rotation[:, 0] @ shelf_x) > np.cos(np.radians(35.0))
     assert T_book.actInv(hand.translation)[0] < -0.05  # in front of the spines
@@ -85,9 +85,11 @@ def test_swing_down_turns_the_wrist_then_swings_by_joint_6_alone(
     robot: Robot, plan: ExtractionPlan
 ) -> None:
     swing = plan.phase("swing_down")
-    hand_0 = robot.fk(swing.waypoints[0], "hand")
-    hand_1 = robot.fk(swing.waypoints[1], "hand")
-    turn = pin.log3(hand_0.rotation.T @ hand_1.rotation)
+    normal = plan.book.T_world_book.rotation[:, 1]
+    hands = [robot.fk(q, "hand") for q in swing.waypoints]
+    # The turn ends where the swing axis (the hand's z) lies along the book's normal.
+    turned = next(k for k, T in enumerate(hands) if float(T.rotation[:, 2] @ normal) > 1 - 1e-6)
+    turn = pin.log3(hands[0].rotation.T @ hands[turned].rotation)
     assert np.linalg.norm(turn) == pytest.approx(np.pi / 2, abs=np.radians(5.0))
     assert abs(turn[0]) > 0.99 * np.linalg.norm(turn)  # about the approach axis
     last, before = swing.waypoints[-1], swing.waypoints[-2]

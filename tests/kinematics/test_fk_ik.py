@@ -86,19 +86,29 @@ def test_out_of_reach(robot: Robot) -> None:
 
 
 def test_joint_limit_is_named(robot: Robot) -> None:
-    # Everything but j6 held: the target needs j6 beyond its upper limit.
+    # Everything but j5 held: the target needs j5 beyond its upper limit.
     q0 = robot.home()
-    j6 = robot.index("j6")
-    beyond = robot.upper_limits[j6] + 0.3
-    target = robot.fk(robot.with_joints(q0, j6=beyond), "gripper")
-    held = [n for n in robot.joint_names if n != "j6"]
+    j5 = robot.index("j5")
+    beyond = robot.upper_limits[j5] + 0.3
+    target = robot.fk(robot.with_joints(q0, j5=beyond), "gripper")
+    held = [n for n in robot.joint_names if n != "j5"]
     with pytest.raises(NoIKSolution) as info:
         robot.ik(target, "gripper", q0=q0, fixed=held, restarts=2)
     assert info.value.reason == "joint_limit"
-    assert info.value.joint == "j6"
+    assert info.value.joint == "j5"
     assert info.value.q_best is not None
-    assert info.value.q_best[j6] == pytest.approx(robot.upper_limits[j6])
+    assert info.value.q_best[j5] == pytest.approx(robot.upper_limits[j5])
     assert info.value.best_error > 0
+
+
+def test_a_whole_turn_is_taken_back_into_the_limits(robot: Robot) -> None:
+    # j6 spans more than a turn: a target past its upper limit is reached a turn lower.
+    q0 = robot.home()
+    j6 = robot.index("j6")
+    target = robot.fk(robot.with_joints(q0, j6=robot.upper_limits[j6] + 0.3), "gripper")
+    held = [n for n in robot.joint_names if n != "j6"]
+    q = robot.ik(target, "gripper", q0=q0, fixed=held)
+    assert q[j6] == pytest.approx(robot.upper_limits[j6] + 0.3 - 2 * np.pi, abs=1e-5)
 
 
 def test_no_convergence_reports_best_error(robot: Robot) -> None:
