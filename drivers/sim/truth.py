@@ -42,8 +42,9 @@ class BookTruth:
 
     @property
     def y_left_m(self) -> float:
-        """y of its left (+y) face at the bottom, shelf frame."""
-        return float(self.T_shelf_book[1, 3] + self.thickness_m / 2)
+        """y of its bottom left (+y) spine corner, shelf frame."""
+        corner = self.T_shelf_book @ np.array([0.0, self.thickness_m / 2, 0.0, 1.0])
+        return float(corner[1])
 
 
 def book_truth(book: SimBook, initial: FloatArray) -> BookTruth:
