@@ -185,7 +185,7 @@ def gripper_phase(
     state = robot.split(q)
     q_end = robot.configuration(state.base, state.arm, width_m)
     speed = sum(robot.joint_velocity_limits[i] for i in robot.finger_indices) * speed_scale
-    duration = abs(width_m - state.gripper_width_m) / speed
+    duration = float(abs(width_m - state.gripper_width_m) / speed)
     return Phase(
         name, description, None, width_m, duration, frozen(q), q_end, (frozen(q), q_end)
     ), q_end
