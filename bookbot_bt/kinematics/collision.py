@@ -1,9 +1,10 @@
 """Collision checks of the robot against the shelf, through Pinocchio's geometry model.
 
 The robot's collision boxes come from the URDF; each obstacle of a `ShelfModel` becomes a
-``coal.Box`` fixed in the world. Every robot body is paired with every obstacle (the
-robot's own parts are not checked against each other). A hit names the robot link and
-the obstacle.
+``coal.Box`` fixed in the world. Every robot body is paired with every obstacle, and the
+arm's far links (the forearm onward) with the base body and the riser; the rest of the
+robot is not checked against itself. A hit names the robot link and the obstacle (for a
+self-collision, the base's link).
 """
 
 from __future__ import annotations
@@ -21,12 +22,29 @@ from bookbot_bt.kinematics.shelf import ShelfModel
 
 #: Largest joint change between two checked samples of a motion (rad or m).
 CHECK_STEP = 0.02
+#: The robot's body, and the arm's links that can reach it.
+BODY_LINKS = ("base_link", "riser_link")
+FAR_ARM_LINKS = (
+    "link3",
+    "link4",
+    "hand_link",
+    "gripper_link",
+    "finger_left_link",
+    "finger_right_link",
+)
 
 
 def link_name(geometry_name: str) -> str:
     """The link a URDF collision body belongs to ("link3_0" -> "link3")."""
     head, _, tail = geometry_name.rpartition("_")
     return head if tail.isdigit() else geometry_name
+
+
+def _part_name(geometry_name: str) -> str:
+    """An obstacle's own name, or the robot link of one of the robot's bodies."""
+    if geometry_name.startswith("obstacle:"):
+        return geometry_name.removeprefix("obstacle:")
+    return link_name(geometry_name)
 
 
 class CollisionChecker:
@@ -38,6 +56,10 @@ class CollisionChecker:
         self.shelf = shelf
         model = robot.collision_model.copy()
         self.robot_geometries = list(range(model.ngeoms))
+        links = [link_name(g.name) for g in model.geometryObjects]
+        for body in (k for k, link in enumerate(links) if link in BODY_LINKS):
+            for part in (k for k, link in enumerate(links) if link in FAR_ARM_LINKS):
+                model.addCollisionPair(pin.CollisionPair(part, body))
         self.obstacle_names: list[str] = []
         for box in shelf.boxes:
             if box.name in ignore:
@@ -67,7 +89,7 @@ class CollisionChecker:
         for k, result in enumerate(self.data.collisionResults):
             if result.isCollision():
                 first, second = self._pairs[k]
-                return link_name(first), second.removeprefix("obstacle:")
+                return link_name(first), _part_name(second)
         return None  # pragma: no cover  (computeCollisions said there was one)
 
     def check_path(

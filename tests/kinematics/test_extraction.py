@@ -216,3 +216,13 @@ def test_return_plan_reverses_the_extraction(
     for phase in back.phases:
         if phase.trajectory is not None:
             assert np.all(phase.trajectory.max_speeds() <= robot.velocity_limits + 1e-9)
+
+
+def test_arm_folded_into_the_base_is_a_self_collision(robot: Robot, scene: Scene) -> None:
+    checker = CollisionChecker(robot, scene.shelf)
+    assert checker.first_collision(robot.home()) is None
+    # Shoulder pitched down, elbow folded back: the hand ends inside the base's body.
+    folded = robot.configuration((0.0, 0.0, 0.0), (0.0, 1.2, 2.4, 0.0, 0.0, 0.0))
+    hit = checker.first_collision(folded)
+    assert hit is not None
+    assert hit[1] in ("base_link", "riser_link")
