@@ -8,7 +8,10 @@ from skills.support.steps import SkillFailed, Steps
 
 
 class Extract(ArmSkill):
-    """Run the plan's "pull" and "lift" phases while watching the grip.
+    """Run the plan's "pull", "lift" and "carry" phases while watching the grip.
+
+    The carry phase backs the held book off and up, clear of the shelf, before any other
+    arm motion.
 
     If the gripper stops holding during the motion (the book slipped out of an
     off-centre grasp), the arm is stopped and the skill fails at once.
@@ -20,7 +23,7 @@ class Extract(ArmSkill):
         params={
             "phases": Param(
                 list,
-                ["pull", "lift"],
+                ["pull", "lift", "carry"],
                 description="the plan's phases to run, in order",
             ),
         },

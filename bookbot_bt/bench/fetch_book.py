@@ -24,7 +24,8 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-#: The baseline tree: the paper's sequence once, without the check and the retry.
+#: The baseline tree: fetch_book's own steps and settings, once, without the check and the
+#: retry (and so without the recovery between attempts).
 BASELINE_TREE = """\
 tree: fetch_book_once
 description: The baseline of the benchmark; one attempt, no verification, no recovery.
@@ -37,8 +38,8 @@ root:
   sequence:
     name: Fetch book once
     children:
-      - navigate: {name: Drive to shelf, shelf: $shelf, y_m: $y_m}
-      - scan_shelf: {name: Scan, board: $board, attempt: true}
+      - navigate: {name: Drive to shelf, shelf: $shelf, y_m: $y_m, distance_m: 0.85}
+      - scan_shelf: {name: Scan, board: $board, closer_m: 0.19, attempt: true}
       - locate_spine: {name: Locate spine, by: position, position_m: $position_m}
       - align_hand: {name: Align hand}
       - open_gripper: {name: Open gripper}

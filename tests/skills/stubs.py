@@ -286,7 +286,8 @@ class StubPlanner:
         shelf: object,
     ) -> ArmPlan:
         self.extractions.append(book)
-        return self._plan(("approach", "swing_down", "pull", "lift"), q_arm, "extraction")
+        phases = ("approach", "swing_down", "pull", "lift", "carry")
+        return self._plan(phases, q_arm, "extraction")
 
     def insertion(
         self,

@@ -184,12 +184,12 @@ def holding(rig: Rig, width_m: float = 0.030) -> None:
     rig.gripper.opening_m = width_m
 
 
-def test_extract_pulls_and_lifts(rig: Rig, target: ShelfBook) -> None:
+def test_extract_pulls_lifts_and_carries(rig: Rig, target: ShelfBook) -> None:
     down(rig)
     holding(rig)
     root = rig.tree(Extract("extract", {}))
-    assert rig.run(root) == [Status.RUNNING, Status.RUNNING, Status.SUCCESS]
-    assert blackboard("/plan/executed") == ["approach", "swing_down", "pull", "lift"]
+    assert rig.run(root) == [Status.RUNNING] * 3 + [Status.SUCCESS]
+    assert blackboard("/plan/executed") == ["approach", "swing_down", "pull", "lift", "carry"]
     assert blackboard("/fetch/extracted_s") is not None
 
 
@@ -283,7 +283,7 @@ def test_release_puts_a_pulled_book_back_before_opening(rig: Rig, target: ShelfB
     root = rig.tree(Release("release", {}))
     assert rig.run(root)[-1] == Status.SUCCESS
     back = follows(rig)[before:]
-    assert len(back) == 2  # back along lift, then along pull
+    assert len(back) == 3  # back along carry, lift, then pull
     assert np.allclose(back[-1].positions[-1], 0.2)  # where the pull began
     assert blackboard("/plan/executed") == ["approach", "swing_down"]
     assert rig.gripper.script.commands[-1] == ("open_to", pytest.approx(0.036))
