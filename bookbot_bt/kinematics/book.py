@@ -90,6 +90,17 @@ def book_target(
     return BookTarget(T_world_book, lean, thickness, float(centre_shelf[2]))
 
 
+def at_height(target: BookTarget, height_m: float) -> BookTarget:
+    """The same book with its frame's origin moved along its mid-line to ``height_m``.
+
+    ``height_m`` is above the board; the origin slides along the book's leaning up axis.
+    """
+    cos_lean = max(float(np.cos(target.lean_rad)), 1e-3)
+    along_up = (height_m - target.height_above_board_m) / cos_lean
+    T = target.T_world_book * pin.SE3(np.eye(3), np.array([0.0, 0.0, along_up]))
+    return BookTarget(T, target.lean_rad, target.thickness_m, float(height_m))
+
+
 def book_box(
     target: BookTarget,
     name: str,

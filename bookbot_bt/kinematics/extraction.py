@@ -27,9 +27,9 @@ from typing import Any
 
 import numpy as np
 
-from bookbot_bt.kinematics.book import BookFeature, BookTarget, book_box, book_target
+from bookbot_bt.kinematics.book import BookFeature, BookTarget, at_height, book_box, book_target
 from bookbot_bt.kinematics.collision import CollisionChecker
-from bookbot_bt.kinematics.errors import PlanningError
+from bookbot_bt.kinematics.errors import CollisionError, PlanningError
 from bookbot_bt.kinematics.grasp import approach_path, arm_fixed, solve_grasp
 from bookbot_bt.kinematics.motion import Phase, arm_phase, gripper_phase, line_path
 from bookbot_bt.kinematics.robot import FloatArray, Robot
@@ -37,6 +37,8 @@ from bookbot_bt.kinematics.shelf import ShelfModel
 
 #: The name of the target book's box in collision messages.
 TARGET_BOOK = "target_book"
+#: The phases in which the fingers enter the gaps (a hit there may be avoided lower down).
+ENTRY_PHASES = ("approach", "open", "swing_down")
 
 
 @dataclass(frozen=True)
@@ -48,12 +50,15 @@ class ExtractionPlan:
         book: the located target book.
         T_world_grasp: the gripper frame's pose when it holds the book (pin.SE3).
         opening_m: the gripper opening used to enter the gaps.
+        grasp_height_m: how high above the board the fingers hold the book (pass it to
+            `plan_return` to put the book back as it is held).
     """
 
     phases: tuple[Phase, ...]
     book: BookTarget
     T_world_grasp: Any
     opening_m: float
+    grasp_height_m: float = float("nan")
 
     def phase(self, name: str) -> Phase:
         """The phase called ``name``."""
@@ -106,6 +111,7 @@ def plan_extraction(
     carry_up_m: float = 0.05,
     speed_scale: float = 0.8,
     target_name: str | None = None,
+    grasp_heights_m: Sequence[float | None] = (None, 0.06),
     check_collisions: bool = True,
 ) -> ExtractionPlan:
     """Plan taking ``book`` (a SENSOR.md pose-feature in the camera frame) off the shelf.
@@ -127,120 +133,146 @@ def plan_extraction(
         squeeze_m: closing below the thickness when grasping.
         pull_m, lift_m, carry_back_m, carry_up_m: lengths of the last three moves.
         speed_scale: fraction of the velocity limits the arm may use.
+        grasp_heights_m: where to hold the book, above the board, tried in turn while the
+            entry (approach, open, swing_down) would hit something; None is the laser
+            line's height. A neighbour leaning over the gap may leave room lower down.
         check_collisions: False skips the collision checks (for tests of geometry).
 
     Raises:
         PlanningError: a pose cannot be reached, or the book is too thick.
         CollisionError: a phase would hit the shelf or a book (names link and obstacle).
     """
-    target = book_target(robot, book, T_world_camera, shelf.T_world_shelf)
-    opening = target.thickness_m + margin_m
+    located = book_target(robot, book, T_world_camera, shelf.T_world_shelf)
+    opening = located.thickness_m + margin_m
     if opening > robot.max_gripper_opening_m:
         raise PlanningError(
-            f"book {target.thickness_m * 1e3:.1f} mm thick plus {margin_m * 1e3:.1f} mm margin "
+            f"book {located.thickness_m * 1e3:.1f} mm thick plus {margin_m * 1e3:.1f} mm margin "
             f"exceeds the gripper's {robot.max_gripper_opening_m * 1e3:.0f} mm opening",
             phase="open",
         )
-    geometry = solve_grasp(
-        robot,
-        q_now,
-        target,
-        shelf.T_world_shelf,
-        width_m=opening,
-        insert_m=insert_m,
-        standoff_m=standoff_m,
-        swing_rad=swing_rad,
-        phase="approach",
-    )
-    fixed = arm_fixed(robot)
-    width_now = robot.split(q_now).gripper_width_m
-    state = robot.split(geometry.q_approach)
-    q_approach = robot.configuration(state.base, state.arm, width_now)
-    phases = [
-        arm_phase(
+
+    def _plan(target: BookTarget) -> ExtractionPlan:
+        geometry = solve_grasp(
             robot,
-            "approach",
-            "hand in front of the book at its lean, gripper stowed",
-            approach_path(
+            q_now,
+            target,
+            shelf.T_world_shelf,
+            width_m=opening,
+            insert_m=insert_m,
+            standoff_m=standoff_m,
+            swing_rad=swing_rad,
+            phase="approach",
+        )
+        fixed = arm_fixed(robot)
+        width_now = robot.split(q_now).gripper_width_m
+        state = robot.split(geometry.q_approach)
+        q_approach = robot.configuration(state.base, state.arm, width_now)
+        phases = [
+            arm_phase(
                 robot,
-                q_now,
-                q_approach,
-                geometry.pull_axis,
-                clearance_m=approach_clearance_m,
-                phase="approach",
-            ),
-            speed_scale=speed_scale,
-        )
-    ]
-    opened, q = gripper_phase(
-        robot,
-        "open",
-        "open to the thickness plus the margin",
-        q_approach,
-        opening,
-        speed_scale=speed_scale,
-    )
-    phases.append(opened)
-    phases.append(
-        arm_phase(
+                "approach",
+                "hand in front of the book at its lean, gripper stowed",
+                approach_path(
+                    robot,
+                    q_now,
+                    q_approach,
+                    geometry.pull_axis,
+                    clearance_m=approach_clearance_m,
+                    phase="approach",
+                ),
+                speed_scale=speed_scale,
+            )
+        ]
+        opened, q = gripper_phase(
             robot,
-            "swing_down",
-            "turn the wrist 90 deg, move in fingers up, swing down into the gaps by j6",
-            [q, *geometry.turn[1:], *geometry.move_in[1:], geometry.q_grasp],
+            "open",
+            "open to the thickness plus the margin",
+            q_approach,
+            opening,
             speed_scale=speed_scale,
         )
-    )
-    grasped, q = gripper_phase(
-        robot,
-        "grasp",
-        "close on the book",
-        geometry.q_grasp,
-        max(target.thickness_m - squeeze_m, 0.0),
-        speed_scale=speed_scale,
-    )
-    phases.append(grasped)
-    axis = np.asarray(geometry.pull_axis)
-    T = robot.fk(q, "gripper")
-    pull_end = _shifted(T, -pull_m * axis)
-    pull = line_path(robot, q, "gripper", pull_end, fixed=fixed, phase="pull")
-    phases.append(
-        arm_phase(
+        phases.append(opened)
+        phases.append(
+            arm_phase(
+                robot,
+                "swing_down",
+                "turn the wrist 90 deg, move in fingers up, swing down into the gaps by j6",
+                [q, *geometry.turn[1:], *geometry.move_in[1:], geometry.q_grasp],
+                speed_scale=speed_scale,
+            )
+        )
+        grasped, q = gripper_phase(
             robot,
-            "pull",
-            "draw the book out along the shelf's normal",
-            pull,
+            "grasp",
+            "close on the book",
+            geometry.q_grasp,
+            max(target.thickness_m - squeeze_m, 0.0),
             speed_scale=speed_scale,
         )
-    )
-    lift_end = _shifted(pull_end, np.array([0.0, 0.0, lift_m]))
-    lift = line_path(robot, pull[-1], "gripper", lift_end, fixed=fixed, phase="lift")
-    phases.append(
-        arm_phase(robot, "lift", "lift the book clear of the board", lift, speed_scale=speed_scale)
-    )
-    carry_end = _shifted(lift_end, -carry_back_m * axis + np.array([0.0, 0.0, carry_up_m]))
-    carry = line_path(robot, lift[-1], "gripper", carry_end, fixed=fixed, phase="carry")
-    phases.append(
-        arm_phase(
-            robot, "carry", "bring the book back toward the robot", carry, speed_scale=speed_scale
+        phases.append(grasped)
+        axis = np.asarray(geometry.pull_axis)
+        T = robot.fk(q, "gripper")
+        pull_end = _shifted(T, -pull_m * axis)
+        pull = line_path(robot, q, "gripper", pull_end, fixed=fixed, phase="pull")
+        phases.append(
+            arm_phase(
+                robot,
+                "pull",
+                "draw the book out along the shelf's normal",
+                pull,
+                speed_scale=speed_scale,
+            )
         )
-    )
-    if check_collisions:
-        base_shelf = shelf.without(target_name) if target_name else shelf
-        with_book = base_shelf.with_boxes([book_box(target, TARGET_BOOK)])
-        before, held = CollisionChecker(robot, with_book), CollisionChecker(robot, base_shelf)
-        check_phases(
-            phases,
-            {
-                "approach": before,
-                "open": before,
-                "swing_down": before,
-                "grasp": held,
-                "pull": held,
-                "lift": held,
-                "carry": held,
-            },
+        lift_end = _shifted(pull_end, np.array([0.0, 0.0, lift_m]))
+        lift = line_path(robot, pull[-1], "gripper", lift_end, fixed=fixed, phase="lift")
+        phases.append(
+            arm_phase(
+                robot, "lift", "lift the book clear of the board", lift, speed_scale=speed_scale
+            )
         )
-    return ExtractionPlan(tuple(phases), target, geometry.T_world_grasp, opening)
+        carry_end = _shifted(lift_end, -carry_back_m * axis + np.array([0.0, 0.0, carry_up_m]))
+        carry = line_path(robot, lift[-1], "gripper", carry_end, fixed=fixed, phase="carry")
+        phases.append(
+            arm_phase(
+                robot,
+                "carry",
+                "bring the book back toward the robot",
+                carry,
+                speed_scale=speed_scale,
+            )
+        )
+        if check_collisions:
+            base_shelf = shelf.without(target_name) if target_name else shelf
+            with_book = base_shelf.with_boxes([book_box(target, TARGET_BOOK)])
+            before, held = CollisionChecker(robot, with_book), CollisionChecker(robot, base_shelf)
+            check_phases(
+                phases,
+                {
+                    "approach": before,
+                    "open": before,
+                    "swing_down": before,
+                    "grasp": held,
+                    "pull": held,
+                    "lift": held,
+                    "carry": held,
+                },
+            )
+        return ExtractionPlan(
+            tuple(phases), target, geometry.T_world_grasp, opening, target.height_above_board_m
+        )
+
+    first: CollisionError | None = None
+    for height in grasp_heights_m:
+        target = located if height is None else at_height(located, height)
+        try:
+            return _plan(target)
+        except CollisionError as error:
+            # A neighbour leaning over the gap may leave room lower down: try there.
+            if error.phase not in ENTRY_PHASES:
+                raise
+            first = first or error
+    assert first is not None
+    raise first
 
 
 def _shifted(T: Any, offset_world: np.ndarray) -> Any:

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from bookbot_bt.kinematics.book import BookFeature, book_box, book_target
+from bookbot_bt.kinematics.book import BookFeature, at_height, book_box, book_target
 from bookbot_bt.kinematics.collision import CollisionChecker
 from bookbot_bt.kinematics.errors import PlanningError
 from bookbot_bt.kinematics.extraction import TARGET_BOOK, ExtractionPlan, check_phases
@@ -50,17 +50,22 @@ def plan_return(
     retreat_m: float = 0.1,
     speed_scale: float = 0.8,
     target_name: str | None = None,
+    grasp_height_m: float | None = None,
     check_collisions: bool = True,
 ) -> ExtractionPlan:
     """Plan putting the held book back into ``slot`` (see the module docstring).
 
-    Arguments are those of `plan_extraction`; ``retreat_m`` is the last move's length.
+    Arguments are those of `plan_extraction`; ``retreat_m`` is the last move's length;
+    ``grasp_height_m`` is where the fingers hold the book above the board (the extraction
+    plan's ``grasp_height_m``; None: at the laser line).
 
     Raises:
         PlanningError: a pose cannot be reached, or the book is too thick.
         CollisionError: a phase would hit the shelf or a book (names link and obstacle).
     """
     target = book_target(robot, slot, T_world_camera, shelf.T_world_shelf)
+    if grasp_height_m is not None:
+        target = at_height(target, grasp_height_m)
     opening = target.thickness_m + margin_m
     if opening > robot.max_gripper_opening_m:
         raise PlanningError(
@@ -163,4 +168,6 @@ def plan_return(
                 "retreat": placed,
             },
         )
-    return ExtractionPlan(tuple(phases), target, geometry.T_world_grasp, opening)
+    return ExtractionPlan(
+        tuple(phases), target, geometry.T_world_grasp, opening, target.height_above_board_m
+    )

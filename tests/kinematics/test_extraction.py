@@ -13,6 +13,7 @@ from bookbot_bt.kinematics import (
     ExtractionPlan,
     PlanningError,
     Robot,
+    ShelfModel,
     book_box,
     book_target,
     feature_box,
@@ -226,3 +227,29 @@ def test_arm_folded_into_the_base_is_a_self_collision(robot: Robot, scene: Scene
     hit = checker.first_collision(folded)
     assert hit is not None
     assert hit[1] in ("base_link", "riser_link")
+
+
+def test_a_neighbour_leaning_over_the_gap_is_passed_lower_down(robot: Robot, scene: Scene) -> None:
+    """The right neighbour stands 7 cm off at the board and leans over the target's top."""
+    board = ShelfModel.board(scene.T_world_shelf, clearance_m=0.34)
+    book = feature(0.02, 0.03, 0.0)
+    laser_z = 0.12 - 0.10 + 0.25 * np.tan(np.radians(20.0))
+    lean, thickness = 0.38, 0.045
+    bottom_left = 0.02 - 0.015 - 0.07
+    centre = bottom_left + laser_z * np.tan(lean) - thickness / (2 * np.cos(lean))
+    leaning = feature(centre, thickness, lean)
+    camera = scene.scan.T_world_camera
+    shelf = board.with_boxes(
+        [feature_box(robot, leaning, camera, scene.T_world_shelf, "right_book")]
+    )
+    with pytest.raises(CollisionError) as info:
+        plan_extraction(robot, scene.scan.q, book, camera, shelf, grasp_heights_m=(None,))
+    assert (info.value.link, info.value.obstacle) == ("finger_right_link", "right_book")
+    plan = plan_extraction(robot, scene.scan.q, book, camera, shelf)
+    assert plan.grasp_height_m == pytest.approx(0.06)
+    grasp = pin.SE3(scene.T_world_shelf).actInv(robot.fk(plan.phase("grasp").q_end, "gripper"))
+    assert grasp.translation[2] == pytest.approx(0.06, abs=1e-4)
+    # Put back as it is held: the insertion ends where the grasp was.
+    back = plan_return(robot, plan.q_end, book, camera, board, grasp_height_m=plan.grasp_height_m)
+    end = robot.fk(back.phase("insert").q_end, "gripper")
+    assert pin.log6(end.actInv(plan.T_world_grasp)).vector == pytest.approx(np.zeros(6), abs=1e-4)
