@@ -16,7 +16,12 @@ See docs/kinematics.md.
 from bookbot_bt.kinematics.book import BookFeature, BookTarget, book_box, book_target, feature_box
 from bookbot_bt.kinematics.collision import CollisionChecker
 from bookbot_bt.kinematics.errors import IK_REASONS, CollisionError, NoIKSolution, PlanningError
-from bookbot_bt.kinematics.extraction import TARGET_BOOK, ExtractionPlan, plan_extraction
+from bookbot_bt.kinematics.extraction import (
+    GRASP_HEIGHT_M,
+    TARGET_BOOK,
+    ExtractionPlan,
+    plan_extraction,
+)
 from bookbot_bt.kinematics.gripper import FingerGeometry
 from bookbot_bt.kinematics.motion import Phase
 from bookbot_bt.kinematics.returning import plan_return
@@ -38,6 +43,7 @@ __all__ = [
     "ARM_JOINTS",
     "BASE_JOINTS",
     "FINGER_JOINTS",
+    "GRASP_HEIGHT_M",
     "HOME_ARM",
     "IK_REASONS",
     "SWING_JOINT",

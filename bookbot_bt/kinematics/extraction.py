@@ -37,6 +37,9 @@ from bookbot_bt.kinematics.shelf import ShelfModel
 
 #: The name of the target book's box in collision messages.
 TARGET_BOOK = "target_book"
+#: Where the fingers hold a book by default, above the board (m): low, where the gaps
+#: between leaning books are widest; plan_return assumes it unless told.
+GRASP_HEIGHT_M = 0.06
 #: The phases in which the fingers enter the gaps (a hit there may be avoided lower down).
 ENTRY_PHASES = ("approach", "open", "swing_down")
 
@@ -111,7 +114,7 @@ def plan_extraction(
     carry_up_m: float = 0.05,
     speed_scale: float = 0.8,
     target_name: str | None = None,
-    grasp_heights_m: Sequence[float | None] = (None, 0.06),
+    grasp_heights_m: Sequence[float | None] = (GRASP_HEIGHT_M, None),
     check_collisions: bool = True,
 ) -> ExtractionPlan:
     """Plan taking ``book`` (a SENSOR.md pose-feature in the camera frame) off the shelf.
@@ -135,7 +138,8 @@ def plan_extraction(
         speed_scale: fraction of the velocity limits the arm may use.
         grasp_heights_m: where to hold the book, above the board, tried in turn while the
             entry (approach, open, swing_down) would hit something; None is the laser
-            line's height. A neighbour leaning over the gap may leave room lower down.
+            line's height. Low first: books leaning on each other leave the widest gaps
+            near the board.
         check_collisions: False skips the collision checks (for tests of geometry).
 
     Raises:

@@ -27,7 +27,12 @@ import pinocchio as pin
 from bookbot_bt.kinematics.book import BookFeature, at_height, book_box, book_target
 from bookbot_bt.kinematics.collision import CollisionChecker
 from bookbot_bt.kinematics.errors import PlanningError
-from bookbot_bt.kinematics.extraction import TARGET_BOOK, ExtractionPlan, check_phases
+from bookbot_bt.kinematics.extraction import (
+    GRASP_HEIGHT_M,
+    TARGET_BOOK,
+    ExtractionPlan,
+    check_phases,
+)
 from bookbot_bt.kinematics.grasp import arm_fixed, solve_grasp
 from bookbot_bt.kinematics.motion import arm_phase, gripper_phase, line_path
 from bookbot_bt.kinematics.robot import FloatArray, Robot
@@ -50,14 +55,15 @@ def plan_return(
     retreat_m: float = 0.1,
     speed_scale: float = 0.8,
     target_name: str | None = None,
-    grasp_height_m: float | None = None,
+    grasp_height_m: float | None = GRASP_HEIGHT_M,
     check_collisions: bool = True,
 ) -> ExtractionPlan:
     """Plan putting the held book back into ``slot`` (see the module docstring).
 
     Arguments are those of `plan_extraction`; ``retreat_m`` is the last move's length;
-    ``grasp_height_m`` is where the fingers hold the book above the board (the extraction
-    plan's ``grasp_height_m``; None: at the laser line).
+    ``grasp_height_m`` is where the fingers hold the book above the board: give the
+    extraction plan's ``grasp_height_m`` (the default is the extraction's first choice,
+    `GRASP_HEIGHT_M`; None: at the laser line).
 
     Raises:
         PlanningError: a pose cannot be reached, or the book is too thick.

@@ -43,12 +43,14 @@ class ScanPose:
         base: the base goal (x m, y m, yaw rad) in the world frame.
         arm: the six arm angles (read-only).
         T_world_camera: where the camera will be (pin.SE3).
+        yaw_rad: the camera's yaw from the shelf frame's x (0: parallel to S).
     """
 
     q: FloatArray
     base: tuple[float, float, float]
     arm: FloatArray
     T_world_camera: Any
+    yaw_rad: float = 0.0
 
 
 def scan_camera_pose(
@@ -94,6 +96,7 @@ def plan_scan_pose(
     move_base: bool = True,
     q_now: FloatArray | None = None,
     shelf: ShelfModel | None = None,
+    max_yaw_rad: float = 0.0,
 ) -> ScanPose:
     """Plan the scan pose in front of a board.
 
@@ -106,6 +109,10 @@ def plan_scan_pose(
         move_base: False keeps the base where it is (the arm alone may not reach).
         q_now: the present configuration (its gripper opening is kept), or None.
         shelf: obstacles to check the pose against (None: no check).
+        max_yaw_rad: with the base held, a camera beside the base's line cannot stay
+            parallel to S (the arm has no wrist yaw); up to this yaw about the vertical it
+            may turn to face along the line from the shoulder instead (``ScanPose.yaw_rad``
+            says how much). 0 keeps it parallel.
 
     Raises:
         NoIKSolution: the pose cannot be reached.
@@ -120,13 +127,37 @@ def plan_scan_pose(
     if q_now is not None:
         start[list(robot.finger_indices)] = np.asarray(q_now)[list(robot.finger_indices)]
     held = ["j6", *robot.finger_joint_names]
+    yaw = 0.0
     try:
         q = robot.ik(target, "camera", q0=start, fixed=[*held, *robot.base_joint_names])
-    except NoIKSolution:
-        if not move_base:
-            raise
-        q = robot.ik(target, "camera", q0=start, fixed=[*held, "base_yaw"])
+    except NoIKSolution as error:
+        if move_base:
+            q = robot.ik(target, "camera", q0=start, fixed=[*held, "base_yaw"])
+        else:
+            yaw = _facing_yaw(robot, start, target, T_world_shelf)
+            if abs(yaw) > max_yaw_rad or abs(yaw) < 1e-6:
+                raise error
+            turned = pin.SE3(target.rotation @ _rot_z(yaw), target.translation)
+            q = robot.ik(turned, "camera", q0=start, fixed=[*held, *robot.base_joint_names])
     if shelf is not None:
         CollisionChecker(robot, shelf).check_path([q], phase="scan")
     state = robot.split(q)
-    return ScanPose(q, state.base, state.arm, robot.fk(q, "camera"))
+    return ScanPose(q, state.base, state.arm, robot.fk(q, "camera"), yaw)
+
+
+def _rot_z(angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _facing_yaw(robot: Robot, q: np.ndarray, target: Any, T_world_shelf: Any) -> float:
+    """The camera's yaw from S's x that faces along the line from the shoulder.
+
+    Without a wrist yaw, the shoulder, the wrist and the camera of a level hand line up
+    seen from above, so that yaw makes the level pose reachable with the base held.
+    """
+    shoulder = robot.fk(q, "link2").translation
+    d = np.asarray(target.translation) - shoulder
+    x_axis = pin.SE3(T_world_shelf).rotation[:, 0]
+    heading = np.arctan2(d[1], d[0]) - np.arctan2(x_axis[1], x_axis[0])
+    return float(np.arctan2(np.sin(heading), np.cos(heading)))

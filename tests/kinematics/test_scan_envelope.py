@@ -17,6 +17,7 @@ from bookbot_bt.kinematics import (
     scan_camera_pose,
     shelf_frame,
 )
+from bookbot_bt.kinematics.extraction import GRASP_HEIGHT_M
 from tests.kinematics.conftest import feature
 
 
@@ -34,7 +35,13 @@ def test_envelope_scan_and_extract(robot: Robot, board_z_m: float) -> None:
     assert robot.within_limits(scan.q)
     plan = plan_extraction(robot, scan.q, feature(0.05, 0.03, 0.1), scan.T_world_camera, shelf)
     grasp = robot.fk(plan.phase("grasp").q_end, "gripper")
-    assert grasp.translation[2] == pytest.approx(board_z_m + 0.111, abs=0.01)
+    assert plan.grasp_height_m == GRASP_HEIGHT_M
+    assert grasp.translation[2] == pytest.approx(board_z_m + GRASP_HEIGHT_M, abs=1e-4)
+    # And at the laser line's height, about 0.11 m above the board.
+    high = plan_extraction(
+        robot, scan.q, feature(0.05, 0.03, 0.1), scan.T_world_camera, shelf, grasp_heights_m=(None,)
+    )
+    assert high.grasp_height_m == pytest.approx(0.111, abs=0.001)
 
 
 def test_scan_base_drives_along_the_shelf(robot: Robot) -> None:
@@ -66,3 +73,18 @@ def test_scan_pose_checked_against_the_shelf(robot: Robot) -> None:
     }
     assert info.value.phase == "scan"
     assert "'cart'" in str(info.value)
+
+
+def test_beside_a_held_base_the_camera_may_turn_toward_the_place(robot: Robot) -> None:
+    T = shelf_frame(1.0, 2.0, 0.4, 0.8)
+    base = plan_scan_pose(robot, T, y_m=0.0).base
+    with pytest.raises(NoIKSolution):
+        plan_scan_pose(robot, T, y_m=0.2, base=base, move_base=False)
+    scan = plan_scan_pose(robot, T, y_m=0.2, base=base, move_base=False, max_yaw_rad=0.5)
+    T_sc = pin.SE3(T).actInv(scan.T_world_camera)
+    assert T_sc.translation == pytest.approx([-0.25, 0.2, 0.12], abs=1e-4)
+    assert T_sc.rotation[:, 2] == pytest.approx([0.0, 0.0, 1.0], abs=1e-4)  # still level
+    yaw = np.arctan2(T_sc.rotation[1, 0], T_sc.rotation[0, 0])
+    assert yaw == pytest.approx(scan.yaw_rad, abs=1e-4)
+    assert 0.05 < abs(scan.yaw_rad) < 0.5
+    assert scan.base == pytest.approx(base)
