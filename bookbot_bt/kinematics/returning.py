@@ -12,7 +12,7 @@ holds the book (``q_now``, typically the end of the extraction's ``carry``).
    ``pull_m`` out along the shelf's normal.
 2. ``lower``: down by ``lift_m``. 3. ``insert``: pushed in along the normal to its place
    (all six joints, joint 6 included). 4. ``release``: the gripper opens to the
-   thickness plus ``margin_m``. 5. ``swing_up``: joint 6 alone swings the fingers up out
+   thickness plus ``release_margin_m``. 5. ``swing_up``: joint 6 alone swings the fingers up out
    of the gaps, the gripper backs off ``standoff_m`` and the wrist turns back 90 degrees.
 6. ``retreat``: the hand backs away ``retreat_m`` along the normal.
 """
@@ -56,6 +56,7 @@ def plan_return(
     speed_scale: float = 0.8,
     target_name: str | None = None,
     grasp_height_m: float | None = GRASP_HEIGHT_M,
+    release_margin_m: float | None = None,
     check_collisions: bool = True,
 ) -> ExtractionPlan:
     """Plan putting the held book back into ``slot`` (see the module docstring).
@@ -63,7 +64,9 @@ def plan_return(
     Arguments are those of `plan_extraction`; ``retreat_m`` is the last move's length;
     ``grasp_height_m`` is where the fingers hold the book above the board: give the
     extraction plan's ``grasp_height_m`` (the default is the extraction's first choice,
-    `GRASP_HEIGHT_M`; None: at the laser line).
+    `GRASP_HEIGHT_M`; None: at the laser line). ``release_margin_m`` is the opening beyond
+    the thickness to let go (default 1.5 ``margin_m``: a finger still brushing the book
+    as it swings up would drag it out).
 
     Raises:
         PlanningError: a pose cannot be reached, or the book is too thick.
@@ -72,7 +75,8 @@ def plan_return(
     target = book_target(robot, slot, T_world_camera, shelf.T_world_shelf)
     if grasp_height_m is not None:
         target = at_height(target, grasp_height_m)
-    opening = target.thickness_m + margin_m
+    release = 1.5 * margin_m if release_margin_m is None else release_margin_m
+    opening = min(target.thickness_m + release, robot.max_gripper_opening_m)
     if opening > robot.max_gripper_opening_m:
         raise PlanningError(
             f"book {target.thickness_m * 1e3:.1f} mm thick plus {margin_m * 1e3:.1f} mm margin "
