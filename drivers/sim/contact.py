@@ -8,6 +8,8 @@ these, in this order (docs/simulation.md, "Grasping by geometry"):
 1. **Wedge in.** If moving the book sideways (along the shelf's y, away from the finger) by
    at most ``wedge_m`` clears the plate, the finger slides into the gap and pushes the book
    aside; a book it bumps into is pushed along in turn (a chain), up to the side panels.
+   A book that leans toward the finger (the finger slips in between it and its prop) is
+   lifted off its prop instead, turned about the corner it rests on.
 2. **Tilt.** Otherwise, if the plate sits no more than ``tilt_m`` inside the book's side,
    the finger rides down the book's rounded top edge and tips it away from itself, about
    its far bottom edge, by the smallest angle that clears the plate.
@@ -116,7 +118,7 @@ def inside(book: SimBook, points: FloatArray, margin_m: float = 0.0) -> FloatArr
 class Push:
     """How a book gives way to a plate: kind and amount."""
 
-    kind: str  # "aside", "tilt", "back" or "stall"
+    kind: str  # "aside", "raise", "tilt", "back" or "stall"
     amount: float  # m along y (signed), rad of lean (signed) or m along x
     reason: str = ""
 
@@ -133,6 +135,12 @@ def choose_push(
         depth, direction = to_left, -1.0
     else:
         depth, direction = to_right, 1.0
+    lean = lean_of(book.T_shelf_book)
+    if depth <= wedge_m and lean * direction < -1e-9:
+        # a finger slipping in on the side the book leans toward lifts it off its prop
+        heights = np.maximum(local[:, 2], 0.02)
+        angle = float(np.max((depth + CLEAR_M) / heights))
+        return Push("raise", direction * min(angle, abs(lean)))
     if depth <= wedge_m:
         return Push("aside", direction * (depth + CLEAR_M))
     if depth <= tilt_m:
@@ -147,17 +155,33 @@ def choose_push(
     return Push("back", back)
 
 
-def tilted(book: SimBook, angle: float) -> FloatArray:
-    """The book's pose tipped by ``angle`` more lean about its bottom edge on the far side."""
-    T = book.T_shelf_book
-    half = book.thickness_m / 2
-    # pivot: the bottom edge on the side the top moves toward (positive angle: +y side)
-    corner = T @ np.array([0.0, half if angle >= 0 else -half, 0.0, 1.0])
-    lean = lean_of(T) + angle
-    R = rot_x(-lean)
-    origin = corner[:3] - R @ np.array([0.0, half if angle >= 0 else -half, 0.0])
+def _about_corner(T: FloatArray, half_m: float, angle: float, side: float) -> FloatArray:
+    """``T`` turned by ``angle`` more lean about its bottom edge on ``side`` (+1: +y)."""
+    corner = T @ np.array([0.0, side * half_m, 0.0, 1.0])
+    R = rot_x(-(lean_of(T) + angle))
+    origin = corner[:3] - R @ np.array([0.0, side * half_m, 0.0])
     origin[2] = max(origin[2], 0.0)
     return transform(R, origin)
+
+
+def tilted(book: SimBook, angle: float) -> FloatArray:
+    """The book's pose with ``angle`` more lean, turned about the bottom edge it rests on.
+
+    A leaning book rests on the edge on its leaning side and turns about it, back to
+    upright if need be; an upright book (or one turned past upright) turns about the edge
+    on the side its top moves toward.
+    """
+    T = book.T_shelf_book
+    half = book.thickness_m / 2
+    lean = lean_of(T)
+    target = lean + angle
+    if abs(lean) > 1e-12 and (target == 0.0 or np.sign(target) != np.sign(lean)):
+        upright = _about_corner(T, half, -lean, float(np.sign(lean)))
+        if abs(target) < 1e-12:
+            return upright
+        return _about_corner(upright, half, target, float(np.sign(target)))
+    side = float(np.sign(lean)) if abs(lean) > 1e-12 else (1.0 if angle >= 0 else -1.0)
+    return _about_corner(T, half, angle, side)
 
 
 def overlap_y(pusher: SimBook, other: SimBook, direction: float) -> float:

@@ -28,6 +28,8 @@ from drivers.sim.geometry import FloatArray, invert
 
 #: The pads' give: points within this of the first contact touch too, m.
 COMPLIANCE_M = 0.001
+#: A book this close to the far finger's inner face is beside it, not between, m.
+BESIDE_M = 0.0005
 #: Gravity, m/s^2.
 GRAVITY = 9.81
 
@@ -94,8 +96,10 @@ def close_on(
     for book in books:
         a = ray_hits(book, left.inner, left.inward)
         b = ray_hits(book, right.inner, right.inward)
-        a = np.where(a <= opening_m, a, np.inf)
-        b = np.where(b <= opening_m, b, np.inf)
+        # a book that only touches the other finger's inner face is not between them
+        reach = opening_m - BESIDE_M
+        a = np.where(a <= reach, a, np.inf)
+        b = np.where(b <= reach, b, np.inf)
         if np.any(np.isfinite(a)) or np.any(np.isfinite(b)):
             between.append(book)
             hits_left = np.minimum(hits_left, a)
