@@ -8,8 +8,6 @@ these, in this order (docs/simulation.md, "Grasping by geometry"):
 1. **Wedge in.** If moving the book sideways (along the shelf's y, away from the finger) by
    at most ``wedge_m`` clears the plate, the finger slides into the gap and pushes the book
    aside; a book it bumps into is pushed along in turn (a chain), up to the side panels.
-   A book that leans toward the finger (the finger slips in between it and its prop) is
-   lifted off its prop instead, turned about the corner it rests on.
 2. **Tilt.** Otherwise, if the plate sits no more than ``tilt_m`` inside the book's side,
    the finger rides down the book's rounded top edge and tips it away from itself, about
    its far bottom edge, by the smallest angle that clears the plate.
@@ -118,7 +116,7 @@ def inside(book: SimBook, points: FloatArray, margin_m: float = 0.0) -> FloatArr
 class Push:
     """How a book gives way to a plate: kind and amount."""
 
-    kind: str  # "aside", "raise", "tilt", "back" or "stall"
+    kind: str  # "aside", "tilt", "back" or "stall"
     amount: float  # m along y (signed), rad of lean (signed) or m along x
     reason: str = ""
 
@@ -135,12 +133,6 @@ def choose_push(
         depth, direction = to_left, -1.0
     else:
         depth, direction = to_right, 1.0
-    lean = lean_of(book.T_shelf_book)
-    if depth <= wedge_m and lean * direction < -1e-9:
-        # a finger slipping in on the side the book leans toward lifts it off its prop
-        heights = np.maximum(local[:, 2], 0.02)
-        angle = float(np.max((depth + CLEAR_M) / heights))
-        return Push("raise", direction * min(angle, abs(lean)))
     if depth <= wedge_m:
         return Push("aside", direction * (depth + CLEAR_M))
     if depth <= tilt_m:

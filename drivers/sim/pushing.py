@@ -90,20 +90,19 @@ class Pushing:
             reason = self._slide(book, push.amount, shelf)
             if reason:
                 return reason
-        elif push.kind in ("tilt", "raise"):
+        elif push.kind == "tilt":
             T = tilted(book, push.amount)
             if abs(lean_of(T)) > max(math.radians(30.0), abs(lean_of(before)) + 1e-9):
                 return f"stalled on book {book.id} (it cannot tip further)"
             self.world.set_pose(book, T, shelf, board)
-            if push.kind == "tilt":
-                book.tipped_s = self.world.now_s
+            book.tipped_s = self.world.now_s
         else:
             T = np.array(book.T_shelf_book)
             T[0, 3] += push.amount
             self.world.set_pose(book, T, shelf, board)
         book.moved_m += float(np.linalg.norm(book.T_shelf_book[:3, 3] - before[:3, 3]))
-        if push.kind in ("tilt", "raise"):
-            note = f"{push.kind} {book.id} by {math.degrees(push.amount):.1f} deg"
+        if push.kind == "tilt":
+            note = f"tilt {book.id} by {math.degrees(push.amount):.1f} deg"
         else:
             note = f"{push.kind} {book.id} by {push.amount * 1e3:.1f} mm"
         if not book.history or book.history[-1].split(" by ")[0] != note.split(" by ")[0]:

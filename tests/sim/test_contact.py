@@ -116,19 +116,16 @@ def test_closing_on_nothing_finds_nothing() -> None:
     assert result.books == () and result.width_m == 0.0
 
 
-def test_a_finger_between_a_leaning_book_and_its_prop_lifts_the_book() -> None:
+def test_a_leaning_book_is_tipped_about_the_corner_it_rests_on() -> None:
     # the book leans left (toward +y) by 10 deg, resting on its +y bottom corner
-    T = book_pose(0.0, THICK_M / 2, math.radians(10.0), THICK_M)
     book = _book()
-    book.T_shelf_book = T
-    top_left = T @ np.array([0.0, THICK_M / 2, book.height_m, 1.0])
-    # a plate slipping in 1 mm deep on the book's left side, near its top
-    y = float(top_left[1]) - 0.001 + PLATE["thickness_m"] / 2
-    local = inside(book, _samples(y, float(top_left[2]) - 0.03).points)
-    push = choose_push(book, local, wedge_m=0.002, tilt_m=0.006, shelf_depth_m=0.3)
-    assert push.kind == "raise" and push.amount < 0
-    raised = tilted(book, push.amount)
-    assert 0.0 <= lean_of(raised) < math.radians(10.0)
-    # turned about the corner it rests on, which stays put
+    book.T_shelf_book = book_pose(0.0, THICK_M / 2, math.radians(10.0), THICK_M)
     corner = np.array([0.0, THICK_M / 2, 0.0, 1.0])
-    assert (raised @ corner)[:3] == pytest.approx((T @ corner)[:3], abs=1e-12)
+    for angle in (math.radians(-4.0), math.radians(3.0)):
+        T = tilted(book, angle)
+        assert lean_of(T) == pytest.approx(math.radians(10.0) + angle)
+        assert (T @ corner)[:3] == pytest.approx((book.T_shelf_book @ corner)[:3], abs=1e-12)
+    # past upright it turns about the other corner
+    T = tilted(book, math.radians(-15.0))
+    assert lean_of(T) == pytest.approx(math.radians(-5.0))
+    assert (T @ corner)[2] > 0.0
