@@ -95,6 +95,7 @@ def test_fetch_and_return_puts_the_book_back_where_it_stood() -> None:
     truth = world["truth"]
     assert truth.in_gripper == () and truth.on_floor == ()
     assert result.blackboard["/target/book"] is None
-    # Every book of the board stands within a few millimetres of where it was generated.
+    # Every book of the board stands in its own place again: within 2 cm of where it was
+    # generated (the returned one goes back into its gap, a little deeper or shallower).
     board = truth.shelf_books("B1", 1)
-    assert board and max(book.displacement_m for book in board) < 0.01
+    assert board and max(book.displacement_m for book in board) < 0.02
