@@ -24,6 +24,10 @@ if TYPE_CHECKING:
 #: spines about 0.11 m up, on every book from A5 (0.2 m tall) to A4.
 SCAN_HEIGHT_M = 0.12
 
+#: With the base held, a view beside the base's line turns the camera toward it by up to
+#: this yaw (the arm has no wrist yaw); perception works in the camera's own frame.
+MAX_SCAN_YAW_RAD = 0.45
+
 
 class KinematicsPlanner:
     """Plans for the arm skills with the robot's Pinocchio model."""
@@ -69,6 +73,7 @@ class KinematicsPlanner:
             base=(base.x, base.y, base.yaw),
             move_base=False,
             q_now=self.q(base, q_arm),
+            max_yaw_rad=MAX_SCAN_YAW_RAD,
         )
         return np.array(scan.arm, dtype=np.float64)
 
