@@ -41,7 +41,7 @@ def test_the_default_run_ends_with_a_result_line() -> None:
     assert abs(held[0].thickness_m - target.thickness_m) < 0.003
 
 
-def test_scan_shelf_lists_the_books_in_view_where_they_are() -> None:
+def test_scan_shelf_merges_three_views_into_the_books_where_they_are() -> None:
     truth: dict[str, Any] = {}
 
     def on_finish(drivers: Any, blackboard: Any) -> None:
@@ -49,12 +49,14 @@ def test_scan_shelf_lists_the_books_in_view_where_they_are() -> None:
 
     result = run_tree(
         "scan_shelf",
-        {"shelf": "B1", "board": 1, "views": 1},
+        {"shelf": "B1", "board": 1},
         RunOptions(seed=3, display="quiet", on_finish=on_finish),
     )
     assert result.exit_code == 0
+    assert len(result.blackboard["/shelf/views"]) == 3
     found = [b for b in result.blackboard["/shelf/books"] if not b.partial]
-    assert len(found) >= 4
+    assert len(found) >= 8
+    assert any(b.seen >= 2 for b in found)  # books seen twice are listed once
     spans = []
     for book in truth["books"]:
         low, high = extent_at(book.section(), np.array([0.11]))
