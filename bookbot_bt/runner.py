@@ -284,10 +284,20 @@ class _Run:
 
 
 def _failure_reason(tree: LoadedTree) -> str:
-    """The feedback of the deepest failed skill, which usually says why."""
-    for node in reversed(tree.nodes):
-        behaviour = node.behaviour
-        if behaviour.status == py_trees.common.Status.FAILURE and behaviour.feedback_message:
+    """Why a tree failed: the feedback of the last failed skill that drives the robot, else
+    of a skill that did not fail on purpose (a recovery's `failure`), else of any node."""
+    failed = [
+        node
+        for node in tree.nodes
+        if node.behaviour.status == py_trees.common.Status.FAILURE
+        and node.behaviour.feedback_message
+    ]
+    skills = [node for node in failed if node in tree.skills()]
+    robot = [node for node in skills if node.behaviour.spec.uses_drivers]  # type: ignore[attr-defined]
+    telling = [node for node in skills if node.spec.kind != "failure"]  # not a failure on purpose
+    for group in (robot, telling, skills, failed):
+        if group:
+            behaviour = group[-1].behaviour
             return f"{behaviour.name}: {behaviour.feedback_message}"
     return ""
 

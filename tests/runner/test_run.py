@@ -143,3 +143,25 @@ def test_large_arrays_are_summarised() -> None:
         "img": {"array": [440, 512], "dtype": "uint8", "min": 0.0, "max": 0.0},
         "q": [0.0, 1.0, 2.0],
     }
+
+
+def test_failure_reason_prefers_the_skill_over_decorators_and_recovery(tmp_path: Path) -> None:
+    path = tree_file(
+        tmp_path,
+        "why",
+        """
+        tree: why
+        root:
+          retry:
+            attempts: 2
+            child:
+              selector:
+                memory: true
+                children:
+                  - sequence: [{check: {name: Look, key: /book, equals: 1}}]
+                  - failure: {name: Recovered, reason: recovered}
+        """,
+    )
+    result = run_tree(path, options=quiet())
+    assert result.exit_code == EXIT_FAILURE
+    assert result.reason == "Look: /book is not set"
