@@ -12,9 +12,9 @@ devices:
       j1: {id: 1, min_rad: -2.967, max_rad: 2.967, max_velocity_radps: 1.0}
       j2: {id: 2, min_rad: -1.92, max_rad: 1.92, max_velocity_radps: 0.8, direction: -1}
       j3: {id: 3, min_rad: -2.62, max_rad: 2.62, max_velocity_radps: 1.0}
-      j4: {id: 4, min_rad: -2.09, max_rad: 2.09, max_velocity_radps: 1.5}
-      j5: {id: 5, min_rad: -3.14, max_rad: 3.14, max_velocity_radps: 2.0}
-      j6: {id: 6, min_rad: -2.62, max_rad: 2.62, max_velocity_radps: 2.0}
+      j4: {id: 4, min_rad: -3.14, max_rad: 3.14, max_velocity_radps: 2.0}
+      j5: {id: 5, min_rad: -2.36, max_rad: 2.36, max_velocity_radps: 1.5}
+      j6: {id: 6, min_rad: -3.05, max_rad: 3.05, max_velocity_radps: 2.0}
   gripper:
     url: "emulator://dynamixel"      # the same bus: one port, shared
     id: 7

@@ -19,11 +19,11 @@ devices:
       j3: {id: 3, direction: 1, zero_ticks: 2030, gear_ratio: 1.0,
            min_rad: -2.62, max_rad: 2.62, max_velocity_radps: 1.0}
       j4: {id: 4, direction: 1, zero_ticks: 2048, gear_ratio: 1.0,
-           min_rad: -2.09, max_rad: 2.09, max_velocity_radps: 1.5}
-      j5: {id: 5, direction: -1, zero_ticks: 2048, gear_ratio: 1.0,
            min_rad: -3.14, max_rad: 3.14, max_velocity_radps: 2.0}
+      j5: {id: 5, direction: -1, zero_ticks: 2048, gear_ratio: 1.0,
+           min_rad: -2.36, max_rad: 2.36, max_velocity_radps: 1.5}
       j6: {id: 6, direction: 1, zero_ticks: 2048, gear_ratio: 1.0,
-           min_rad: -2.62, max_rad: 2.62, max_velocity_radps: 2.0}
+           min_rad: -3.05, max_rad: 3.05, max_velocity_radps: 2.0}
   gripper:
     url: "serial:///dev/ttyUSB0?baud=1000000"   # same URL as the arm: the bus is shared
     id: 7
