@@ -27,6 +27,8 @@ def servo_emulator(sim_clock: SimClock) -> Iterator[ServoBusEmulator]:
 
 @pytest.fixture
 def bus(servo_emulator: ServoBusEmulator) -> Iterator[DynamixelBus]:
-    bus = DynamixelBus(servo_emulator.port_path, timeout_s=0.02, retries=2)
+    # Generous for a loaded CI machine (replies come from a thread); the late-reply test
+    # sets its delay above it.
+    bus = DynamixelBus(servo_emulator.port_path, timeout_s=0.1, retries=2)
     yield bus
     bus.close()

@@ -47,7 +47,7 @@ def test_unknown_id_times_out_after_the_retries(bus: DynamixelBus) -> None:
 def test_one_fault_is_survived_by_a_retry(
     bus: DynamixelBus, servo_emulator: ServoBusEmulator, fault: Fault
 ) -> None:
-    servo_emulator.faults.late_s = 0.05
+    servo_emulator.faults.late_s = 0.15  # later than the bus timeout (0.1 s)
     servo_emulator.faults.inject(fault)
     assert bus.ping(1) == 1020
     if fault is Fault.EXTRA_BYTES:

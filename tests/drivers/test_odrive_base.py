@@ -16,7 +16,7 @@ from drivers.interfaces import GoalState, Pose2D
 from drivers.odrive import protocol as od
 from drivers.odrive.base import ODriveBase
 
-PARAMS = {"wheel_radius_m": 0.075, "track_m": 0.4, "timeout_s": 0.02, "poll_period_s": 0.0}
+PARAMS = {"wheel_radius_m": 0.075, "track_m": 0.4, "timeout_s": 0.2, "poll_period_s": 0.0}
 
 
 @pytest.fixture

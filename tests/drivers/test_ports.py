@@ -47,7 +47,7 @@ def test_emulator_urls_reach_the_registered_emulator() -> None:
     emulator = ServoBusEmulator([9]).start()
     register("bench-bus", emulator)
     try:
-        bus = DynamixelBus("emulator://bench-bus", timeout_s=0.02)
+        bus = DynamixelBus("emulator://bench-bus", timeout_s=0.1)
         assert bus.ping(9) == 1020
         bus.close()
     finally:
@@ -58,7 +58,7 @@ def test_emulator_urls_reach_the_registered_emulator() -> None:
 def test_streaming_thread_follows_a_trajectory_in_wall_time() -> None:
     emulator = start_servo_bus("stream-bus", [1, 2])
     joints = [JointSpec(f"j{i}", i, -1.0, 1.0, max_velocity_radps=3.0) for i in (1, 2)]
-    bus = DynamixelBus("emulator://stream-bus", timeout_s=0.02)
+    bus = DynamixelBus("emulator://stream-bus", timeout_s=0.1)
     arm = DynamixelArm(bus, joints, clock=WallClock(), stream_hz=200.0, settle_timeout_s=1.0)
     try:
         times = np.array([0.0, 0.1, 0.2])
