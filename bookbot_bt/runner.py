@@ -292,7 +292,8 @@ def _failure_reason(tree: LoadedTree) -> str:
         if node.behaviour.status == py_trees.common.Status.FAILURE
         and node.behaviour.feedback_message
     ]
-    skills = [node for node in failed if node in tree.skills()]
+    skill_ids = {node.id for node in tree.skills()}
+    skills = [node for node in failed if node.id in skill_ids]
     robot = [node for node in skills if node.behaviour.spec.uses_drivers]  # type: ignore[attr-defined]
     telling = [node for node in skills if node.spec.kind != "failure"]  # not a failure on purpose
     for group in (robot, telling, skills, failed):

@@ -10,6 +10,7 @@ from bookbot_bt.loader.problems import Problem
 from bookbot_bt.loader.spec import TreeParam, Unbound
 from bookbot_bt.loader.units import parse_quantity
 from bookbot_bt.loader.yamlpos import Node
+from bookbot_bt.registry import closest_names
 from skills.spec import PARAM_TYPES, REQUIRED, Param
 
 REFERENCE = re.compile(r"^\$([A-Za-z_][A-Za-z0-9_]*)$")
@@ -107,8 +108,6 @@ def substitute(node: Node, scope: Mapping[str, Any], problems: list[Problem]) ->
         if match:
             name = match.group(1)
             if name not in scope:
-                from bookbot_bt.registry import closest_names
-
                 hint = closest_names(name, list(scope))
                 known = ", ".join(f"${known}" for known in scope) or "none"
                 suggestion = f"; did you mean ${hint[0]}?" if hint else ""
