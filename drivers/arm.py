@@ -9,7 +9,8 @@ runs the cycle at that rate instead, so a trajectory streams smoothly however sl
 tree ticks. A goal is DONE when every joint is within ``goal_tolerance_rad`` of it, FAILED
 when that has not happened ``settle_timeout_s`` after its planned duration. Bus errors and
 hardware faults raise (`DriverTimeout`, `ChecksumError`, `HardwareFault`) after the arm
-tried to stop.
+tried to stop. A stop holds a present position read at that moment, or switches torque off
+on a servo that cannot be read (`drivers.dynamixel.stop`); it never writes a stale goal.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from drivers.dynamixel import control_table as ct
 from drivers.dynamixel.bus import DynamixelBus
 from drivers.dynamixel.health import raise_on_alert
 from drivers.dynamixel.packet import le
+from drivers.dynamixel.stop import stop_servos
 from drivers.errors import DriverError, LimitError
 from drivers.interfaces import IDLE, Arm, FloatArray, GoalStatus, JointTrajectory
 from drivers.joints import JointSpec, joints_from_params
@@ -75,6 +77,7 @@ class DynamixelArm(Arm):
         self._velocities = np.zeros(len(self.joints))
         self._last_update_s = -np.inf
         self.cycles = 0
+        self._limp: set[int] = set()  # servos a failed stop left without torque
         self._lock = threading.RLock()
         bus.attach()
         self._start()
@@ -127,6 +130,7 @@ class DynamixelArm(Arm):
         self._check_goal(goal)
         with self._guard():
             self._poll(force=True)
+            self._rearm()
             speeds = self._motion.start_move(self._positions, goal, self.clock.now(), duration_s)
             profile = {
                 j.servo_id: le(j.profile_velocity(s), 4)
@@ -141,6 +145,8 @@ class DynamixelArm(Arm):
             self._check_goal(row)
         self._motion.check_speeds(reordered)
         with self._guard():
+            self._poll(force=True)
+            self._rearm()
             self.bus.sync_write(ct.PROFILE_VELOCITY.address, {i: le(0, 4) for i in self.ids})
             self._motion.start_follow(reordered, self.clock.now())
             self._write_goal(reordered.positions[0])
@@ -167,13 +173,29 @@ class DynamixelArm(Arm):
         return out
 
     def stop(self) -> None:
-        """Cancel the goal and hold where the joints are now."""
+        """Cancel the goal and hold each joint where it is now (docs/drivers.md, Stop policy).
+
+        The hold is the present position read now (with retries), never one read before;
+        a joint whose servo cannot be read has its torque switched off instead.
+
+        Raises:
+            DriverError: some joints could not be read and were left without torque (the
+                message names them), or the port is gone.
+        """
         with self._lock:
             self._motion.cancel()
-            try:
-                self._read_feedback(check_alerts=False)
-            finally:  # hold the last known positions even when the read failed
-                self._write_goal(self._positions)
+            outcome = stop_servos(self.bus, self.ids)
+            for index, joint in enumerate(self.joints):
+                ticks = outcome.held_ticks.get(joint.servo_id)
+                if ticks is not None:
+                    self._positions[index] = joint.to_rad(ticks)
+                    self._velocities[index] = 0.0
+            self._limp |= set(outcome.limp)  # torque stays off until the next goal
+            if outcome.limp:
+                names = ", ".join(self._names[i] for i in outcome.limp)
+                raise DriverError(
+                    f"{names} did not answer; torque switched off to stop them", device="arm"
+                )
 
     def close(self) -> None:
         if self._streamer is not None:
@@ -210,6 +232,19 @@ class DynamixelArm(Arm):
             ticks = int.from_bytes(raw[4:], "little", signed=True)
             self._positions[index] = joint.to_rad(ticks)
             self._velocities[index] = joint.velocity_radps(velocity)
+
+    def _rearm(self) -> None:
+        """Torque back on for servos a failed stop left limp, holding where they are now."""
+        if not self._limp:
+            return
+        hold = {
+            j.servo_id: le(j.to_ticks(float(q)), 4)
+            for j, q in zip(self.joints, self._positions, strict=True)
+            if j.servo_id in self._limp
+        }
+        self.bus.sync_write(ct.GOAL_POSITION.address, hold)
+        self.bus.sync_write(ct.TORQUE_ENABLE.address, {i: b"\x01" for i in hold})
+        self._limp = set()
 
     def _write_goal(self, positions: Sequence[float] | FloatArray) -> None:
         goal = {

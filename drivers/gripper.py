@@ -20,6 +20,7 @@ from drivers.dynamixel import control_table as ct
 from drivers.dynamixel.bus import DynamixelBus
 from drivers.dynamixel.health import raise_on_alert
 from drivers.dynamixel.packet import le
+from drivers.dynamixel.stop import read_present_ticks
 from drivers.errors import DriverError, LimitError
 from drivers.gripper_geometry import FingerGeometry
 from drivers.interfaces import DONE, IDLE, RUNNING, GoalStatus, Gripper, failed
@@ -83,6 +84,7 @@ class DynamixelGripper(Gripper):
         self._velocity_raw = 0
         self._width_m = 0.0
         self._last_read_s = float("-inf")
+        self._limp = False  # a failed stop switched torque off
         bus.attach()
         self._start()
 
@@ -192,14 +194,32 @@ class DynamixelGripper(Gripper):
         return self._goal == "grasp" and self._in_contact()
 
     def stop(self) -> None:
-        """Cancel the goal and hold the fingers where they are (keeping the squeeze)."""
+        """Cancel the goal and hold the fingers where they are now (docs/drivers.md).
+
+        The hold is the present position read now (with retries), never an older one. When
+        the servo cannot be read, fingers squeezing a book (a grasp in contact) keep their
+        current-bounded squeeze, since letting go would drop it; otherwise torque goes off.
+
+        Raises:
+            DriverError: the servo could not be read (the message says what was done).
+        """
+        squeezing = self._goal == "grasp" and self._in_contact()
         self._goal = None
         self._result = None
-        try:
-            self._read(check_alerts=False)
-        finally:
-            ticks = self.geometry.ticks(self._width_m)
-            self.bus.write(self.servo_id, ct.GOAL_POSITION.address, le(ticks, 4))
+        present = read_present_ticks(self.bus, [self.servo_id])
+        ticks = present.get(self.servo_id)
+        if ticks is not None:
+            self._width_m = self.geometry.width_m(ticks)
+            self.bus.sync_write(ct.GOAL_POSITION.address, {self.servo_id: le(ticks, 4)})
+            return
+        if squeezing:
+            raise DriverError(
+                "did not answer; the fingers keep squeezing the book at the grasp's current",
+                device="gripper",
+            )
+        self.bus.sync_write(ct.TORQUE_ENABLE.address, {self.servo_id: b"\x00"})
+        self._limp = True
+        raise DriverError("did not answer; torque switched off to stop it", device="gripper")
 
     def close(self) -> None:
         self.bus.detach()
@@ -212,6 +232,12 @@ class DynamixelGripper(Gripper):
         return apart and squeezing and abs(self._velocity_raw) <= 2
 
     def _send_goal(self, kind: str, width_m: float, bound_ma: float) -> None:
+        if self._limp:  # torque back on, holding where the fingers are now
+            self._read(check_alerts=False)
+            hold = le(self.geometry.ticks(self._width_m), 4)
+            self.bus.write(self.servo_id, ct.GOAL_POSITION.address, hold)
+            self.bus.write(self.servo_id, ct.TORQUE_ENABLE.address, b"\x01")
+            self._limp = False
         self._goal, self._goal_width_m, self._bound_ma = kind, width_m, bound_ma
         self._result = None
         self._deadline_s = self.clock.now() + self.motion_timeout_s

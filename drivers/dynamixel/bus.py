@@ -75,11 +75,16 @@ class DynamixelBus:
         reply = self._transact(pk.ping(device_id), [device_id], 3)[device_id]
         return pk.from_le(reply.params[:2]), reply.params[2]
 
-    def read(self, device_id: int, address: int, length: int) -> bytes:
-        """``length`` bytes of the control table of ``device_id`` at ``address``."""
-        return self._transact(pk.read(device_id, address, length), [device_id], length)[
-            device_id
-        ].params
+    def read(
+        self, device_id: int, address: int, length: int, *, retries: int | None = None
+    ) -> bytes:
+        """``length`` bytes of the control table of ``device_id`` at ``address``.
+
+        ``retries`` overrides the bus's own count for this call (a stop reading servo
+        after servo uses 0, so that a dead one costs one timeout, not three).
+        """
+        request = pk.read(device_id, address, length)
+        return self._transact(request, [device_id], length, retries=retries)[device_id].params
 
     def write(self, device_id: int, address: int, data: bytes) -> None:
         """Write ``data`` at ``address`` and wait for the servo's acknowledgement."""
@@ -140,11 +145,13 @@ class DynamixelBus:
 
     # -- one transaction ----------------------------------------------------------------
 
-    def _transact(self, request: bytes, ids: list[int], length: int) -> dict[int, pk.Packet]:
+    def _transact(
+        self, request: bytes, ids: list[int], length: int, *, retries: int | None = None
+    ) -> dict[int, pk.Packet]:
         with self._lock:
             self.stats.transactions += 1
             last: DriverError | None = None
-            for attempt in range(self.retries + 1):
+            for attempt in range((self.retries if retries is None else retries) + 1):
                 if attempt:
                     self.stats.retries += 1
                 try:

@@ -38,6 +38,7 @@ class PtyServer:
         self._stop = threading.Event()
         self._lock = threading.Lock()
         self._thread: threading.Thread | None = None
+        self._busy = False  # between taking bytes off the terminal and answering them
         self.received = 0
 
     def handle(self, data: bytes) -> list[bytes]:
@@ -64,6 +65,25 @@ class PtyServer:
         self._stop.set()
         self._close()
 
+    def settle(self, timeout_s: float = 2.0) -> None:
+        """Wait until every byte written to the terminal so far has been handled.
+
+        Writes without a reply (a sync write) reach the model asynchronously; a test that
+        inspects the model right after one calls this first.
+        """
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline and self.running:
+            master = self._master
+            if master < 0:
+                return
+            try:
+                pending, _, _ = select.select([master], [], [], 0)
+            except (OSError, ValueError):
+                return
+            if not pending and not self._busy:
+                return
+            time.sleep(0.001)
+
     @property
     def running(self) -> bool:
         return not self._stop.is_set()
@@ -85,22 +105,30 @@ class PtyServer:
                 ready, _, _ = select.select([master], [], [], self.POLL_S)
                 if not ready:
                     continue
+                self._busy = True
                 data = os.read(master, 4096)
             except (OSError, ValueError):
                 return
-            if not data:
-                continue
-            self.received += len(data)
-            self._wire(len(data))
-            for reply in self.handle(data):
-                outgoing = apply(
-                    self.faults.next(),
-                    reply,
-                    late_s=self.faults.late_s,
-                    corrupt_at=self.faults.corrupt_at,
-                )
-                if outgoing is not None and not self._send(outgoing):
+            try:
+                if data and not self._answer(data):
                     return
+            finally:
+                self._busy = False
+
+    def _answer(self, data: bytes) -> bool:
+        """Handle ``data`` and send the replies; False when the terminal went away."""
+        self.received += len(data)
+        self._wire(len(data))
+        for reply in self.handle(data):
+            outgoing = apply(
+                self.faults.next(),
+                reply,
+                late_s=self.faults.late_s,
+                corrupt_at=self.faults.corrupt_at,
+            )
+            if outgoing is not None and not self._send(outgoing):
+                return False
+        return True
 
     def _wire(self, size: int) -> None:
         """Wait the time ``size`` bytes take on a wire at ``wire_baudrate``."""

@@ -32,15 +32,23 @@ class ServoBusModel:
         self.servos = {device_id: XServo(device_id, now_s=now) for device_id in ids}
         self.lock = threading.Lock()
         self.requests = 0
+        #: Servos that obey every instruction but whose replies never arrive (a broken
+        #: return line): what a stop must handle without reading them.
+        self.muted: set[int] = set()
 
     def answer(self, request: pk.Packet) -> list[bytes]:
         """The status packets that ``request`` draws."""
         with self.lock:
             self.requests += 1
-            now = self.clock.now()
-            for servo in self.servos.values():
-                servo.advance(now)
-            return self._answer(request)
+            self.advance_locked()
+            replies = self._answer(request)
+            return [reply for reply in replies if reply[4] not in self.muted]  # [4]: the id
+
+    def advance_locked(self) -> None:
+        """Advance every servo to the clock's time (the caller holds ``lock``)."""
+        now = self.clock.now()
+        for servo in self.servos.values():
+            servo.advance(now)
 
     def _status(self, servo: XServo, error: int = 0, params: bytes = b"") -> bytes:
         return pk.encode_status(servo.device_id, error | servo.error_byte, params)
@@ -117,6 +125,21 @@ class ServoBusEmulator(PtyServer):
         """Trip the overload error of one servo (the alert bit on its every reply)."""
         with self.model.lock:
             self.model.servos[device_id].overload()
+
+    def mute(self, device_id: int, muted: bool = True) -> None:
+        """Let one servo obey instructions but never reply (a broken return line)."""
+        with self.model.lock:
+            if muted:
+                self.model.muted.add(device_id)
+            else:
+                self.model.muted.discard(device_id)
+
+    def advance(self) -> None:
+        """Bring every servo to the clock's time now (motion is otherwise lazy), once every
+        instruction sent so far has been obeyed."""
+        self.settle()
+        with self.model.lock:
+            self.model.advance_locked()
 
     def corrupt_requests(self, count: int = 1) -> None:
         """Treat the next ``count`` instructions as if they arrived with a bad CRC."""

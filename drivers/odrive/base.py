@@ -161,11 +161,29 @@ class ODriveBase(MobileBase):
         return self._odometry.body_speeds(*self._speeds)
 
     def stop(self) -> None:
-        """Cancel the goal and command zero wheel speed."""
+        """Cancel the goal and command zero speed to both wheels (docs/drivers.md).
+
+        A zero velocity is absolute, so no stale reading can make it move the base; each
+        wheel is tried even when the other's command fails. When neither can be reached
+        the ODrive's own watchdog (``watchdog_timeout_s``) stops the wheels.
+
+        Raises:
+            DriverError: naming the wheels that could not be told to stop.
+        """
         self._follower = None
         self._result = None
+        problems = []
         for wheel in (self.left, self.right):
-            self.client.send(od.velocity(wheel.axis, 0.0))
+            try:
+                self.client.send(od.velocity(wheel.axis, 0.0))
+            except DriverError as error:
+                problems.append(f"axis{wheel.axis}: {error}")
+        if problems:
+            raise DriverError(
+                f"stop not delivered ({'; '.join(problems)}); the ODrive watchdog stops the "
+                f"wheels {self.watchdog_timeout_s:g} s after the last command",
+                device="base",
+            )
 
     def close(self) -> None:
         try:
