@@ -189,6 +189,7 @@ class _Run:
         self.needs_robot = needs_robot
         self.options = options
         self.stream = options.stream or sys.stdout
+        self.ticks = 0  # ticks done so far, for a run that ends in an exception
 
     def execute(self) -> RunResult:
         stop = _Stop()
@@ -208,6 +209,7 @@ class _Run:
                     bt.root.stop(py_trees.common.Status.INVALID)
         except Exception as error:  # the safe stop runs whatever went wrong
             LOGGER.exception("the run failed")
+            ticks = self.ticks
             reason = f"{type(error).__name__}: {error}"
             exit_code = (
                 EXIT_INVALID if isinstance(error, BookbotError) and ticks == 0 else EXIT_FAILURE
@@ -254,6 +256,7 @@ class _Run:
                 return ticks, EXIT_TIMEOUT, f"stopped after {ticks} ticks"
             if self.drivers is not None:
                 self.drivers.step(now_s)
+            self.ticks = ticks + 1  # a tick that raises still counts
             bt.tick()
             ticks += 1
             observer.tick(ticks, now_s)

@@ -7,10 +7,15 @@ Returning ends the skill with SUCCESS; raising `SkillFailed` (or any `BookbotErr
 a driver, planning or perception error) ends it with FAILURE and the reason as the
 feedback message. When the tree preempts the skill, `terminate()` stops every device
 whose goal it started and that is still running, and closes the generator.
+
+Stopping tries every such device even when one of them fails to stop (a device lost
+mid-run): each failure is logged with the device's name and joins the skill's reason, so
+the run ends FAILURE saying which device was lost, never with an escaped exception.
 """
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable, Iterator
 from typing import Any
 
@@ -21,6 +26,8 @@ from drivers.interfaces import Device, GoalStatus
 from skills.base import Skill
 
 Steps = Iterator[None]
+
+LOGGER = logging.getLogger("bookbot.skills")
 
 
 class SkillFailed(BookbotError):
@@ -52,9 +59,10 @@ class StepSkill(Skill):
             return py_trees.common.Status.SUCCESS
         except BookbotError as error:
             self._steps = None
-            self._stop_active()
-            self.feedback_message = str(error)
-            self.logger.debug(f"failed: {error}")
+            problems = self._stop_active()
+            lost = f"; then {'; '.join(problems)}" if problems else ""
+            self.feedback_message = f"{error}{lost}"
+            self.logger.debug(f"failed: {self.feedback_message}")
             return py_trees.common.Status.FAILURE
         return py_trees.common.Status.RUNNING
 
@@ -67,10 +75,17 @@ class StepSkill(Skill):
         if steps is not None:
             steps.close()
 
-    def _stop_active(self) -> None:
+    def _stop_active(self) -> list[str]:
+        """Stop every device this skill started, each tried; the failures, in words."""
+        problems = []
         for device in reversed(getattr(self, "_active", [])):
-            device.stop()
+            try:
+                device.stop()
+            except Exception as error:  # every device is tried; none may escape the tick
+                problems.append(f"{device.name} failed to stop ({error})")
+                LOGGER.error("%s: %s failed to stop: %s", self.name, device.name, error)
         self._active = []
+        return problems
 
     def on_preempted(self) -> None:
         """Undo what is not a device goal when preempted (the laser, say). Optional."""
