@@ -14,10 +14,10 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 
-import skills
+from bookbot_bt import skills
 from bookbot_bt.errors import BookbotError
-from skills.base import Skill
-from skills.spec import SkillSpec
+from bookbot_bt.skills.base import Skill
+from bookbot_bt.skills.spec import SkillSpec
 
 
 class RegistryError(BookbotError):
@@ -59,7 +59,7 @@ def closest_names(name: str, candidates: tuple[str, ...] | list[str], n: int = 3
 
 
 def _walk_skill_classes() -> Iterator[type[Skill]]:
-    for info in pkgutil.walk_packages(skills.__path__, prefix="skills."):
+    for info in pkgutil.walk_packages(skills.__path__, prefix="bookbot_bt.skills."):
         module = importlib.import_module(info.name)
         for value in vars(module).values():
             if (

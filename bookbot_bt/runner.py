@@ -167,7 +167,7 @@ def _skill_nodes(tree: LoadedTree) -> list[Any]:
 
 
 def _build_drivers(config: RobotConfig, clock: Clock) -> Any:
-    from drivers.factory import build_drivers
+    from bookbot_bt.drivers.factory import build_drivers
 
     return build_drivers(config, clock)
 

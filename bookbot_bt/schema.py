@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from bookbot_bt.registry import Registry
-from skills.spec import Param
+from bookbot_bt.skills.spec import Param
 
 NODE = {"$ref": "#/$defs/node"}
 REFERENCE = {"type": "string", "pattern": r"^\$[A-Za-z_][A-Za-z0-9_]*$"}

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from bookbot_bt.registry import Registry
-from skills.spec import Param, SkillSpec
+from bookbot_bt.skills.spec import Param, SkillSpec
 
 
 def param_line(name: str, param: Param) -> str:

@@ -56,10 +56,10 @@ def _percentile(values: list[float], fraction: float) -> float:
 
 
 def _sync_read(samples: int, wire_baudrate: int | None) -> dict[str, Any]:
-    from drivers.dynamixel import control_table as ct
-    from drivers.dynamixel import packet as pk
-    from drivers.dynamixel.bus import DynamixelBus
-    from drivers.emulators.servo_bus import ServoBusEmulator
+    from bookbot_bt.drivers.dynamixel import control_table as ct
+    from bookbot_bt.drivers.dynamixel import packet as pk
+    from bookbot_bt.drivers.dynamixel.bus import DynamixelBus
+    from bookbot_bt.drivers.emulators.servo_bus import ServoBusEmulator
 
     ids = [1, 2, 3, 4, 5, 6, 7]
     emulator = ServoBusEmulator(ids, wire_baudrate=wire_baudrate).start()
@@ -93,11 +93,11 @@ def _sync_read(samples: int, wire_baudrate: int | None) -> dict[str, Any]:
 def _control_rate(seconds: float, wire_baudrate: int | None) -> dict[str, Any]:
     import numpy as np
 
-    from drivers.arm import DynamixelArm
-    from drivers.dynamixel.bus import DynamixelBus
-    from drivers.emulators.servo_bus import ServoBusEmulator
-    from drivers.interfaces import JointTrajectory
-    from drivers.joints import JointSpec
+    from bookbot_bt.drivers.arm import DynamixelArm
+    from bookbot_bt.drivers.dynamixel.bus import DynamixelBus
+    from bookbot_bt.drivers.emulators.servo_bus import ServoBusEmulator
+    from bookbot_bt.drivers.interfaces import JointTrajectory
+    from bookbot_bt.drivers.joints import JointSpec
 
     joints = [JointSpec(f"j{i}", i, -2.0, 2.0, max_velocity_radps=2.0) for i in range(1, 7)]
     emulator = ServoBusEmulator([1, 2, 3, 4, 5, 6, 7], wire_baudrate=wire_baudrate).start()
@@ -130,8 +130,8 @@ def _control_rate(seconds: float, wire_baudrate: int | None) -> dict[str, Any]:
 
 
 def _codec(packets: int) -> dict[str, Any]:
-    from drivers.dynamixel import packet as pk
-    from drivers.dynamixel.reader import PacketReader
+    from bookbot_bt.drivers.dynamixel import packet as pk
+    from bookbot_bt.drivers.dynamixel.reader import PacketReader
 
     payload = bytes(range(8))
     start = time.perf_counter()

@@ -182,7 +182,9 @@ def skill_failures(path: Path) -> list[str]:
         str(node["id"]): str(node["name"])
         for node in recording.nodes
         if node.get("kind") in registry
-        and not registry.skill_class(str(node["kind"])).__module__.startswith("skills.builtin")
+        and not registry.skill_class(str(node["kind"])).__module__.startswith(
+            "bookbot_bt.skills.builtin"
+        )
     }
     feedback: dict[str, str] = {}
     out = []
@@ -207,10 +209,10 @@ def choose_target(seed: int, shelf_id: str, board: int) -> tuple[str, float]:
     import numpy as np
 
     from bookbot_bt.config import load_config
+    from bookbot_bt.drivers.sim.books import board_books
+    from bookbot_bt.drivers.sim.geometry import extent_at
+    from bookbot_bt.drivers.sim.settings import SimSettings
     from bookbot_bt.library import LibraryMap
-    from drivers.sim.books import board_books
-    from drivers.sim.geometry import extent_at
-    from drivers.sim.settings import SimSettings
 
     config = load_config(None).with_sim(seed=seed)
     library = LibraryMap.load(config.library_path)

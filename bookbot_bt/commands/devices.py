@@ -27,7 +27,7 @@ def register(subparsers: Any) -> None:
 
 def run_check(args: argparse.Namespace) -> int:
     from bookbot_bt.config import load_config
-    from drivers.check import check_devices, format_table
+    from bookbot_bt.drivers.check import check_devices, format_table
 
     config = load_config(args.config)
     rows = check_devices(config)

@@ -70,12 +70,12 @@ def _render_shelf(args: argparse.Namespace) -> int:
     import numpy as np
 
     from bookbot_bt.config import load_config
+    from bookbot_bt.drivers.interfaces import Pose2D
+    from bookbot_bt.drivers.sim import build_world
+    from bookbot_bt.drivers.sim.geometry import invert
+    from bookbot_bt.drivers.sim.topdown import draw_library
     from bookbot_bt.kinematics import NoIKSolution
     from bookbot_bt.kinematics.scan import plan_scan_pose
-    from drivers.interfaces import Pose2D
-    from drivers.sim import build_world
-    from drivers.sim.geometry import invert
-    from drivers.sim.topdown import draw_library
 
     if args.seed is not None and args.seed < 0:
         print("bookbot: --seed must not be negative", file=sys.stderr)
@@ -152,10 +152,10 @@ def _render_recording(args: argparse.Namespace) -> int:
     import cv2
 
     from bookbot_bt.config import load_config
+    from bookbot_bt.drivers.sim.topdown import draw_library
     from bookbot_bt.loader import resolve_tree
     from bookbot_bt.record import read_recording
     from bookbot_bt.runner import RunOptions, run_tree
-    from drivers.sim.topdown import draw_library
 
     recording = read_recording(args.record)
     header = recording.header

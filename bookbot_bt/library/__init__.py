@@ -1,6 +1,7 @@
 """The library map: shelves and their boards, named poses, the aisles' route graph.
 
-Shared by the simulation (`drivers.sim`) and the `navigate` skill. Frames: docs/frames.md.
+Shared by the simulation (`bookbot_bt.drivers.sim`) and the `navigate` skill.
+Frames: docs/frames.md.
 """
 
 from bookbot_bt.library.books import BookSpec

@@ -21,12 +21,12 @@ from typing import Any
 
 import yaml
 
+from bookbot_bt.drivers.interfaces import Pose2D
 from bookbot_bt.errors import ConfigError
 from bookbot_bt.library.errors import LibraryError
 from bookbot_bt.library.graph import RouteGraph
 from bookbot_bt.library.parse import TOP_KEYS, Reader, parse_route, parse_shelf
 from bookbot_bt.library.shelf import FloatArray, Shelf
-from drivers.interfaces import Pose2D
 
 DEFAULT_PATH = Path(__file__).resolve().parent.parent / "data" / "library.yaml"
 

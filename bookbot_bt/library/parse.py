@@ -11,11 +11,11 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+from bookbot_bt.drivers.interfaces import Pose2D
 from bookbot_bt.errors import ConfigError
 from bookbot_bt.library.books import BookSpec
 from bookbot_bt.library.graph import RouteGraph
 from bookbot_bt.library.shelf import Board, Shelf
-from drivers.interfaces import Pose2D
 
 TOP_KEYS = ("name", "home", "poses", "stand_distance_m", "board_thickness_m", "shelves", "route")
 SHELF_KEYS = ("id", "pose", "length_m", "depth_m", "height_m", "boards_m", "node", "books")

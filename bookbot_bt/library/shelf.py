@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from bookbot_bt.drivers.interfaces import Pose2D
 from bookbot_bt.library.books import BookSpec
 from bookbot_bt.library.errors import LibraryError
-from drivers.interfaces import Pose2D
 
 FloatArray = npt.NDArray[np.float64]
 

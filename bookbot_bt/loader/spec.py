@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from bookbot_bt.loader.yamlpos import Position
-from skills.spec import Param
+from bookbot_bt.skills.spec import Param
 
 #: Composite kinds and the py_trees class each builds.
 COMPOSITES = ("sequence", "selector", "fallback", "parallel")

@@ -11,7 +11,7 @@ from bookbot_bt.loader.spec import TreeParam, Unbound
 from bookbot_bt.loader.units import parse_quantity
 from bookbot_bt.loader.yamlpos import Node
 from bookbot_bt.registry import closest_names
-from skills.spec import PARAM_TYPES, REQUIRED, Param
+from bookbot_bt.skills.spec import PARAM_TYPES, REQUIRED, Param
 
 REFERENCE = re.compile(r"^\$([A-Za-z_][A-Za-z0-9_]*)$")
 TYPE_NAMES = {name: python_type for python_type, name in PARAM_TYPES.items()}

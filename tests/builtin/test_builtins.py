@@ -8,13 +8,13 @@ import py_trees
 import pytest
 
 from bookbot_bt.clock import SimClock
-from skills.builtin.check import Check
-from skills.builtin.failure import Failure
-from skills.builtin.log import Log
-from skills.builtin.running import Running
-from skills.builtin.set import Set
-from skills.builtin.success import Success
-from skills.builtin.wait import Wait
+from bookbot_bt.skills.builtin.check import Check
+from bookbot_bt.skills.builtin.failure import Failure
+from bookbot_bt.skills.builtin.log import Log
+from bookbot_bt.skills.builtin.running import Running
+from bookbot_bt.skills.builtin.set import Set
+from bookbot_bt.skills.builtin.success import Success
+from bookbot_bt.skills.builtin.wait import Wait
 
 S = py_trees.common.Status
 

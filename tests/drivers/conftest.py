@@ -7,8 +7,8 @@ from collections.abc import Iterator
 import pytest
 
 from bookbot_bt.clock import SimClock
-from drivers.dynamixel.bus import DynamixelBus
-from drivers.emulators.servo_bus import ServoBusEmulator
+from bookbot_bt.drivers.dynamixel.bus import DynamixelBus
+from bookbot_bt.drivers.emulators.servo_bus import ServoBusEmulator
 
 SERVO_IDS = (1, 2, 3, 4, 5, 6, 7)
 

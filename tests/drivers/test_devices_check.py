@@ -11,9 +11,9 @@ import pytest
 from bookbot_bt.cli import main
 from bookbot_bt.clock import WallClock
 from bookbot_bt.config import load_config
-from drivers.check import check_devices
-from drivers.emulators.registry import is_registered, start_odrive, start_servo_bus
-from drivers.emulators.servo_bus import ServoBusEmulator
+from bookbot_bt.drivers.check import check_devices
+from bookbot_bt.drivers.emulators.registry import is_registered, start_odrive, start_servo_bus
+from bookbot_bt.drivers.emulators.servo_bus import ServoBusEmulator
 
 EMULATOR_CONFIG = Path(__file__).resolve().parents[2] / "docs" / "robot-emulator.yaml"
 

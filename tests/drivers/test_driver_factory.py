@@ -10,9 +10,9 @@ import pytest
 
 from bookbot_bt.clock import SimClock
 from bookbot_bt.config import parse_config
+from bookbot_bt.drivers.factory import build_drivers
+from bookbot_bt.drivers.interfaces import DriverSet
 from bookbot_bt.errors import ConfigError
-from drivers.factory import build_drivers
-from drivers.interfaces import DriverSet
 
 ALL_SIM = {name: {"url": "sim://"} for name in ("base", "arm", "gripper", "camera", "laser")}
 
@@ -36,9 +36,9 @@ def test_all_sim_delegates_to_the_simulation(monkeypatch: pytest.MonkeyPatch) ->
         seen.extend([cfg, clk])
         return sentinel
 
-    fake = types.ModuleType("drivers.sim")
+    fake = types.ModuleType("bookbot_bt.drivers.sim")
     fake.build_sim_drivers = fake_build  # type: ignore[attr-defined]
-    monkeypatch.setitem(sys.modules, "drivers.sim", fake)
+    monkeypatch.setitem(sys.modules, "bookbot_bt.drivers.sim", fake)
     assert build_drivers(config, clock) is sentinel
     assert seen == [config, clock]
 

@@ -7,12 +7,12 @@ from pathlib import Path
 import pytest
 import yaml
 
-from drivers.arm import ARM_KEYS
-from drivers.camera import CAMERA_KEYS
-from drivers.gripper import GRIPPER_KEYS
-from drivers.joints import JOINT_KEYS
-from drivers.laser import LASER_KEYS
-from drivers.odrive.base_settings import BASE_KEYS
+from bookbot_bt.drivers.arm import ARM_KEYS
+from bookbot_bt.drivers.camera import CAMERA_KEYS
+from bookbot_bt.drivers.gripper import GRIPPER_KEYS
+from bookbot_bt.drivers.joints import JOINT_KEYS
+from bookbot_bt.drivers.laser import LASER_KEYS
+from bookbot_bt.drivers.odrive.base_settings import BASE_KEYS
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 KEYS = {

@@ -9,15 +9,15 @@ import numpy as np
 import pytest
 
 from bookbot_bt.clock import SimClock
+from bookbot_bt.drivers.arm import DynamixelArm
+from bookbot_bt.drivers.dynamixel import control_table as ct
+from bookbot_bt.drivers.dynamixel.bus import DynamixelBus
+from bookbot_bt.drivers.emulators.faults import Fault
+from bookbot_bt.drivers.emulators.servo_bus import ServoBusEmulator
+from bookbot_bt.drivers.errors import DriverError, HardwareFault, LimitError
+from bookbot_bt.drivers.interfaces import GoalState, JointTrajectory
+from bookbot_bt.drivers.joints import JointSpec
 from bookbot_bt.errors import ConfigError
-from drivers.arm import DynamixelArm
-from drivers.dynamixel import control_table as ct
-from drivers.dynamixel.bus import DynamixelBus
-from drivers.emulators.faults import Fault
-from drivers.emulators.servo_bus import ServoBusEmulator
-from drivers.errors import DriverError, HardwareFault, LimitError
-from drivers.interfaces import GoalState, JointTrajectory
-from drivers.joints import JointSpec
 
 JOINTS = {
     f"j{i}": {"id": i, "min_rad": -2.0, "max_rad": 2.0, "max_velocity_radps": 2.0}

@@ -5,12 +5,12 @@ from __future__ import annotations
 import pytest
 
 from bookbot_bt.clock import SimClock
-from drivers.dynamixel import control_table as ct
-from drivers.dynamixel.bus import DynamixelBus
-from drivers.dynamixel.packet import le
-from drivers.emulators.faults import Fault
-from drivers.emulators.servo_bus import ServoBusEmulator
-from drivers.errors import ChecksumError, DriverError, DriverTimeout, HardwareFault
+from bookbot_bt.drivers.dynamixel import control_table as ct
+from bookbot_bt.drivers.dynamixel.bus import DynamixelBus
+from bookbot_bt.drivers.dynamixel.packet import le
+from bookbot_bt.drivers.emulators.faults import Fault
+from bookbot_bt.drivers.emulators.servo_bus import ServoBusEmulator
+from bookbot_bt.drivers.errors import ChecksumError, DriverError, DriverTimeout, HardwareFault
 
 
 def test_ping_read_write(bus: DynamixelBus) -> None:

@@ -6,9 +6,9 @@ import random
 
 import pytest
 
-from drivers.dynamixel import packet as pk
-from drivers.dynamixel.crc import CRC_TABLE
-from drivers.dynamixel.reader import PacketReader
+from bookbot_bt.drivers.dynamixel import packet as pk
+from bookbot_bt.drivers.dynamixel.crc import CRC_TABLE
+from bookbot_bt.drivers.dynamixel.reader import PacketReader
 
 
 def h(text: str) -> bytes:

@@ -7,14 +7,14 @@ from collections.abc import Iterator
 import pytest
 
 from bookbot_bt.clock import SimClock
+from bookbot_bt.drivers.dynamixel import control_table as ct
+from bookbot_bt.drivers.dynamixel.bus import DynamixelBus
+from bookbot_bt.drivers.emulators.servo_bus import ServoBusEmulator
+from bookbot_bt.drivers.errors import DriverError, HardwareFault, LimitError
+from bookbot_bt.drivers.gripper import DynamixelGripper
+from bookbot_bt.drivers.gripper_geometry import FingerGeometry
+from bookbot_bt.drivers.interfaces import GoalState
 from bookbot_bt.errors import ConfigError
-from drivers.dynamixel import control_table as ct
-from drivers.dynamixel.bus import DynamixelBus
-from drivers.emulators.servo_bus import ServoBusEmulator
-from drivers.errors import DriverError, HardwareFault, LimitError
-from drivers.gripper import DynamixelGripper
-from drivers.gripper_geometry import FingerGeometry
-from drivers.interfaces import GoalState
 
 PARAMS = {"id": 7, "pinion_radius_m": 0.012, "max_width_m": 0.08, "closed_ticks": 1024}
 

@@ -10,10 +10,10 @@ import pytest
 
 from bookbot_bt.clock import WallClock
 from bookbot_bt.config import load_config
-from drivers.arm import DynamixelArm
-from drivers.emulators.registry import is_registered
-from drivers.factory import build_drivers
-from drivers.interfaces import DriverSet
+from bookbot_bt.drivers.arm import DynamixelArm
+from bookbot_bt.drivers.emulators.registry import is_registered
+from bookbot_bt.drivers.factory import build_drivers
+from bookbot_bt.drivers.interfaces import DriverSet
 
 EMULATOR_CONFIG = Path(__file__).resolve().parents[2] / "docs" / "robot-emulator.yaml"
 

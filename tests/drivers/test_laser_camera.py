@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from bookbot_bt.clock import SimClock
+from bookbot_bt.drivers.camera import OpenCVCamera, camera_from_params, capture_source
+from bookbot_bt.drivers.errors import DriverError
+from bookbot_bt.drivers.laser import GpioLaser, RtsLaser, laser_from_params
 from bookbot_bt.errors import ConfigError
-from drivers.camera import OpenCVCamera, camera_from_params, capture_source
-from drivers.errors import DriverError
-from drivers.laser import GpioLaser, RtsLaser, laser_from_params
 
 
 def rts(laser: RtsLaser) -> bool:

@@ -7,9 +7,9 @@ import random
 
 import pytest
 
-from drivers.interfaces import Pose2D
-from drivers.line_follower import LineFollower
-from drivers.odometry import DiffDriveOdometry, wrap_angle
+from bookbot_bt.drivers.interfaces import Pose2D
+from bookbot_bt.drivers.line_follower import LineFollower
+from bookbot_bt.drivers.odometry import DiffDriveOdometry, wrap_angle
 
 
 def integrate(pose: Pose2D, speed: float, turn: float, dt: float) -> Pose2D:

@@ -8,13 +8,13 @@ from collections.abc import Iterator
 import pytest
 
 from bookbot_bt.clock import SimClock
+from bookbot_bt.drivers.emulators.faults import Fault
+from bookbot_bt.drivers.emulators.odrive import ODriveEmulator
+from bookbot_bt.drivers.errors import DriverError, HardwareFault, LimitError
+from bookbot_bt.drivers.interfaces import GoalState, Pose2D
+from bookbot_bt.drivers.odrive import protocol as od
+from bookbot_bt.drivers.odrive.base import ODriveBase
 from bookbot_bt.errors import ConfigError
-from drivers.emulators.faults import Fault
-from drivers.emulators.odrive import ODriveEmulator
-from drivers.errors import DriverError, HardwareFault, LimitError
-from drivers.interfaces import GoalState, Pose2D
-from drivers.odrive import protocol as od
-from drivers.odrive.base import ODriveBase
 
 PARAMS = {"wheel_radius_m": 0.075, "track_m": 0.4, "timeout_s": 0.2, "poll_period_s": 0.0}
 

@@ -8,14 +8,14 @@ import numpy as np
 import pytest
 
 from bookbot_bt.clock import WallClock
-from drivers.arm import DynamixelArm
-from drivers.dynamixel.bus import DynamixelBus
-from drivers.emulators.registry import register, start_servo_bus, unregister
-from drivers.emulators.servo_bus import ServoBusEmulator
-from drivers.errors import DriverError, DriverTimeout
-from drivers.interfaces import JointTrajectory
-from drivers.joints import JointSpec
-from drivers.ports import emulator_name, open_port, split_serial_url
+from bookbot_bt.drivers.arm import DynamixelArm
+from bookbot_bt.drivers.dynamixel.bus import DynamixelBus
+from bookbot_bt.drivers.emulators.registry import register, start_servo_bus, unregister
+from bookbot_bt.drivers.emulators.servo_bus import ServoBusEmulator
+from bookbot_bt.drivers.errors import DriverError, DriverTimeout
+from bookbot_bt.drivers.interfaces import JointTrajectory
+from bookbot_bt.drivers.joints import JointSpec
+from bookbot_bt.drivers.ports import emulator_name, open_port, split_serial_url
 
 
 def test_serial_urls_give_path_and_baud() -> None:
@@ -80,9 +80,9 @@ def test_socket_urls_reach_a_servo_bus_over_tcp() -> None:
     import socket
     import threading
 
-    from drivers.dynamixel import packet as pk
-    from drivers.dynamixel.reader import PacketReader
-    from drivers.emulators.servo_bus import ServoBusModel
+    from bookbot_bt.drivers.dynamixel import packet as pk
+    from bookbot_bt.drivers.dynamixel.reader import PacketReader
+    from bookbot_bt.drivers.emulators.servo_bus import ServoBusModel
 
     model = ServoBusModel([3])
     server = socket.create_server(("127.0.0.1", 0))

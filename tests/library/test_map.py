@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 import yaml
 
+from bookbot_bt.drivers.interfaces import Pose2D
 from bookbot_bt.errors import ConfigError
 from bookbot_bt.library import DEFAULT_PATH, LibraryError, LibraryMap
-from drivers.interfaces import Pose2D
 
 
 def _data() -> dict[str, Any]:

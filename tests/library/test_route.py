@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
+from bookbot_bt.drivers.interfaces import Pose2D
 from bookbot_bt.library import LibraryMap, NoRoute, RouteGraph
-from drivers.interfaces import Pose2D
 
 SQUARE = RouteGraph(
     {"a": (0.0, 0.0), "b": (4.0, 0.0), "c": (4.0, 1.0), "d": (0.0, 1.0)},

@@ -7,7 +7,7 @@ import pytest
 
 from bookbot_bt.loader import load_tree
 from bookbot_bt.loader.decorators import ClockTimeout
-from skills.builtin.success import Success
+from bookbot_bt.skills.builtin.success import Success
 from tests.loader.conftest import TreeWriter
 
 

@@ -34,7 +34,13 @@ def test_wheel_ships_packages_and_trees(tmp_path: Path) -> None:
         archive.extractall(tmp_path / "site")
     shipped = sorted(p.name for p in (ROOT / "trees").glob("*.yaml"))
     assert shipped and all(f"bookbot_bt/trees/{name}" in names for name in shipped)
-    for package in ("bookbot_bt", "skills", "drivers"):
+    # One top-level import package, so that the wheel collides with no other distribution
+    # (a top-level `skills` or `drivers` would); everything else is metadata.
+    top_level = {
+        name.split("/")[0] for name in names if not name.split("/")[0].endswith(".dist-info")
+    }
+    assert top_level == {"bookbot_bt"}
+    for package in ("bookbot_bt", "bookbot_bt/skills", "bookbot_bt/drivers"):
         assert f"{package}/__init__.py" in names and f"{package}/py.typed" in names
     assert "bookbot_bt/data/robot.yaml" in names
     entry_points = next(n for n in names if n.endswith("entry_points.txt"))
@@ -45,6 +51,7 @@ def test_wheel_ships_packages_and_trees(tmp_path: Path) -> None:
         "print(bookbot_bt.__file__)\n"
         "print(project_trees_dir())\n"
         "print(load_tree('demo').name)\n"
+        "import bookbot_bt.skills, bookbot_bt.drivers\n"
     )
     env = {**os.environ, "PYTHONPATH": str(tmp_path / "site")}
     env.pop("BOOKBOT_TREES", None)

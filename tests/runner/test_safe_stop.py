@@ -11,8 +11,7 @@ from typing import Any
 import pytest
 
 from bookbot_bt.clock import SimClock
-from bookbot_bt.runner import EXIT_SUCCESS, EXIT_TIMEOUT, RunOptions, run_tree
-from drivers.interfaces import (
+from bookbot_bt.drivers.interfaces import (
     DONE,
     Arm,
     Camera,
@@ -25,6 +24,7 @@ from drivers.interfaces import (
     MobileBase,
     Pose2D,
 )
+from bookbot_bt.runner import EXIT_SUCCESS, EXIT_TIMEOUT, RunOptions, run_tree
 
 
 class Journal:

@@ -12,13 +12,13 @@ import pinocchio as pin
 import pytest
 
 from bookbot_bt.config import load_config
+from bookbot_bt.drivers.interfaces import Device, JointTrajectory, Pose2D
+from bookbot_bt.drivers.sim import SimSettings, SimWorld
+from bookbot_bt.drivers.sim.books import SimBook
+from bookbot_bt.drivers.sim.geometry import FloatArray, lean_of
 from bookbot_bt.kinematics import BASE_JOINTS, FINGER_JOINTS, Robot
 from bookbot_bt.library import LibraryMap
 from bookbot_bt.perception import SensorModel
-from drivers.interfaces import Device, JointTrajectory, Pose2D
-from drivers.sim import SimSettings, SimWorld
-from drivers.sim.books import SimBook
-from drivers.sim.geometry import FloatArray, lean_of
 
 #: Fingers pointing down, closing along the shelf's y (left finger at +y): the gripper
 #: frame's axes in the shelf frame (x_g = -z_S, y_g = -x_S, z_g = +y_S).

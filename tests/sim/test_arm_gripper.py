@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drivers.errors import LimitError
-from drivers.interfaces import JointTrajectory
-from drivers.sim import SimWorld
+from bookbot_bt.drivers.errors import LimitError
+from bookbot_bt.drivers.interfaces import JointTrajectory
+from bookbot_bt.drivers.sim import SimWorld
 from tests.sim.conftest import WorldFactory, run
 
 

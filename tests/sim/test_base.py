@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from drivers.errors import LimitError
-from drivers.interfaces import Pose2D
+from bookbot_bt.drivers.errors import LimitError
+from bookbot_bt.drivers.interfaces import Pose2D
 from tests.sim.conftest import WorldFactory, run
 
 

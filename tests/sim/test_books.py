@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
+from bookbot_bt.drivers.sim import SimSettings
+from bookbot_bt.drivers.sim.books import SimBook, board_books
+from bookbot_bt.drivers.sim.geometry import extent_at, lean_of
 from bookbot_bt.library import LibraryMap
-from drivers.sim import SimSettings
-from drivers.sim.books import SimBook, board_books
-from drivers.sim.geometry import extent_at, lean_of
 
 LEVELS = np.arange(0.0, 0.4, 0.0005)
 

@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from bookbot_bt.drivers.interfaces import Frame, Pose2D
+from bookbot_bt.drivers.sim import SimWorld
+from bookbot_bt.drivers.sim.geometry import invert
 from bookbot_bt.kinematics.scan import plan_scan_pose
 from bookbot_bt.perception import locate_books
 from bookbot_bt.perception.render import ground_truth
-from drivers.interfaces import Frame, Pose2D
-from drivers.sim import SimWorld
-from drivers.sim.geometry import invert
 from tests.sim.conftest import WorldFactory
 
 VIEWS = (("A1", 0), ("B2", 1), ("C1", 0))

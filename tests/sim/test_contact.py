@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from drivers.sim.books import SimBook
-from drivers.sim.contact import PlateSamples, choose_push, inside, plate_samples, tilted
-from drivers.sim.geometry import FloatArray, book_pose, lean_of, transform
-from drivers.sim.grip import close_on
+from bookbot_bt.drivers.sim.books import SimBook
+from bookbot_bt.drivers.sim.contact import PlateSamples, choose_push, inside, plate_samples, tilted
+from bookbot_bt.drivers.sim.geometry import FloatArray, book_pose, lean_of, transform
+from bookbot_bt.drivers.sim.grip import close_on
 
 THICK_M = 0.030
 PLATE = {"length_m": 0.09, "width_m": 0.03, "thickness_m": 0.0015}

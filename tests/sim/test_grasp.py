@@ -6,8 +6,8 @@ import itertools
 
 import numpy as np
 
-from drivers.sim.books import SimBook
-from drivers.sim.geometry import lean_of
+from bookbot_bt.drivers.sim.books import SimBook
+from bookbot_bt.drivers.sim.geometry import lean_of
 from tests.sim.conftest import GraspRig, WorldFactory, run
 
 

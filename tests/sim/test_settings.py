@@ -8,8 +8,8 @@ import pytest
 
 from bookbot_bt.clock import SimClock
 from bookbot_bt.config import load_config
+from bookbot_bt.drivers.sim import SimSettings, SimWorld, build_sim_drivers
 from bookbot_bt.errors import ConfigError
-from drivers.sim import SimSettings, SimWorld, build_sim_drivers
 
 
 def test_defaults_are_in_si_units() -> None:

@@ -11,10 +11,10 @@ import py_trees
 import pytest
 
 from bookbot_bt.clock import SimClock
+from bookbot_bt.drivers.interfaces import DriverSet
 from bookbot_bt.perception.pose import BookPose
-from drivers.interfaces import DriverSet
-from skills.base import Skill
-from skills.support import scan
+from bookbot_bt.skills.base import Skill
+from bookbot_bt.skills.support import scan
 from tests.skills.stubs import StubArm, StubBase, StubGripper, StubLaser, StubPlanner, stub_drivers
 
 Status = py_trees.common.Status

@@ -12,9 +12,8 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from bookbot_bt.clock import SimClock
-from bookbot_bt.errors import BookbotError
-from drivers.errors import DriverError
-from drivers.interfaces import (
+from bookbot_bt.drivers.errors import DriverError
+from bookbot_bt.drivers.interfaces import (
     DONE,
     IDLE,
     RUNNING,
@@ -30,7 +29,8 @@ from drivers.interfaces import (
     MobileBase,
     Pose2D,
 )
-from skills.support.planner import ArmPlan
+from bookbot_bt.errors import BookbotError
+from bookbot_bt.skills.support.planner import ArmPlan
 
 
 class PlanningError(BookbotError):
@@ -231,7 +231,7 @@ def translation(x: float, y: float, z: float) -> FloatArray:
 
 
 class StubPlanner:
-    """A scripted `skills.support.planner.Planner`.
+    """A scripted `bookbot_bt.skills.support.planner.Planner`.
 
     A scan pose encodes where the camera goes: ``q = (y_m, distance_m, 0, 0, 0, 0)`` in
     the shelf frame of the last ``scan_pose`` call, and ``camera_pose`` decodes it, with

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from bookbot_bt.drivers.interfaces import Pose2D
 from bookbot_bt.perception.pose import BookPose
-from drivers.interfaces import Pose2D
-from skills.support.books import ShelfBook, View, merge, to_shelf
+from bookbot_bt.skills.support.books import ShelfBook, View, merge, to_shelf
 
 
 def view_at(y_m: float) -> View:

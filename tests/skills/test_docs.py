@@ -9,7 +9,7 @@ import os
 from pathlib import Path
 
 from bookbot_bt.registry import load_registry
-from skills.spec import SkillSpec
+from bookbot_bt.skills.spec import SkillSpec
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "skills.md"
 BEGIN = "<!-- reference: generated from the registry by tests/skills/test_docs.py -->"
@@ -50,7 +50,7 @@ def reference() -> str:
     specs = [
         registry.spec(name)
         for name in registry
-        if not registry.skill_class(name).__module__.startswith("skills.builtin")
+        if not registry.skill_class(name).__module__.startswith("bookbot_bt.skills.builtin")
     ]
     return "\n".join(render(spec) for spec in specs)
 

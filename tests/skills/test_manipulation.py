@@ -5,20 +5,20 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drivers.interfaces import DONE, RUNNING, JointTrajectory, failed
-from skills.align_hand import AlignHand
-from skills.back_off import BackOff
-from skills.extract import Extract
-from skills.go_home import GoHome
-from skills.grasp import Grasp
-from skills.locate_spine import LocateSpine
-from skills.open_gripper import OpenGripper
-from skills.release import Release
-from skills.return_book import ReturnBook
-from skills.scan_shelf import ScanShelf
-from skills.support.books import ShelfBook
-from skills.swing_down import SwingDown
-from skills.verify_taken import VerifyTaken
+from bookbot_bt.drivers.interfaces import DONE, RUNNING, JointTrajectory, failed
+from bookbot_bt.skills.align_hand import AlignHand
+from bookbot_bt.skills.back_off import BackOff
+from bookbot_bt.skills.extract import Extract
+from bookbot_bt.skills.go_home import GoHome
+from bookbot_bt.skills.grasp import Grasp
+from bookbot_bt.skills.locate_spine import LocateSpine
+from bookbot_bt.skills.open_gripper import OpenGripper
+from bookbot_bt.skills.release import Release
+from bookbot_bt.skills.return_book import ReturnBook
+from bookbot_bt.skills.scan_shelf import ScanShelf
+from bookbot_bt.skills.support.books import ShelfBook
+from bookbot_bt.skills.swing_down import SwingDown
+from bookbot_bt.skills.verify_taken import VerifyTaken
 from tests.skills.rig import Book, Rig, Status, blackboard, put, shelf_of
 
 # Five books around shelf y 0; the middle one (index 2) is 30 mm thick.

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from drivers.interfaces import DONE, RUNNING, failed
-from skills.navigate import Navigate
+from bookbot_bt.drivers.interfaces import DONE, RUNNING, failed
+from bookbot_bt.skills.navigate import Navigate
 from tests.skills.rig import Rig, Status, blackboard
 
 

@@ -6,11 +6,11 @@ import itertools
 
 import pytest
 
-from drivers.interfaces import RUNNING, failed
-from skills.locate_spine import LocateSpine
-from skills.navigate import Navigate
-from skills.scan_shelf import ScanShelf
-from skills.support.books import ShelfBook
+from bookbot_bt.drivers.interfaces import RUNNING, failed
+from bookbot_bt.skills.locate_spine import LocateSpine
+from bookbot_bt.skills.navigate import Navigate
+from bookbot_bt.skills.scan_shelf import ScanShelf
+from bookbot_bt.skills.support.books import ShelfBook
 from tests.skills.rig import Rig, Status, blackboard, put, shelf_of
 
 # Ten books from shelf y +250 mm to -250 mm, 40 to 50 mm wide, with gaps.

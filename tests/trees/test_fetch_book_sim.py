@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from bookbot_bt.bench.fetch_book import BASELINE_TREE, choose_target, judge, trial
+from bookbot_bt.drivers.sim.geometry import extent_at
 from bookbot_bt.runner import RunOptions, run_tree
-from drivers.sim.geometry import extent_at
 
 pytestmark = pytest.mark.slow
 

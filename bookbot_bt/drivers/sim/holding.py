@@ -1,0 +1,162 @@
+"""What the fingers hold: closing on books, carrying them, letting go, dropping them.
+
+See `bookbot_bt.drivers.sim.grip` for the closing and the clean/off-centre rule. A held book moves
+rigidly with the gripper; an off-centre grasp loses it once the board no longer carries
+it; a book let go away from its board falls to the floor and lies there for good.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from bookbot_bt.drivers.sim.books import Place, SimBook
+from bookbot_bt.drivers.sim.geometry import FloatArray, frozen, invert, transform
+from bookbot_bt.drivers.sim.grip import GripResult, carries, close_on
+from bookbot_bt.drivers.sim.hand import HandPoses
+from bookbot_bt.library import Shelf
+
+if TYPE_CHECKING:
+    from bookbot_bt.drivers.sim.world import SimWorld
+
+#: A held book still rests on the board while its bottom is this close to it, m.
+RESTING_M = 0.01
+
+
+class Holding:
+    """The books between the fingers and what becomes of them."""
+
+    def __init__(self, world: SimWorld) -> None:
+        self.world = world
+        self.held: list[SimBook] = []
+        self.grip: GripResult | None = None
+        self.clean = False
+        self._T_gripper_book: dict[str, FloatArray] = {}
+        self._pending: GripResult | None = None
+
+    def contact_width(self, opening_m: float) -> float | None:
+        """The opening at which closing fingers would touch books now (None: nothing)."""
+        hand = self.world.hand()
+        where = self.world.workplace(self.world.tips(hand))
+        self._pending = None
+        if where is None:
+            return None
+        shelf, board = where
+        left, right = self.world.plates(hand, shelf.T_world_shelf(board), inner_step_m=0.002)
+        books = [b for b in self.world.boards[(shelf.id, board)] if b.place is Place.SHELF]
+        result = close_on(books, left, right, opening_m)
+        if not result.books:
+            return None
+        self._pending = result
+        return result.width_m
+
+    def attach(self, force_n: float) -> bool:
+        """The fingers stopped on the books found by `contact_width`: hold them."""
+        result = self._pending
+        self._pending = None
+        if result is None:
+            return False
+        hand = self.world.hand()
+        shift = 0.5 * (result.travel_left_m - result.travel_right_m)
+        g = hand["gripper"]
+        T_gripper_world = invert(g)
+        self.held = list(result.books)
+        self.grip = result
+        tipped = [b.id for b in result.books if b.tipped_s >= self.world.approach_s]
+        self.clean = (
+            result.clean(self.world.settings.min_patch_m2)
+            and not tipped
+            and carries(sum(b.mass_kg for b in result.books), force_n, self.world.settings.friction)
+        )
+        self._T_gripper_book = {}
+        for book in result.books:
+            shelf = self.world.library.shelf(book.shelf)
+            # the first finger to touch slides the books until the second one touches
+            T = np.array(book.T_shelf_book)
+            inward_left = invert(shelf.T_world_shelf(book.board))[:3, :3] @ (-g[:3, 2])
+            T[:3, 3] += inward_left * shift
+            self.world.set_pose(book, T, shelf, book.board)
+            book.place = Place.GRIPPER
+            self._T_gripper_book[book.id] = T_gripper_world @ book.T_world_book
+        names = ", ".join(b.id for b in result.books)
+        kind = "clean" if self.clean else "off-centre"
+        self.world.log(
+            self.world.now_s,
+            f"grasp {kind} on {names}: width {result.width_m * 1e3:.1f} mm, patches"
+            f" {result.patch_left_m2 * 1e6:.0f}/{result.patch_right_m2 * 1e6:.0f} mm2",
+        )
+        return True
+
+    def carry(self, hand: HandPoses) -> None:
+        """Move the held books with the hand; an off-centre grasp loses them off the board."""
+        if not self.held:
+            return
+        g = hand["gripper"]
+        unsupported = False
+        for book in self.held:
+            shelf = self.world.library.shelf(book.shelf)
+            T_world = g @ self._T_gripper_book[book.id]
+            T_shelf = invert(shelf.T_world_shelf(book.board)) @ T_world
+            book.T_shelf_book = frozen(T_shelf)
+            book.T_world_book = frozen(T_world)
+            if not _resting(book, shelf):
+                unsupported = True
+        self.world.version += 1
+        if unsupported and not self.clean:
+            names = ", ".join(b.id for b in self.held)
+            self.world.log(self.world.now_s, f"{names} slipped out of the fingers")
+            for book in self.held:
+                self.drop(book)
+            self.held = []
+            self.grip = None
+            self.world.gripper.lost_grip()
+
+    def release(self) -> None:
+        """The fingers open: a book over its board stays there, any other falls."""
+        for book in self.held:
+            shelf = self.world.library.shelf(book.shelf)
+            if _resting(book, shelf):
+                T = np.array(book.T_shelf_book)
+                T[2, 3] = 0.0
+                self.world.set_pose(book, T, shelf, book.board)
+                book.place = Place.SHELF
+                self.world.log(self.world.now_s, f"released {book.id} on {book.shelf}/{book.board}")
+            else:
+                self.world.log(self.world.now_s, f"released {book.id} in the air")
+                self.drop(book)
+        self.held = []
+        self.grip = None
+
+    def drop(self, book: SimBook) -> None:
+        """The book falls to the floor below its centre and lies there on its side."""
+        T = book.T_world_book
+        centre = T @ np.array([book.depth_m / 2, 0.0, book.height_m / 2, 1.0])
+        x_axis = T[:3, 0].copy()
+        x_axis[2] = 0.0
+        heading = math.atan2(x_axis[1], x_axis[0]) if np.linalg.norm(x_axis) > 1e-6 else 0.0
+        c, s = math.cos(heading), math.sin(heading)
+        R = np.array([[c, 0.0, s], [s, 0.0, -c], [0.0, 1.0, 0.0]])
+        origin = np.array([centre[0], centre[1], book.thickness_m / 2])
+        origin -= R @ np.array([book.depth_m / 2, 0.0, book.height_m / 2]) * np.array([1, 1, 0])
+        book.T_world_book = frozen(transform(R, origin))
+        book.place = Place.FLOOR
+        self.world.version += 1
+        self.world.log(self.world.now_s, f"{book.id} fell to the floor")
+
+
+def _resting(book: SimBook, shelf: Shelf) -> bool:
+    """Whether a book still rests on its board (centre over it, bottom on it)."""
+    T = book.T_shelf_book
+    centre = T @ np.array([book.depth_m / 2, 0.0, book.height_m / 2, 1.0])
+    corners = np.array(
+        [
+            [x, y, 0.0, 1.0]
+            for x in (0.0, book.depth_m)
+            for y in (-book.thickness_m / 2, book.thickness_m / 2)
+        ]
+    )
+    lowest = float(np.min((T @ corners.T)[2]))
+    over = 0.0 <= centre[0] <= shelf.depth_m and abs(centre[1]) <= shelf.length_m / 2
+    return bool(over and lowest <= RESTING_M)

@@ -1,0 +1,143 @@
+"""Books giving way to the finger plates, step by step (the rules of `.contact`).
+
+`Pushing.resolve` is called by the world for every step of the arm: it finds the plate
+samples inside the books of the board the fingertips are at, applies the rule that clears
+each (wedge aside with a chain, tip, push back), and returns the reason when the motion
+must stall instead (a board, the back wall, a book that cannot give way).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from bookbot_bt.drivers.sim.books import Place, SimBook
+from bookbot_bt.drivers.sim.contact import Push, choose_push, inside, overlap_y, tilted
+from bookbot_bt.drivers.sim.geometry import FloatArray, lean_of
+from bookbot_bt.drivers.sim.hand import HandPoses
+from bookbot_bt.library import Shelf
+
+if TYPE_CHECKING:
+    from bookbot_bt.drivers.sim.world import SimWorld
+
+#: How many times the books may give way to the plates within one step.
+MAX_PUSH_ROUNDS = 4
+
+
+class Pushing:
+    """The fingers' effect on the books of the board they are at."""
+
+    def __init__(self, world: SimWorld) -> None:
+        self.world = world
+
+    def resolve(self, hand: HandPoses) -> str:
+        """Let books give way to the plates at ``hand``; a reason when something cannot."""
+        where = self.world.workplace(self.world.tips(hand))
+        if where is None:
+            return ""
+        shelf, board = where
+        T_world_shelf = shelf.T_world_shelf(board)
+        left, right = self.world.plates(hand, T_world_shelf)
+        here = shelf.board(board).height_m
+        slab = self.world.library.board_thickness_m
+        for plate in (left, right):
+            p = plate.points
+            in_shelf = (p[:, 0] > 0.0) & (np.abs(p[:, 1]) < shelf.length_m / 2)
+            for other in shelf.boards:
+                top = other.height_m - here
+                if np.any(in_shelf & (p[:, 2] < top) & (p[:, 2] > top - slab)):
+                    return f"{plate.name} stalled on board {other.index} of {shelf.id}"
+            if np.any(in_shelf & (p[:, 0] > shelf.depth_m)):
+                return f"{plate.name} stalled on the back wall of {shelf.id}"
+        every = np.concatenate([left.points, right.points])
+        low, high = every.min(axis=0), every.max(axis=0)
+        books = [
+            b
+            for b in self.world.boards[(shelf.id, board)]
+            if b.place is Place.SHELF and _near(b, low, high)
+        ]
+        if not books:
+            return ""
+        for _ in range(MAX_PUSH_ROUNDS):
+            moved = False
+            for plate in (left, right):
+                for book in books:
+                    local = inside(book, plate.points)
+                    if not len(local):
+                        continue
+                    push = choose_push(
+                        book,
+                        local,
+                        wedge_m=self.world.settings.wedge_m,
+                        tilt_m=self.world.settings.tilt_m,
+                        shelf_depth_m=shelf.depth_m,
+                    )
+                    reason = self._apply(push, book, shelf, board)
+                    if reason:
+                        return f"{plate.name}: {reason}"
+                    moved = True
+            if not moved:
+                return ""
+        return f"fingers wedged between the books of {shelf.id}/{board}"
+
+    def _apply(self, push: Push, book: SimBook, shelf: Shelf, board: int) -> str:
+        if push.kind == "stall":
+            return str(push.reason)
+        before = book.T_shelf_book
+        if push.kind == "aside":
+            reason = self._slide(book, push.amount, shelf)
+            if reason:
+                return reason
+        elif push.kind == "tilt":
+            T = tilted(book, push.amount)
+            if abs(lean_of(T)) > max(math.radians(30.0), abs(lean_of(before)) + 1e-9):
+                return f"stalled on book {book.id} (it cannot tip further)"
+            self.world.set_pose(book, T, shelf, board)
+            book.tipped_s = self.world.now_s
+        else:
+            T = np.array(book.T_shelf_book)
+            T[0, 3] += push.amount
+            self.world.set_pose(book, T, shelf, board)
+        book.moved_m += float(np.linalg.norm(book.T_shelf_book[:3, 3] - before[:3, 3]))
+        if push.kind == "tilt":
+            note = f"tilt {book.id} by {math.degrees(push.amount):.1f} deg"
+        else:
+            note = f"{push.kind} {book.id} by {push.amount * 1e3:.1f} mm"
+        if not book.history or book.history[-1].split(" by ")[0] != note.split(" by ")[0]:
+            self.world.log(self.world.now_s, f"finger pushes: {note}")
+        book.history.append(note)
+        return ""
+
+    def _slide(self, book: SimBook, dy: float, shelf: Shelf) -> str:
+        """Slide ``book`` sideways by ``dy`` and push the books it meets along (a chain)."""
+        direction = 1.0 if dy > 0 else -1.0
+        row = [b for b in self.world.boards[(shelf.id, book.board)] if b.place is Place.SHELF]
+        order = sorted(row, key=lambda b: -float(b.T_shelf_book[1, 3]))
+        i = order.index(book)
+        chain = order[i::-1] if direction > 0 else order[i:]
+        board = book.board
+        amount = dy
+        pusher = book
+        T = np.array(pusher.T_shelf_book)
+        T[1, 3] += amount
+        self.world.set_pose(pusher, T, shelf, board)
+        for other in chain[1:]:
+            need = overlap_y(pusher, other, direction)
+            if need <= 0.0:
+                break
+            T = np.array(other.T_shelf_book)
+            T[1, 3] += direction * need
+            self.world.set_pose(other, T, shelf, board)
+            pusher = other
+        edge = pusher.section()[:, 0]
+        if edge.max() > shelf.length_m / 2 + 1e-6 or edge.min() < -shelf.length_m / 2 - 1e-6:
+            return f"stalled on book {book.id} (the row is pressed against the side panel)"
+        return ""
+
+
+def _near(book: SimBook, low: FloatArray, high: FloatArray, margin_m: float = 0.01) -> bool:
+    """Whether a book's bounding box comes within ``margin_m`` of the box [low, high]."""
+    book_low, book_high = book.bounds()
+    return bool(np.all(book_low <= high + margin_m) and np.all(book_high >= low - margin_m))

@@ -1,0 +1,169 @@
+"""`locate_spine`: pick the target book from the scanned list and give its pose-feature."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import py_trees
+
+from bookbot_bt.skills.base import Skill
+from bookbot_bt.skills.spec import Param, SkillSpec
+from bookbot_bt.skills.support.books import ShelfBook, View, whole
+from bookbot_bt.skills.support.context import sensor_model
+
+
+class LocateSpine(Skill):
+    """Choose the target book: by index from the left, by shelf position, or by column.
+
+    ``by: index`` counts the books seen whole, from the left (0 = leftmost). ``by:
+    position`` takes the book whose spine spans shelf y ``position_m`` (or the nearest
+    within ``tolerance_m``). ``by: column`` takes the book under image column
+    ``column_px`` of a view (what a remote user clicks). On a retry (``follow``), when an
+    earlier attempt chose a target, the book that overlaps it most is taken again, since
+    a failed attempt may have pushed books and shifted their count; and whatever is taken
+    on a retry must measure the first choice's thickness, so a neighbour that moved into
+    the target's place is never taken for it.
+    """
+
+    spec = SkillSpec(
+        name="locate_spine",
+        description="Choose the target book (index, shelf position or image column).",
+        params={
+            "by": Param(
+                str, "index", choices=("index", "position", "column"), description="how to choose"
+            ),
+            "book": Param(int, 0, low=0, high=200, description="index from the left (by: index)"),
+            "position_m": Param(
+                float, 0.0, unit="m", low=-2.0, high=2.0, description="shelf y (by: position)"
+            ),
+            "column_px": Param(
+                float, 256.0, unit="px", low=0.0, high=4096.0, description="column (by: column)"
+            ),
+            "view": Param(
+                int, -1, low=-1, high=15, description="view of the column (-1 = the middle one)"
+            ),
+            "tolerance_m": Param(
+                float, 0.01, unit="m", low=0.0, high=0.1, description="slack for by: position"
+            ),
+            "max_thickness_m": Param(
+                float,
+                0.053,
+                unit="m",
+                low=0.005,
+                high=0.065,
+                description="thickest book taken (50 mm books, plus the measuring error)",
+            ),
+            "follow": Param(bool, True, description="on a retry, keep the earlier target"),
+            "thickness_tolerance_m": Param(
+                float,
+                0.004,
+                unit="m",
+                low=0.0,
+                high=0.02,
+                description="on a retry, the book must measure the first target's thickness",
+            ),
+        },
+        reads={
+            "/shelf/books": "the merged books, left to right",
+            "/shelf/views": "the views of the scan",
+        },
+        writes={
+            "/target/book": "the target's pose-feature (bookbot_bt.skills.support.books.ShelfBook)",
+            "/target/index": "its index among the books seen whole, from the left",
+            "/target/first": "the target as first chosen (a retry must find the same book)",
+        },
+    )
+
+    def update(self) -> py_trees.common.Status:
+        books = whole(self.read("/shelf/books", ()) or ())
+        if not books:
+            return self._fail("no books on the blackboard (scan_shelf first)")
+        previous = self.read("/target/book")
+        chosen: ShelfBook | None = None
+        if bool(self.params["follow"]) and isinstance(previous, ShelfBook):
+            nearest = max(books, key=lambda book: book.overlap_m(previous))
+            if nearest.overlap_m(previous) > 0.0:
+                chosen = nearest
+        if chosen is None:
+            found = self._choose(books)
+            if isinstance(found, str):
+                return self._fail(found)
+            chosen = found
+        if chosen.thickness_m > float(self.params["max_thickness_m"]):
+            return self._fail(f"the book is {chosen.thickness_m * 1e3:.0f} mm thick, too thick")
+        first = self.read("/target/first")
+        if isinstance(first, ShelfBook):
+            off_m = abs(chosen.thickness_m - first.thickness_m)
+            if off_m > float(self.params["thickness_tolerance_m"]):
+                return self._fail(
+                    f"the book there is {chosen.thickness_m * 1e3:.1f} mm thick, the target"
+                    f" was {first.thickness_m * 1e3:.1f} mm: not the same book"
+                )
+        else:
+            self.write("/target/first", chosen)
+        index = books.index(chosen)
+        self.write("/target/book", chosen)
+        self.write("/target/index", index)
+        self.feedback_message = f"book {index}: {chosen.describe()}"
+        return py_trees.common.Status.SUCCESS
+
+    def _fail(self, message: str) -> py_trees.common.Status:
+        self.feedback_message = message
+        return py_trees.common.Status.FAILURE
+
+    def _choose(self, books: Sequence[ShelfBook]) -> ShelfBook | str:
+        by = self.params["by"]
+        if by == "index":
+            index = int(self.params["book"])
+            if index >= len(books):
+                return f"book {index} asked, {len(books)} books seen whole"
+            return books[index]
+        if by == "position":
+            y = float(self.params["position_m"])
+            nearest = min(books, key=lambda book: _distance_m(book, y))
+            slack = _distance_m(nearest, y)
+            if slack > float(self.params["tolerance_m"]):
+                return f"no book at shelf y {y * 1e3:+.0f} mm (nearest {slack * 1e3:.0f} mm off)"
+            return nearest
+        return self._by_column(books)
+
+    def _by_column(self, books: Sequence[ShelfBook]) -> ShelfBook | str:
+        views = tuple(self.read("/shelf/views", ()) or ())
+        if not views:
+            return "no views on the blackboard (scan_shelf first)"
+        which = int(self.params["view"])
+        if which >= len(views):
+            return f"view {which} asked, the scan took {len(views)}"
+        view = views[len(views) // 2] if which < 0 else views[which]
+        column = float(self.params["column_px"])
+        matrix = sensor_model(self.config).camera_matrix
+        fx, cx = float(matrix[0, 0]), float(matrix[0, 2])
+        best: ShelfBook | None = None
+        best_px = math.inf
+        for book in books:
+            left, right = _columns(book, view, fx, cx)
+            off = 0.0 if left <= column <= right else min(abs(column - left), abs(column - right))
+            if off < best_px:
+                best, best_px = book, off
+        if best is None or best_px > 3.0:
+            return f"no book under column {column:.0f}"
+        return best
+
+
+def _distance_m(book: ShelfBook, y_m: float) -> float:
+    if book.y_right_m <= y_m <= book.y_left_m:
+        return 0.0
+    return min(abs(y_m - book.y_left_m), abs(y_m - book.y_right_m))
+
+
+def _columns(book: ShelfBook, view: View, fx: float, cx: float) -> tuple[float, float]:
+    """Rectified image columns of a book's edges in a view (left < right)."""
+    import numpy as np
+
+    T = np.linalg.inv(view.T_shelf_camera)
+    cols = []
+    for y in (book.y_left_m, book.y_right_m):
+        p = T @ np.array([book.spine_x_m, y, 0.0, 1.0])
+        cols.append(cx - fx * float(p[1]) / float(p[0]))
+    return min(cols), max(cols)

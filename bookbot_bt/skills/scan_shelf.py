@@ -1,0 +1,102 @@
+"""`scan_shelf`: look at a shelf from several views and list its books in the shelf frame."""
+
+from __future__ import annotations
+
+from bookbot_bt.skills.spec import Param, SkillSpec
+from bookbot_bt.skills.support.books import ShelfBook, View, merge, whole
+from bookbot_bt.skills.support.scan import ScanningSkill
+from bookbot_bt.skills.support.steps import SkillFailed, Steps
+
+
+class ScanShelf(ScanningSkill):
+    """Survey a board: per view the scan pose, a laser-on and a laser-off frame, the books.
+
+    The views are spaced ``spacing_m`` apart along the shelf, centred on where the base
+    stands (plus ``offset_m``); with ``closer_m`` each place is also looked at from nearer,
+    since a boundary between touching books missed from one distance is often seen from
+    another. The books are merged into one list in the board's shelf frame, left to
+    right; a book seen in two views is one book, and a split beats a missed boundary.
+    FAILURE when no book is found at all, or when a device, the planner or perception
+    fails.
+    """
+
+    spec = SkillSpec(
+        name="scan_shelf",
+        description="Survey a shelf board from several views; merge the books into one list.",
+        params={
+            "shelf": Param(str, "", description="shelf id ('' = where navigate brought us)"),
+            "board": Param(int, 0, low=0, high=20, description="board index, 0 = lowest"),
+            "views": Param(int, 1, low=1, high=15, description="number of views along the shelf"),
+            "spacing_m": Param(
+                float, 0.18, unit="m", low=0.02, high=0.5, description="distance between views"
+            ),
+            "offset_m": Param(
+                float,
+                0.0,
+                unit="m",
+                low=-2.0,
+                high=2.0,
+                description="centre of the views relative to the base (shelf y, + = left)",
+            ),
+            "distance_m": Param(
+                float, 0.25, unit="m", low=0.15, high=0.4, description="camera to spines"
+            ),
+            "closer_m": Param(
+                float,
+                0.0,
+                unit="m",
+                low=0.0,
+                high=0.4,
+                description="also look from this distance at each view (0 = no second look)",
+            ),
+            "settle_s": Param(
+                float, 0.05, unit="s", low=0.0, high=1.0, description="wait after a laser switch"
+            ),
+            "attempt": Param(bool, False, description="this scan starts a fetch attempt: count it"),
+        },
+        reads={"/nav/shelf": "the shelf the base stands at"},
+        writes={
+            "/shelf/id": "the shelf scanned",
+            "/shelf/board": "the board scanned",
+            "/shelf/books": "the merged books, left to right (skills.support.books.ShelfBook)",
+            "/shelf/views": "the views taken (bookbot_bt.skills.support.books.View)",
+            "/fetch/attempts": "fetch attempts started in this run (scans with attempt: true)",
+        },
+        uses_robot=True,
+    )
+
+    def steps(self) -> Steps:
+        if bool(self.params["attempt"]):
+            self.write("/fetch/attempts", int(self.read("/fetch/attempts", 0) or 0) + 1)
+        shelf = str(self.params["shelf"]) or str(self.read("/nav/shelf", "") or "")
+        if not shelf:
+            raise SkillFailed("no shelf given and navigate has not brought us to one")
+        board = int(self.params["board"])
+        count = int(self.params["views"])
+        spacing = float(self.params["spacing_m"])
+        centre = self.base_shelf_y_m(shelf) + float(self.params["offset_m"])
+        # Left to right, as books are listed.
+        aims = [centre + spacing * (0.5 * (count - 1) - i) for i in range(count)]
+        books: tuple[ShelfBook, ...] = ()
+        views: list[View] = []
+        distances = [float(self.params["distance_m"])]
+        if float(self.params["closer_m"]) > 0.0:
+            distances.append(float(self.params["closer_m"]))
+        for i, y_m in enumerate(aims):
+            for distance_m in distances:
+                shot = yield from self.look(
+                    shelf, board, y_m, distance_m, float(self.params["settle_s"])
+                )
+                views.append(shot.view)
+                books = merge(books, shot.books)
+            self.feedback_message = f"view {i + 1}/{count}: {len(books)} books so far"
+        self.write("/shelf/id", shelf)
+        self.write("/shelf/board", board)
+        self.write("/shelf/views", tuple(views))
+        self.write("/shelf/books", books)
+        if not books:
+            raise SkillFailed(f"no book found on shelf {shelf} board {board}")
+        self.feedback_message = (
+            f"{len(books)} books on {shelf}/{board} ({len(whole(books))} whole)"
+            f" in {count} view{'s' if count > 1 else ''}"
+        )

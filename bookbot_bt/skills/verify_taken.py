@@ -1,0 +1,104 @@
+"""`verify_taken`: look again: the right book is in the hand and gone from the shelf."""
+
+from __future__ import annotations
+
+from bookbot_bt.skills.spec import Param, SkillSpec
+from bookbot_bt.skills.support.books import ShelfBook, same_book
+from bookbot_bt.skills.support.scan import ScanningSkill
+from bookbot_bt.skills.support.steps import SkillFailed, Steps
+
+
+class VerifyTaken(ScanningSkill):
+    """The check the paper's conclusion asks for, after the extraction.
+
+    SUCCESS only if (1) the gripper holds an object whose width is the target's
+    thickness within ``tolerance_m``, and (2) a new view of the place where the book
+    stood finds no book there of that thickness (it is not still on the shelf, pushed
+    or left standing while a neighbour came out).
+    """
+
+    spec = SkillSpec(
+        name="verify_taken",
+        description="Check the gripper holds the book's thickness and the book left the shelf.",
+        params={
+            "tolerance_m": Param(
+                float,
+                0.004,
+                unit="m",
+                low=0.0,
+                high=0.02,
+                description="held width against the measured thickness",
+            ),
+            "look": Param(bool, True, description="look at the shelf again (check 2)"),
+            "distance_m": Param(
+                float, 0.25, unit="m", low=0.15, high=0.4, description="camera to spines"
+            ),
+            "settle_s": Param(
+                float, 0.05, unit="s", low=0.0, high=1.0, description="wait after a laser switch"
+            ),
+        },
+        reads={
+            "/target/book": "the target's pose-feature",
+            "/shelf/id": "the shelf scanned",
+            "/shelf/board": "the board scanned",
+            "/target/index": "the target's index from the left",
+            "/fetch/attempts": "the attempts so far",
+            "/nav/arrived_s": "when the base reached the shelf",
+        },
+        writes={
+            "/fetch/verified_s": "clock time the book was verified",
+            "/fetch/verify": "what the check found (a one-line report)",
+            "/result/summary": "the run's result line: which book, attempts, pick time",
+        },
+        uses_robot=True,
+    )
+
+    def steps(self) -> Steps:
+        book = self.read("/target/book")
+        if not isinstance(book, ShelfBook):
+            raise SkillFailed("no target book on the blackboard (locate_spine first)")
+        gripper = self.drivers.gripper
+        width_m = float(gripper.width())
+        if not gripper.holding():
+            self._report(f"the gripper holds nothing (width {width_m * 1e3:.1f} mm)")
+        if abs(width_m - book.thickness_m) > float(self.params["tolerance_m"]):
+            self._report(
+                f"holding {width_m * 1e3:.1f} mm, the book is {book.thickness_m * 1e3:.1f} mm"
+            )
+        shelf = self.read("/shelf/id")
+        board = self.read("/shelf/board")
+        if bool(self.params["look"]):
+            if shelf is None or board is None:
+                raise SkillFailed("no scanned shelf on the blackboard (scan_shelf first)")
+            shot = yield from self.look(
+                str(shelf),
+                int(board),
+                book.view.y_m,
+                float(self.params["distance_m"]),
+                float(self.params["settle_s"]),
+            )
+            still = [
+                seen
+                for seen in shot.books
+                if same_book(seen, book)
+                and abs(seen.thickness_m - book.thickness_m) <= float(self.params["tolerance_m"])
+            ]
+            if still:
+                self._report(f"the book is still on the shelf ({still[0].describe()})")
+        self.write("/fetch/verify", f"holding {width_m * 1e3:.1f} mm; the place is empty")
+        now_s = self.clock.now()
+        self.write("/fetch/verified_s", now_s)
+        attempts = int(self.read("/fetch/attempts", 0) or 0)
+        arrived_s = self.read("/nav/arrived_s")
+        picked = f", picked in {now_s - float(arrived_s):.1f} s" if arrived_s is not None else ""
+        self.write(
+            "/result/summary",
+            f"book {self.read('/target/index', '?')} of {shelf}/{board} ({book.describe()})"
+            f" verified in the hand after {attempts} attempt{'s' if attempts != 1 else ''}"
+            f"{picked}",
+        )
+        self.feedback_message = "verified: the book is in the hand"
+
+    def _report(self, message: str) -> None:
+        self.write("/fetch/verify", message)
+        raise SkillFailed(message)
