@@ -13,12 +13,12 @@ import pytest
 
 from bookbot_bt.clock import SimClock
 from bookbot_bt.runner import EXIT_FAILURE, RunOptions, run_tree
-from drivers.dynamixel import control_table as ct
-from drivers.emulators.registry import lookup
-from drivers.emulators.servo_bus import ServoBusEmulator
-from drivers.errors import DriverError
-from skills.spec import SkillSpec
-from skills.support.steps import Steps, StepSkill
+from bookbot_bt.drivers.dynamixel import control_table as ct
+from bookbot_bt.drivers.emulators.registry import lookup
+from bookbot_bt.drivers.emulators.servo_bus import ServoBusEmulator
+from bookbot_bt.drivers.errors import DriverError
+from bookbot_bt.skills.spec import SkillSpec
+from bookbot_bt.skills.support.steps import Steps, StepSkill
 from tests.skills.stubs import StubArm, StubGripper
 
 EMULATOR_CONFIG = Path(__file__).resolve().parents[2] / "docs" / "robot-emulator.yaml"

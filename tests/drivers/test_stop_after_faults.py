@@ -14,14 +14,14 @@ import numpy as np
 import pytest
 
 from bookbot_bt.clock import SimClock
-from drivers.arm import DynamixelArm
-from drivers.dynamixel import control_table as ct
-from drivers.dynamixel.bus import DynamixelBus
-from drivers.emulators.faults import Fault
-from drivers.emulators.servo_bus import ServoBusEmulator
-from drivers.errors import DriverError
-from drivers.gripper import DynamixelGripper
-from drivers.interfaces import GoalState
+from bookbot_bt.drivers.arm import DynamixelArm
+from bookbot_bt.drivers.dynamixel import control_table as ct
+from bookbot_bt.drivers.dynamixel.bus import DynamixelBus
+from bookbot_bt.drivers.emulators.faults import Fault
+from bookbot_bt.drivers.emulators.servo_bus import ServoBusEmulator
+from bookbot_bt.drivers.errors import DriverError
+from bookbot_bt.drivers.gripper import DynamixelGripper
+from bookbot_bt.drivers.interfaces import GoalState
 
 ONE_DEG_RAD = math.radians(1.0)
 JOINTS = {
