@@ -12,11 +12,11 @@ import py_trees
 import pytest
 
 from bookbot_bt.clock import SimClock
-from bookbot_bt.runner import EXIT_FAILURE, RunOptions, run_tree
 from bookbot_bt.drivers.dynamixel import control_table as ct
 from bookbot_bt.drivers.emulators.registry import lookup
 from bookbot_bt.drivers.emulators.servo_bus import ServoBusEmulator
 from bookbot_bt.drivers.errors import DriverError
+from bookbot_bt.runner import EXIT_FAILURE, RunOptions, run_tree
 from bookbot_bt.skills.spec import SkillSpec
 from bookbot_bt.skills.support.steps import Steps, StepSkill
 from tests.skills.stubs import StubArm, StubGripper
