@@ -20,12 +20,24 @@ geometry), lights the laser sheet from the projector's pose (shadows included), 
 adds noise and saturates; `RenderOptions` sets exposure, noise and a ghost reflection.
 `random_shelf` and `scan_pose` make seeded test scenes; `render_chessboard` and
 `render_flat_board` make calibration frames.
+
+Randomised shelves and frames (docs/perception.md, "Variation"): every factor of
+``FACTORS`` drawn from its range, seeded and frozen:
+```python
+variation = RenderVariation.sample(rng, factors=FACTORS)      # frame and sensor factors
+scene = varied_shelf(rng, FACTORS)                             # geometry and book looks
+T = varied_view(rng, scene, FACTORS)
+laser, plain = variation.render(scene, T, sensor, rng)
+truths = variation.ground_truth(scene, T, sensor)
+look = BookLook.sample(rng, FACTORS); book = look.apply(book)  # one book's look, kept
+```
 """
 
 from __future__ import annotations
 
 from bookbot_bt.perception.render.boards import render_chessboard, render_flat_board
 from bookbot_bt.perception.render.frames import cast_scene, render_pair
+from bookbot_bt.perception.render.looks import BookLook, series_murals
 from bookbot_bt.perception.render.scene import (
     BookBox,
     ShelfScene,
@@ -38,12 +50,21 @@ from bookbot_bt.perception.render.scene import (
 )
 from bookbot_bt.perception.render.shading import RenderOptions
 from bookbot_bt.perception.render.shelves import random_shelf, scan_pose
+from bookbot_bt.perception.render.texture import PATTERNS, Mural
 from bookbot_bt.perception.render.truth import BookTruth, ground_truth
+from bookbot_bt.perception.render.variation import FACTORS, FRAME_FACTORS, RenderVariation
+from bookbot_bt.perception.render.varied import varied_shelf, varied_view
 
 __all__ = [
+    "FACTORS",
+    "FRAME_FACTORS",
+    "PATTERNS",
     "BookBox",
+    "BookLook",
     "BookTruth",
+    "Mural",
     "RenderOptions",
+    "RenderVariation",
     "ShelfScene",
     "book_pose",
     "cast_scene",
@@ -57,5 +78,8 @@ __all__ = [
     "rot_y",
     "rot_z",
     "scan_pose",
+    "series_murals",
     "translation",
+    "varied_shelf",
+    "varied_view",
 ]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import cv2
 import numpy as np
 from numpy.typing import NDArray
 
@@ -15,7 +16,14 @@ from bookbot_bt.perception.render.raycast import (
     occluded,
 )
 from bookbot_bt.perception.render.scene import ShelfScene
-from bookbot_bt.perception.render.shading import RenderOptions, finish, laser_light, room_light
+from bookbot_bt.perception.render.shading import (
+    RenderOptions,
+    finish,
+    gain_field,
+    laser_light,
+    room_light,
+    specular,
+)
 from bookbot_bt.perception.sensor import SensorModel
 
 F32 = NDArray[np.float32]
@@ -68,30 +76,72 @@ def render_pair(
     origin = T[:3, 3].astype(np.float32)
     s = np.where(np.isfinite(hits.s), hits.s, np.float32(0.0))
     px = origin[0] + s * d[0]
-    plain = room_light((hits.nx, hits.ny, hits.nz), hits.albedo, px, opts)
+    py = origin[1] + s * d[1]
+    pz = origin[2] + s * d[2]
+    if scene.murals:
+        front = (hits.obj >= 0) & (hits.nx < -0.5)
+        for mural in scene.murals:
+            hits.albedo[front] *= mural.factor(py[front], pz[front])
+    normal = (hits.nx, hits.ny, hits.nz)
+    plain = room_light(normal, hits.albedo, px, opts)
+    glossy = hits.gloss > 0
+    if glossy.any():
+        light = np.asarray(opts.light_dir, np.float64)
+        light = light / np.linalg.norm(light)
+        norm = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+        to_eye = (
+            -d[0][glossy] / norm[glossy],
+            -d[1][glossy] / norm[glossy],
+            -d[2][glossy] / norm[glossy],
+        )
+        to_light = tuple(np.float32(c) for c in light)
+        lobe = specular(
+            (hits.nx[glossy], hits.ny[glossy], hits.nz[glossy]),
+            (to_light[0], to_light[1], to_light[2]),
+            to_eye,
+            opts.specular_power,
+        )
+        plain[glossy] += np.float32(opts.exposure) * hits.gloss[glossy] * lobe
     plain[hits.obj == NOTHING] = np.float32(opts.exposure * 0.03)
+    gain = gain_field(plain.shape, opts)
+    if gain is not None:
+        plain *= gain
 
     # the laser sheet, in S
     R = T[:3, :3]
     plane_n = R @ sensor.laser_normal
     plane_d = sensor.laser_offset_m + float(plane_n @ T[:3, 3])
     projector = R @ sensor.projector_origin + T[:3, 3]
-    py = origin[1] + s * d[1]
-    pz = origin[2] + s * d[2]
     dist = px * np.float32(plane_n[0]) + py * np.float32(plane_n[1]) + pz * np.float32(plane_n[2])
     near = np.isfinite(hits.s) & (np.abs(dist - np.float32(plane_d)) < 4 * opts.sheet_sigma_m)
     laser_only = np.zeros_like(plain)
     idx = np.nonzero(near)
     if len(idx[0]):
         points = np.column_stack([px[idx], py[idx], pz[idx]]).astype(np.float64)
-        normal = np.column_stack([hits.nx[idx], hits.ny[idx], hits.nz[idx]]).astype(np.float64)
+        normal_n = np.column_stack([hits.nx[idx], hits.ny[idx], hits.nz[idx]]).astype(np.float64)
         value = laser_light(
-            points, normal, hits.albedo[idx].astype(np.float64), projector, plane_n, plane_d, opts
+            points,
+            normal_n,
+            hits.albedo[idx].astype(np.float64),
+            projector,
+            plane_n,
+            plane_d,
+            opts,
+            gloss=hits.gloss[idx].astype(np.float64),
+            eye=T[:3, 3],
         )
         lit = value > 0.5
         shadow = np.zeros(len(points), bool)
         shadow[lit] = occluded(scene.books, projector, points[lit])
         laser_only[idx] = np.where(shadow, 0.0, value).astype(np.float32)
+    if opts.speckle > 0:
+        grain = rng.standard_normal((plain.shape[0] // 2 + 1, plain.shape[1] // 2 + 1))
+        grain_f = cv2.resize(grain.astype(np.float32), (plain.shape[1], plain.shape[0]))
+        laser_only *= np.maximum(1.0 + np.float32(opts.speckle) * grain_f, np.float32(0.0))
+    if opts.vignette > 0:
+        vig = gain_field(plain.shape, RenderOptions(vignette=opts.vignette))
+        if vig is not None:
+            laser_only *= vig
     if opts.ghost_gain > 0 and opts.ghost_cols[1] > opts.ghost_cols[0]:
         c0, c1 = opts.ghost_cols
         ghost = np.roll(laser_only[:, c0:c1], opts.ghost_shift_px, axis=0)

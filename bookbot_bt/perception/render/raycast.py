@@ -14,19 +14,22 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from bookbot_bt.perception.render.scene import TEXEL_M, BookBox, ShelfScene
+from bookbot_bt.perception.render.scene import BookBox, ShelfScene
+from bookbot_bt.perception.render.texture import TEXEL_M
 
 F32 = NDArray[np.float32]
 
 #: Object ids of the fixed surfaces in a :class:`HitBuffer`; books are 0, 1, ...
 BOARD, WALL, PANEL, NOTHING = -2, -3, -4, -1
-#: The brightest a title may be (keeps the laser-off frame below saturation).
+#: The brightest a title may be on a cover darker than it (keeps the laser-off frame
+#: below saturation); a white cover keeps its own albedo as the bound.
 MAX_ALBEDO = 0.72
 
 
 @dataclass
 class HitBuffer:
-    """Per pixel (rows, cols): ray depth s, surface normal in S, albedo, object id."""
+    """Per pixel (rows, cols): ray depth s, surface normal in S, albedo, object id and
+    specular reflectance (gloss)."""
 
     s: F32
     nx: F32
@@ -34,6 +37,7 @@ class HitBuffer:
     nz: F32
     albedo: F32
     obj: NDArray[np.int16]
+    gloss: F32
 
     @classmethod
     def empty(cls, shape: tuple[int, int]) -> HitBuffer:
@@ -44,6 +48,7 @@ class HitBuffer:
             np.zeros(shape, np.float32),
             np.full(shape, 0.05, np.float32),
             np.full(shape, NOTHING, np.int16),
+            np.zeros(shape, np.float32),
         )
 
     def update(
@@ -53,6 +58,7 @@ class HitBuffer:
         normal: tuple[F32 | float, F32 | float, F32 | float],
         albedo: F32 | float,
         obj: int,
+        gloss: float = 0.0,
     ) -> None:
         """Keep the new hits (finite ``s``) that are nearer than the stored ones."""
         best = self.s[window]
@@ -64,6 +70,7 @@ class HitBuffer:
             np.copyto(store[window], value, where=closer)
         np.copyto(self.albedo[window], albedo, where=closer)
         np.copyto(self.obj[window], np.int16(obj), where=closer)
+        np.copyto(self.gloss[window], np.float32(gloss), where=closer)
 
 
 def _rect(
@@ -208,7 +215,8 @@ def intersect_book(
     row = np.clip((pz / TEXEL_M).astype(np.int32), 0, tex.shape[0] - 1)
     col = np.clip(((py + t / 2) / TEXEL_M).astype(np.int32), 0, tex.shape[1] - 1)
     # a light title on a light cover stays below white (the camera's exposure)
-    albedo = np.minimum(np.float32(book.albedo) * tex[row, col], np.float32(MAX_ALBEDO))
+    bound = np.float32(max(MAX_ALBEDO, book.albedo))
+    albedo = np.minimum(np.float32(book.albedo) * tex[row, col], bound)
     front = nx < -0.5
     albedo = np.where(front | (np.abs(nz) < 0.5), albedo, np.float32(book.albedo * 0.9))
     return s, (nx, ny, nz), albedo.astype(np.float32)
@@ -262,7 +270,7 @@ def cast_books(
         s, (nx, ny, nz), albedo = intersect_book(book, o_B, d_B)
         R = book.T_shelf_book[:3, :3].astype(np.float32)
         normal = tuple(R[k, 0] * nx + R[k, 1] * ny + R[k, 2] * nz for k in range(3))
-        hits.update(window, s, normal, albedo, index)
+        hits.update(window, s, normal, albedo, index, book.gloss)
 
 
 def occluded(

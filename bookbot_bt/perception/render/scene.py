@@ -10,18 +10,17 @@ rounded with ``edge_radius_m``.
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 from typing import Any
 
-import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
+from bookbot_bt.perception.render.texture import PATTERNS, Mural, spine_texture
 
-#: Texel size of the spine's title texture, m.
-TEXEL_M = 0.0005
+FloatArray = NDArray[np.float64]
 
 
 def translation(x: float, y: float, z: float) -> FloatArray:
@@ -79,42 +78,6 @@ def book_pose(spine_x_m: float, y_m: float, lean: float, thickness_m: float) -> 
     return translation(spine_x_m, corner_y - rotated[1], -rotated[2]) @ R
 
 
-def _title_texture(seed: int, thickness_m: float, height_m: float) -> NDArray[np.float32]:
-    """A multiplier texture (rows along z from the bottom, cols along y from -t/2)."""
-    rng = np.random.default_rng(seed)
-    cols = max(4, round(thickness_m / TEXEL_M))
-    rows = max(4, round(height_m / TEXEL_M))
-    tex = np.ones((rows, cols), np.float32)
-    margin = max(round(0.003 / TEXEL_M) + 2, round(0.22 * cols))
-    if cols - 2 * margin >= 6:
-        # text runs along the spine (z); draw it on a canvas lying along z, then place it
-        letters = "ABCDEFGHIJKLMNOPRSTUVWXYZ "
-        title = "".join(rng.choice(list(letters), size=int(rng.integers(6, 16))))
-        band = cols - 2 * margin
-        length = int(rows * rng.uniform(0.35, 0.6))
-        canvas = np.zeros((band, length), np.uint8)
-        scale = band / 30.0
-        cv2.putText(
-            canvas,
-            title,
-            (1, int(band * 0.8)),
-            cv2.FONT_HERSHEY_SIMPLEX,
-            scale,
-            255,
-            max(1, round(band / 12)),
-            cv2.LINE_AA,
-        )
-        glyphs = np.rot90(canvas, 1).astype(np.float32) / 255.0  # (length, band), rows up z
-        z0 = int(rows * rng.uniform(0.3, 0.4))
-        ink = float(rng.choice([0.5, 1.7]))
-        region = tex[z0 : z0 + length, margin : margin + band]
-        region *= 1.0 + (ink - 1.0) * glyphs[: region.shape[0], : region.shape[1]]
-    for _ in range(int(rng.integers(0, 3))):  # horizontal bands across the spine
-        z = int(rng.uniform(0.05, 0.95) * rows)
-        tex[z : z + int(rng.integers(4, 20))] *= float(rng.uniform(0.6, 1.4))
-    return tex
-
-
 @dataclass(frozen=True, eq=False)
 class BookBox:
     """One book: a box with rounded vertical spine edges and a title on its spine.
@@ -127,6 +90,12 @@ class BookBox:
         edge_radius_m: radius of the two rounded vertical spine edges.
         albedo: diffuse reflectance of the cover, 0..1 (about 100/255 for grey books).
         title_seed: seed of the title texture drawn on the spine.
+        title: the text printed along the spine (None: random letters from the seed).
+        gloss: specular reflectance, 0 (matte) to 1 (a glossy laminated cover): a bright
+            streak where the room light or the laser mirrors toward the camera.
+        pattern: the cover's print, one of ``texture.PATTERNS``.
+        edge_shade: albedo factor of the face's outer 0.5 to 1 mm beside each vertical
+            edge (a worn or wrapped cover edge; 1 = none).
     """
 
     T_shelf_book: FloatArray
@@ -136,6 +105,10 @@ class BookBox:
     edge_radius_m: float = 0.003
     albedo: float = 0.39
     title_seed: int = 0
+    title: str | None = None
+    gloss: float = 0.0
+    pattern: str = "plain"
+    edge_shade: float = 1.0
     texture: NDArray[np.float32] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -146,7 +119,18 @@ class BookBox:
         object.__setattr__(self, "T_shelf_book", T)
         radius = min(self.edge_radius_m, self.thickness_m / 2 - 1e-4, self.depth_m / 2)
         object.__setattr__(self, "edge_radius_m", max(radius, 0.0))
-        tex = _title_texture(self.title_seed, self.thickness_m, self.height_m)
+        if self.pattern not in PATTERNS:
+            raise ValueError(f"unknown spine pattern {self.pattern!r} (expected {PATTERNS})")
+        if not 0.0 <= self.gloss <= 1.0:
+            raise ValueError(f"gloss must be within 0 and 1, got {self.gloss}")
+        tex = spine_texture(
+            self.title_seed,
+            self.thickness_m,
+            self.height_m,
+            title=self.title,
+            pattern=self.pattern,
+            edge_shade=self.edge_shade,
+        )
         tex.setflags(write=False)
         object.__setattr__(self, "texture", tex)
 
@@ -166,16 +150,15 @@ class BookBox:
         return out
 
     def moved(self, T_shelf_book: Any) -> BookBox:
-        """The same book at another pose (the simulation pushes and tilts books)."""
-        return BookBox(
-            np.asarray(T_shelf_book, dtype=np.float64),
-            self.thickness_m,
-            self.height_m,
-            self.depth_m,
-            self.edge_radius_m,
-            self.albedo,
-            self.title_seed,
-        )
+        """The same book (its look and texture kept) at another pose (the simulation pushes
+        and tilts books)."""
+        T = np.array(T_shelf_book, dtype=np.float64)
+        if T.shape != (4, 4):
+            raise ValueError("T_shelf_book must be a 4 x 4 matrix")
+        T.setflags(write=False)
+        out = copy.copy(self)
+        object.__setattr__(out, "T_shelf_book", T)
+        return out
 
 
 @dataclass(frozen=True)
@@ -185,7 +168,7 @@ class ShelfScene:
     The board's top surface is z = 0 for x in [0, back_depth_m]; its front face spans
     z in [-board_thickness_m, 0]; the back wall is the plane x = back_depth_m; side panels
     stand at y = +-shelf_length_m / 2; a board above (optional) has its bottom surface at
-    z = board_above_m.
+    z = board_above_m. ``murals`` are prints that run across neighbouring spines.
     """
 
     books: tuple[BookBox, ...]
@@ -195,6 +178,8 @@ class ShelfScene:
     board_thickness_m: float = 0.02
     board_albedo: float = 0.45
     wall_albedo: float = 0.30
+    murals: tuple[Mural, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "books", tuple(self.books))
+        object.__setattr__(self, "murals", tuple(self.murals))

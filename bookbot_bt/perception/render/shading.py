@@ -2,13 +2,16 @@
 
 The laser sheet has a Gaussian profile across its plane (``sheet_sigma_m``); a surface
 point receives it only when the segment from the projector is free (shadows), with
-Lambert's cosine and the inverse-square fall-off. The camera then blurs (its point-spread
-function), the sensor adds noise and clips at 255 (saturation).
+Lambert's cosine and the inverse-square fall-off; glossy surfaces add a Blinn-Phong
+specular lobe to both lights. The camera then blurs (its point-spread function and, when
+it moves, a line of motion blur), light above full scale blooms into its neighbours, the
+sensor adds read and shot noise and clips at 255 (saturation).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import cv2
 import numpy as np
@@ -33,6 +36,17 @@ class RenderOptions:
         ghost_gain: strength of a second, weaker reflection of the stripe (0 = none).
         ghost_shift_px: rows between the stripe and its ghost.
         ghost_cols: the columns [start, stop) where the ghost appears.
+        specular_power: Blinn-Phong exponent of glossy surfaces.
+        light_gradient: the room light's relative change across the image, (left to
+            right, top to bottom): gain ``1 + g_c (2 col / w - 1) + g_r (2 row / h - 1)``.
+        vignette: relative darkening of the image corners (both frames).
+        bloom_gain: share of the light above full scale that spills into neighbours
+            (blooming of a saturated stripe; laser frame).
+        bloom_sigma_px: reach of that spill (1 sigma, px).
+        motion_blur_px: length of a straight motion blur (px; 0 = none).
+        motion_angle_rad: its direction in the image (0 = along the rows).
+        shot_noise: photon noise, variance in grey levels per grey level of signal.
+        speckle: contrast of the laser's speckle (multiplicative, 0 = none).
     """
 
     exposure: float = 290.0
@@ -46,6 +60,15 @@ class RenderOptions:
     ghost_gain: float = 0.0
     ghost_shift_px: int = 14
     ghost_cols: tuple[int, int] = (0, 0)
+    specular_power: float = 40.0
+    light_gradient: tuple[float, float] = (0.0, 0.0)
+    vignette: float = 0.0
+    bloom_gain: float = 0.0
+    bloom_sigma_px: float = 2.5
+    motion_blur_px: float = 0.0
+    motion_angle_rad: float = 0.0
+    shot_noise: float = 0.0
+    speckle: float = 0.0
 
 
 def room_light(
@@ -68,6 +91,21 @@ def room_light(
     return out
 
 
+def specular(
+    normal: tuple[Any, Any, Any],
+    to_light: tuple[Any, Any, Any],
+    to_eye: tuple[Any, Any, Any],
+    power: float,
+) -> F32:
+    """Blinn-Phong lobe ``max(n . h, 0) ** power`` with h halfway between the unit
+    directions toward the light and toward the eye (arrays or broadcastable scalars)."""
+    h = [to_light[k] + to_eye[k] for k in range(3)]
+    norm = np.sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]) + np.float32(1e-9)
+    cos_h = (normal[0] * h[0] + normal[1] * h[1] + normal[2] * h[2]) / norm
+    out: F32 = np.maximum(cos_h, np.float32(0.0)).astype(np.float32) ** np.float32(power)
+    return out
+
+
 def laser_light(
     points: NDArray[np.float64],
     normal: NDArray[np.float64],
@@ -76,8 +114,12 @@ def laser_light(
     plane_normal: NDArray[np.float64],
     plane_offset_m: float,
     options: RenderOptions,
+    *,
+    gloss: NDArray[np.float64] | None = None,
+    eye: NDArray[np.float64] | None = None,
 ) -> NDArray[np.float64]:
-    """Grey level added by the laser sheet at surface points (N, 3), before shadows."""
+    """Grey level added by the laser sheet at surface points (N, 3), before shadows;
+    glossy points (``gloss`` > 0) also mirror it toward the camera at ``eye``."""
     dist = points @ plane_normal - plane_offset_m
     profile = np.exp(-0.5 * (dist / options.sheet_sigma_m) ** 2)
     ray = points - projector
@@ -85,16 +127,71 @@ def laser_light(
     cos_in = np.maximum(-(np.sum(ray * normal, axis=1)) / np.maximum(length, 1e-9), 0.0)
     falloff = (0.27 / np.maximum(length, 1e-3)) ** 2
     out: NDArray[np.float64] = options.laser_gain * albedo * cos_in * falloff * profile
+    if gloss is not None and eye is not None and np.any(gloss > 0):
+        to_light = -ray / np.maximum(length, 1e-9)[:, None]
+        view = eye - points
+        to_eye = view / np.maximum(np.linalg.norm(view, axis=1), 1e-9)[:, None]
+        lobe = specular(
+            (normal[:, 0], normal[:, 1], normal[:, 2]),
+            (to_light[:, 0], to_light[:, 1], to_light[:, 2]),
+            (to_eye[:, 0], to_eye[:, 1], to_eye[:, 2]),
+            options.specular_power,
+        )
+        out = out + options.laser_gain * gloss * lobe * (cos_in > 0) * falloff * profile
+    return out
+
+
+def gain_field(shape: tuple[int, int], options: RenderOptions) -> F32 | None:
+    """The room light's gradient and the lens's vignetting as a gain per pixel, or None."""
+    g_c, g_r = options.light_gradient
+    if g_c == 0 and g_r == 0 and options.vignette == 0:
+        return None
+    h, w = shape
+    u = (2.0 * np.arange(w, dtype=np.float32) / max(w - 1, 1) - 1.0)[None, :]
+    v = (2.0 * np.arange(h, dtype=np.float32) / max(h - 1, 1) - 1.0)[:, None]
+    gain = 1.0 + np.float32(g_c) * u + np.float32(g_r) * v
+    gain = gain * (1.0 - np.float32(options.vignette) * 0.5 * (u * u + v * v))
+    out: F32 = np.maximum(gain, np.float32(0.05)).astype(np.float32)
+    return out
+
+
+def _motion_kernel(length_px: float, angle_rad: float) -> F32:
+    size = int(np.ceil(length_px)) * 2 + 3
+    kernel = np.zeros((size, size), np.float32)
+    c = size // 2
+    steps = max(int(np.ceil(length_px * 4)), 2)
+    for t in np.linspace(-0.5, 0.5, steps):
+        x = c + t * length_px * np.cos(angle_rad)
+        y = c + t * length_px * np.sin(angle_rad)
+        x0, y0 = int(np.floor(x)), int(np.floor(y))
+        fx, fy = x - x0, y - y0
+        kernel[y0, x0] += (1 - fx) * (1 - fy)
+        kernel[y0, x0 + 1] += fx * (1 - fy)
+        kernel[y0 + 1, x0] += (1 - fx) * fy
+        kernel[y0 + 1, x0 + 1] += fx * fy
+    out: F32 = kernel / kernel.sum()
     return out
 
 
 def finish(image: F32, options: RenderOptions, rng: np.random.Generator) -> NDArray[np.uint8]:
-    """Blur by the lens, add sensor noise, clip and quantise to 8 bits."""
+    """Blur by the lens (and motion), bloom, add sensor noise, clip and quantise to 8 bits."""
     work: F32 = image
     if options.blur_sigma_px > 0:
         work = np.asarray(cv2.GaussianBlur(image, (0, 0), options.blur_sigma_px), np.float32)
-    if options.noise_sigma > 0:
+    if options.motion_blur_px > 0:
+        kernel = _motion_kernel(options.motion_blur_px, options.motion_angle_rad)
+        work = np.asarray(cv2.filter2D(work, -1, kernel), np.float32)
+    if options.bloom_gain > 0:
+        excess = np.maximum(work - np.float32(255.0), np.float32(0.0))
+        if excess.any():
+            spill = cv2.GaussianBlur(excess, (0, 0), options.bloom_sigma_px)
+            work = work + np.float32(options.bloom_gain) * np.asarray(spill, np.float32)
+    if options.noise_sigma > 0 or options.shot_noise > 0:
         noise = rng.standard_normal(image.shape, dtype=np.float32)
-        work = work + noise * np.float32(options.noise_sigma)
+        sigma: F32 | np.float32 = np.float32(options.noise_sigma)
+        if options.shot_noise > 0:
+            signal = np.clip(work, 0.0, 255.0)
+            sigma = np.sqrt(sigma * sigma + np.float32(options.shot_noise) * signal)
+        work = work + noise * sigma
     out: NDArray[np.uint8] = np.clip(work + 0.5, 0, 255).astype(np.uint8)
     return out
