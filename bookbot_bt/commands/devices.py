@@ -28,8 +28,10 @@ def register(subparsers: Any) -> None:
 def run_check(args: argparse.Namespace) -> int:
     from bookbot_bt.config import load_config
     from bookbot_bt.drivers.check import check_devices, format_table
+    from bookbot_bt.drivers.validate import validate_devices
 
     config = load_config(args.config)
+    validate_devices(config)  # the validation `run` applies: a config it refuses exits 2
     rows = check_devices(config)
     if args.json:
         print(json.dumps([row.as_dict() for row in rows], indent=2))

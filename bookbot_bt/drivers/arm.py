@@ -31,21 +31,11 @@ from bookbot_bt.drivers.dynamixel.packet import le
 from bookbot_bt.drivers.dynamixel.stop import stop_servos
 from bookbot_bt.drivers.errors import DriverError, LimitError
 from bookbot_bt.drivers.interfaces import IDLE, Arm, FloatArray, GoalStatus, JointTrajectory
-from bookbot_bt.drivers.joints import JointSpec, joints_from_params
-from bookbot_bt.drivers.params import Params
+from bookbot_bt.drivers.joints import JointSpec
+from bookbot_bt.drivers.settings import ARM_KEYS as ARM_KEYS  # re-exported (docs test)
+from bookbot_bt.drivers.settings import read_arm_settings
 from bookbot_bt.drivers.streaming import Streamer
 
-ARM_KEYS = (
-    "baudrate",
-    "timeout_s",
-    "retries",
-    "joints",
-    "max_velocity_radps",
-    "goal_tolerance_rad",
-    "settle_timeout_s",
-    "poll_period_s",
-    "stream_hz",
-)
 #: Present velocity (128, 4 bytes) and present position (132, 4 bytes) in one read.
 FEEDBACK = (ct.PRESENT_VELOCITY.address, 8)
 
@@ -93,17 +83,15 @@ class DynamixelArm(Arm):
         clock: Clock | None = None,
     ) -> DynamixelArm:
         """An arm from its ``devices.arm`` section (docs/drivers.md)."""
-        checked = Params(params, prefix="devices.arm", source=source)
-        checked.reject_unknown(ARM_KEYS)
-        velocity = checked.number("max_velocity_radps", 1.0, positive=True)
+        settings = read_arm_settings(params, source=source)
         return cls(
             bus,
-            joints_from_params(checked, default_velocity_radps=velocity),
+            settings.joints,
             clock=clock,
-            goal_tolerance_rad=checked.number("goal_tolerance_rad", 0.01, positive=True),
-            settle_timeout_s=checked.number("settle_timeout_s", 1.0, positive=True),
-            poll_period_s=checked.number("poll_period_s", 0.0, min_value=0.0),
-            stream_hz=checked.number("stream_hz", 0.0, min_value=0.0, max_value=1000.0),
+            goal_tolerance_rad=settings.goal_tolerance_rad,
+            settle_timeout_s=settings.settle_timeout_s,
+            poll_period_s=settings.poll_period_s,
+            stream_hz=settings.stream_hz,
         )
 
     def _start(self) -> None:

@@ -92,12 +92,22 @@ class OpenCVCamera(Camera):
             self._capture = None
 
 
+def check_camera_params(params: Mapping[str, Any], *, source: str = "") -> Params:
+    """Check a ``devices.camera`` section without opening the camera."""
+    p = Params(params, prefix="devices.camera", source=source)
+    p.reject_unknown(CAMERA_KEYS)
+    p.integer("width", 0, min_value=0, max_value=16384)
+    p.integer("height", 0, min_value=0, max_value=16384)
+    for key in ("exposure", "fps"):
+        p.optional_number(key)
+    return p
+
+
 def camera_from_params(
     url: str, params: Mapping[str, Any], *, source: str = "", clock: Clock | None = None
 ) -> Camera:
     """The camera a ``devices.camera`` section names (docs/drivers.md)."""
-    p = Params(params, prefix="devices.camera", source=source)
-    p.reject_unknown(CAMERA_KEYS)
+    p = check_camera_params(params, source=source)
     width = p.integer("width", 0, min_value=0) or None
     height = p.integer("height", 0, min_value=0) or None
     if url.startswith("emulator://"):

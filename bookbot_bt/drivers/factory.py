@@ -40,17 +40,11 @@ DYNAMIXEL_DEVICES = ("arm", "gripper")
 
 def build_drivers(config: RobotConfig, clock: Clock | None = None) -> DriverSet:
     """The five devices of ``config``, opened and ready; `ConfigError` names a bad key."""
+    from bookbot_bt.drivers.validate import validate_devices
+
+    validate_devices(config)  # every section checked before any port is opened
     clock = clock if clock is not None else WallClock()
-    sim = [name for name, device in config.devices.items() if device.scheme == "sim"]
-    if sim:
-        others = sorted(set(config.devices) - set(sim))
-        if others:
-            raise ConfigError(
-                f"sim:// devices ({', '.join(sorted(sim))}) cannot mix with real ones; "
-                "make every device sim:// or none",
-                source=config.source,
-                key=f"devices.{others[0]}.url",
-            )
+    if config.devices["arm"].scheme == "sim":
         return _build_sim(config, clock)
     return _Builder(config, clock).build()
 
@@ -98,6 +92,7 @@ class _Builder:
     def bus(self, name: str) -> DynamixelBus:
         from bookbot_bt.drivers.dynamixel.bus import DynamixelBus
         from bookbot_bt.drivers.params import Params
+        from bookbot_bt.drivers.settings import read_bus_settings
 
         device = self.device(name)
         if device.scheme not in SERIAL_SCHEMES and "://" in device.url:
@@ -105,9 +100,8 @@ class _Builder:
         if device.url in self.buses:
             return self.buses[device.url]
         params = Params(device.params, prefix=f"devices.{name}", source=self.config.source)
-        baudrate = params.integer("baudrate", 1_000_000, min_value=9600)
-        timeout_s = params.number("timeout_s", 0.05, positive=True)
-        retries = params.integer("retries", 2, min_value=0, max_value=10)
+        line = read_bus_settings(params)
+        baudrate, timeout_s, retries = line.baudrate, line.timeout_s, line.retries
         if device.scheme == "emulator":
             self.ensure_servo_emulator(device.url)
         bus = DynamixelBus(

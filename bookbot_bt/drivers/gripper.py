@@ -24,26 +24,9 @@ from bookbot_bt.drivers.dynamixel.stop import read_present_ticks
 from bookbot_bt.drivers.errors import DriverError, LimitError
 from bookbot_bt.drivers.gripper_geometry import FingerGeometry
 from bookbot_bt.drivers.interfaces import DONE, IDLE, RUNNING, GoalStatus, Gripper, failed
-from bookbot_bt.drivers.params import Params
+from bookbot_bt.drivers.settings import GRIPPER_KEYS as GRIPPER_KEYS  # re-exported (docs test)
+from bookbot_bt.drivers.settings import read_gripper_settings
 
-GRIPPER_KEYS = (
-    "baudrate",
-    "timeout_s",
-    "retries",
-    "id",
-    "direction",
-    "closed_ticks",
-    "pinion_radius_m",
-    "min_width_m",
-    "max_width_m",
-    "torque_constant_nm_per_a",
-    "max_current_ma",
-    "max_force_n",
-    "contact_fraction",
-    "width_tolerance_m",
-    "motion_timeout_s",
-    "poll_period_s",
-)
 #: Present current (126, 2), present velocity (128, 4), present position (132, 4).
 FEEDBACK = (ct.PRESENT_CURRENT.address, 10)
 
@@ -98,31 +81,18 @@ class DynamixelGripper(Gripper):
         clock: Clock | None = None,
     ) -> DynamixelGripper:
         """A gripper from its ``devices.gripper`` section (docs/drivers.md)."""
-        p = Params(params, prefix="devices.gripper", source=source)
-        p.reject_unknown(GRIPPER_KEYS)
-        geometry = FingerGeometry(
-            pinion_radius_m=p.number("pinion_radius_m", 0.012, positive=True),
-            min_width_m=p.number("min_width_m", 0.0, min_value=0.0),
-            max_width_m=p.number("max_width_m", 0.08, positive=True),
-            closed_ticks=p.integer("closed_ticks", 2048, min_value=0, max_value=4095),
-            direction=p.direction("direction"),
-            torque_constant_nm_per_a=p.number("torque_constant_nm_per_a", 1.8, positive=True),
-        )
-        if geometry.max_width_m <= geometry.min_width_m:
-            raise p.error("max_width_m", f"must be > min_width_m ({geometry.min_width_m})")
-        if not 0 <= geometry.ticks(geometry.max_width_m) <= 4095:
-            raise p.error("max_width_m", "the fully open fingers lie outside one servo turn")
+        settings = read_gripper_settings(params, source=source)
         return cls(
             bus,
-            p.integer("id", min_value=0, max_value=252),
-            geometry,
+            settings.servo_id,
+            settings.geometry,
             clock=clock,
-            max_current_ma=p.number("max_current_ma", 1000.0, positive=True),
-            max_force_n=p.number("max_force_n", 40.0, positive=True),
-            contact_fraction=p.number("contact_fraction", 0.8, positive=True, max_value=1.0),
-            width_tolerance_m=p.number("width_tolerance_m", 0.001, positive=True),
-            motion_timeout_s=p.number("motion_timeout_s", 3.0, positive=True),
-            poll_period_s=p.number("poll_period_s", 0.0, min_value=0.0),
+            max_current_ma=settings.max_current_ma,
+            max_force_n=settings.max_force_n,
+            contact_fraction=settings.contact_fraction,
+            width_tolerance_m=settings.width_tolerance_m,
+            motion_timeout_s=settings.motion_timeout_s,
+            poll_period_s=settings.poll_period_s,
         )
 
     def _start(self) -> None:

@@ -91,14 +91,19 @@ class GpioLaser(LaserProjector):
         self.set(False)
 
 
-def laser_from_params(url: str, params: Mapping[str, Any], *, source: str = "") -> LaserProjector:
-    """The laser a ``devices.laser`` section names (docs/drivers.md)."""
+def check_laser_params(url: str, params: Mapping[str, Any], *, source: str = "") -> bool:
+    """Check a ``devices.laser`` section without opening anything; returns ``active_high``."""
     p = Params(params, prefix="devices.laser", source=source)
     p.reject_unknown(LASER_KEYS)
     active_high = p.boolean("active_high", True)
-    scheme = url.split("://", 1)[0]
-    if scheme in ("gpio", "file"):
-        p.string("line", "gpio", choices=("gpio",))
+    gpio = url.split("://", 1)[0] in ("gpio", "file")
+    p.string("line", "gpio" if gpio else "rts", choices=("gpio",) if gpio else ("rts",))
+    return active_high
+
+
+def laser_from_params(url: str, params: Mapping[str, Any], *, source: str = "") -> LaserProjector:
+    """The laser a ``devices.laser`` section names (docs/drivers.md)."""
+    active_high = check_laser_params(url, params, source=source)
+    if url.split("://", 1)[0] in ("gpio", "file"):
         return GpioLaser(urlsplit(url).path, active_high=active_high)
-    p.string("line", "rts", choices=("rts",))
     return RtsLaser(url, active_high=active_high)
