@@ -102,6 +102,7 @@ class SimArm(Arm):
         self._t0 = self.world.now_s
         self._duration = max(fastest, duration_s or 0.0, 0.02)
         self._status = RUNNING
+        self.world.mark("move")
 
     def follow(self, trajectory: JointTrajectory) -> None:
         if set(trajectory.joint_names) != set(self._names):
@@ -126,6 +127,7 @@ class SimArm(Arm):
         self._t0 = self.world.now_s
         self._duration = self._trajectory.duration_s
         self._status = RUNNING
+        self.world.mark("follow")
 
     def joint_positions(self) -> FloatArray:
         return frozen(self.q)

@@ -74,6 +74,8 @@ class SimBase(MobileBase):
         if tolerance_m <= 0.0:
             raise ValueError("tolerance_m must be positive")
         self._waypoints = list(waypoints)
+        held = [b.id for b in self.world.held if b.place.value == "gripper"]
+        self.world.mark("base_goal", ",".join(held))
         self._goal_speed = speed_mps
         self._tolerance = tolerance_m
         self._status = RUNNING
@@ -149,6 +151,7 @@ class SimBase(MobileBase):
         if not self._waypoints:
             self._status = DONE
             self._turning = 0.0
+            self.world.mark("base_done", f"{true.x:.3f},{true.y:.3f}")
 
     def _move(self, v: float, w: float, dt_s: float) -> None:
         self._turning = w

@@ -1,9 +1,10 @@
 """The simulated books: their state in the world, and how a board is filled with them.
 
 A board's books come from the library map when it lists them, otherwise from the seed:
-sizes between A5 and A4, 12 to 50 mm thick, at most 400 g, gaps from touching to
-``gap_max_m``, a fraction leaning against the neighbour they lean toward (or the side
-panel) by up to ``lean_max``, spine faces spread over about a centimetre of depth.
+sizes between A5 and A4, ``thickness_min_m`` to ``thickness_max_m`` (12 to 50 mm) thick,
+at most 400 g, gaps from touching to ``gap_max_m``, a fraction leaning against the
+neighbour they lean toward (or the side panel) by up to ``lean_max``, spine faces spread
+over about a centimetre of depth.
 Placement is geometric: each book, leaning or not, is slid from the left (+y) until its
 cross-section touches what already stands there (book or side panel), then moved right by
 its gap; a leaning book rests on its neighbour with no gap at the contact.
@@ -93,12 +94,15 @@ def generate_specs(
     rng: np.random.Generator, length_m: float, settings: SimSettings
 ) -> list[BookSpec]:
     """Random book specs for a board of ``length_m`` (their placement may drop the last)."""
-    budget = length_m * float(rng.uniform(0.6, 1.0)) * settings.fill
+    if settings.fill_min > 0.0:
+        budget = length_m * float(rng.uniform(settings.fill_min, settings.fill))
+    else:
+        budget = length_m * float(rng.uniform(0.6, 1.0)) * settings.fill
     specs: list[BookSpec] = []
     used = 0.0
     while True:
         size = float(rng.uniform(0.0, 1.0))
-        thickness = float(rng.uniform(0.012, 0.050))
+        thickness = float(rng.uniform(settings.thickness_min_m, settings.thickness_max_m))
         height = 0.210 + 0.087 * size + float(rng.uniform(-0.004, 0.006))
         depth = 0.148 + 0.062 * size + float(rng.uniform(-0.003, 0.006))
         volume = thickness * height * depth

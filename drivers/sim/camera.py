@@ -58,6 +58,7 @@ class SimCamera(Camera):
         T_world_camera = world.hand()["camera"]
         laser, plain = self.render_pair(T_world_camera)
         self.captures += 1
+        world.mark("capture")
         on = world.laser.is_on()
         image = laser if on else plain
         image.setflags(write=False)

@@ -51,6 +51,7 @@ class SimGripper(Gripper):
         if self._holding:
             self._status = DONE
             return
+        self.world.mark("grasp")
         self._start(0.0, force_n=force_n)
 
     def _start(self, width_m: float, *, force_n: float) -> None:

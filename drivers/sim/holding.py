@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from bookbot_bt.library import Shelf
+from drivers.sim import faults
 from drivers.sim.books import Place, SimBook
 from drivers.sim.geometry import FloatArray, frozen, invert, transform
 from drivers.sim.grip import GripResult, carries, close_on
@@ -62,16 +63,19 @@ class Holding:
         shift = 0.5 * (result.travel_left_m - result.travel_right_m)
         g = hand["gripper"]
         T_gripper_world = invert(g)
-        self.held = list(result.books)
+        self.held = faults.at_attach(self.world, list(result.books), self.world.gripper.opening_m)
+        swapped = [b for b in self.held if b not in result.books]
+        if swapped and len(self.held) == len(result.books):
+            self.world.gripper.opening_m = sum(b.thickness_m for b in self.held)
         self.grip = result
-        tipped = [b.id for b in result.books if b.tipped_s >= self.world.approach_s]
+        tipped = [b.id for b in self.held if b.tipped_s >= self.world.approach_s]
         self.clean = (
             result.clean(self.world.settings.min_patch_m2)
             and not tipped
-            and carries(sum(b.mass_kg for b in result.books), force_n, self.world.settings.friction)
+            and carries(sum(b.mass_kg for b in self.held), force_n, self.world.settings.friction)
         )
         self._T_gripper_book = {}
-        for book in result.books:
+        for book in self.held:
             shelf = self.world.library.shelf(book.shelf)
             # the first finger to touch slides the books until the second one touches
             T = np.array(book.T_shelf_book)
@@ -80,7 +84,7 @@ class Holding:
             self.world.set_pose(book, T, shelf, book.board)
             book.place = Place.GRIPPER
             self._T_gripper_book[book.id] = T_gripper_world @ book.T_world_book
-        names = ", ".join(b.id for b in result.books)
+        names = ", ".join(b.id for b in self.held)
         kind = "clean" if self.clean else "off-centre"
         self.world.log(
             self.world.now_s,
@@ -104,6 +108,8 @@ class Holding:
             if not _resting(book, shelf):
                 unsupported = True
         self.world.version += 1
+        if faults.in_carry(self.world):
+            unsupported, self.clean = True, False
         if unsupported and not self.clean:
             names = ", ".join(b.id for b in self.held)
             self.world.log(self.world.now_s, f"{names} slipped out of the fingers")

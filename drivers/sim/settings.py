@@ -37,8 +37,26 @@ NUMBERS: dict[str, tuple[float, float, float]] = {
     "lean_max_deg": (25.0, 0.0, 30.0),
     "spine_spread_mm": (10.0, 0.0, 40.0),
     "image_noise": (2.0, 0.0, 50.0),
+    "waver_rot_deg": (0.0, 0.0, 5.0),
+    "fill_min": (0.0, 0.0, 1.0),
+    "thickness_min_mm": (12.0, 4.0, 100.0),
+    "thickness_max_mm": (50.0, 4.0, 100.0),
+    "camera_offset_mm": (0.0, 0.0, 20.0),
+    "camera_rot_deg": (0.0, 0.0, 5.0),
+    "joint_offset_deg": (0.0, 0.0, 5.0),
+    "shelf_offset_mm": (0.0, 0.0, 50.0),
+    "latency_ms": (0.0, 0.0, 500.0),
+    "arm_accel_rps2": (4.0, 0.1, 100.0),
+    "neighbour_press_n": (1.0, 0.0, 50.0),
+    "paper_friction": (0.35, 0.0, 2.0),
+    "board_friction": (0.4, 0.0, 2.0),
+    "load_noise": (0.03, 0.0, 1.0),
+    "load_delay_ms": (40.0, 0.0, 1000.0),
+    "overload_s": (0.5, 0.0, 10.0),
 }
-OTHER_KEYS = ("seed", "start", "books")
+OTHER_KEYS = ("seed", "start", "books", "world", "render_variation", "fault")
+WORLDS = ("geometric", "physics")
+FAULT_KINDS = ("stack", "neighbour", "drop")
 
 
 @dataclass(frozen=True)
@@ -70,6 +88,29 @@ class SimSettings:
         lean_fraction, lean_max: generated leaning books and their largest lean (rad).
         spine_spread_m: generated spine faces spread over this range of depth.
         image_noise: standard deviation of the camera's grey-level noise.
+        waver_rot: amplitude of the hand's rotational wavering about its wrist (rad/axis).
+        fill_min: generated rows fill between ``fill_min`` and ``fill`` of the board
+            (0: between 60 % and 100 % of ``fill``, the first stage's rule).
+        thickness_min_m, thickness_max_m: range of generated thicknesses.
+        world: "geometric" (these rules) or "physics" (MuJoCo, drivers/sim/physics).
+        render_variation: the camera draws the perception renderer's randomised
+            appearance for each board (seeded), instead of the plain look.
+        camera_offset_m, camera_rot: the camera's true mounting differs from the robot
+            description by this (a seeded direction; translation m, rotation rad).
+        joint_offset: each joint's encoder zero is off by up to this (uniform, rad).
+        shelf_offset_m: each shelf stands up to this far from its mapped pose (uniform
+            in x and y, and a yaw of offset over half the shelf's length).
+        latency_s: a frame shows the world this long before its capture (and is
+            stamped so); the load readings lag by ``load_delay_s`` besides.
+        arm_accel: the arm joints' acceleration limit (rad/s^2).
+        neighbour_press_n: the normal force between two books touching in a row (N).
+        paper_friction, board_friction: cover-to-cover and cover-to-board coefficients.
+        load_noise: standard deviation of the servo load readings (fraction of torque).
+        load_delay_s: the load readings' lag.
+        overload_s: a joint blocked this long trips the servo's overload error (the
+            goal fails); until then it only shows in the load and joint error.
+        fault: an injected fault of a benchmark trial: {kind: stack|neighbour|drop,
+            book: ID}, or None.
     """
 
     seed: int = 0
@@ -96,6 +137,25 @@ class SimSettings:
     lean_max: float = math.radians(25.0)
     spine_spread_m: float = 0.010
     image_noise: float = 2.0
+    waver_rot: float = 0.0
+    fill_min: float = 0.0
+    thickness_min_m: float = 0.012
+    thickness_max_m: float = 0.050
+    world: str = "geometric"
+    render_variation: bool = False
+    camera_offset_m: float = 0.0
+    camera_rot: float = 0.0
+    joint_offset: float = 0.0
+    shelf_offset_m: float = 0.0
+    latency_s: float = 0.0
+    arm_accel: float = 4.0
+    neighbour_press_n: float = 1.0
+    paper_friction: float = 0.35
+    board_friction: float = 0.4
+    load_noise: float = 0.03
+    load_delay_s: float = 0.04
+    overload_s: float = 0.5
+    fault: tuple[str, str] | None = None
 
     @classmethod
     def from_mapping(cls, data: Mapping[str, Any], *, source: str = "") -> SimSettings:
@@ -124,6 +184,16 @@ class SimSettings:
         if books not in ("generate", "listed"):
             raise fail("books", f"expected 'generate' or 'listed', got {books!r}")
         start = _start(data.get("start", "home"), fail)
+        world = data.get("world", "geometric")
+        if world not in WORLDS:
+            raise fail("world", f"expected one of {', '.join(WORLDS)}, got {world!r}")
+        variation = data.get("render_variation", False)
+        if not isinstance(variation, bool):
+            raise fail("render_variation", f"expected true or false, got {variation!r}")
+        if value["thickness_min_mm"] > value["thickness_max_mm"]:
+            raise fail("thickness_min_mm", "must not exceed thickness_max_mm")
+        if value["fill_min"] > value["fill"]:
+            raise fail("fill_min", "must not exceed fill")
         return cls(
             seed=seed,
             start=start,
@@ -149,7 +219,39 @@ class SimSettings:
             lean_max=math.radians(value["lean_max_deg"]),
             spine_spread_m=value["spine_spread_mm"] / 1000.0,
             image_noise=value["image_noise"],
+            waver_rot=math.radians(value["waver_rot_deg"]),
+            fill_min=value["fill_min"],
+            thickness_min_m=value["thickness_min_mm"] / 1000.0,
+            thickness_max_m=value["thickness_max_mm"] / 1000.0,
+            world=str(world),
+            render_variation=variation,
+            camera_offset_m=value["camera_offset_mm"] / 1000.0,
+            camera_rot=math.radians(value["camera_rot_deg"]),
+            joint_offset=math.radians(value["joint_offset_deg"]),
+            shelf_offset_m=value["shelf_offset_mm"] / 1000.0,
+            latency_s=value["latency_ms"] / 1000.0,
+            arm_accel=value["arm_accel_rps2"],
+            neighbour_press_n=value["neighbour_press_n"],
+            paper_friction=value["paper_friction"],
+            board_friction=value["board_friction"],
+            load_noise=value["load_noise"],
+            load_delay_s=value["load_delay_ms"] / 1000.0,
+            overload_s=value["overload_s"],
+            fault=_fault(data.get("fault"), fail),
         )
+
+
+def _fault(raw: Any, fail: Any) -> tuple[str, str] | None:
+    if raw is None:
+        return None
+    if (
+        isinstance(raw, Mapping)
+        and set(raw) == {"kind", "book"}
+        and raw["kind"] in FAULT_KINDS
+        and isinstance(raw["book"], str)
+    ):
+        return (str(raw["kind"]), str(raw["book"]))
+    raise fail("fault", f"expected {{kind: {'|'.join(FAULT_KINDS)}, book: ID}}, got {raw!r}")
 
 
 def _start(raw: Any, fail: Any) -> str | tuple[float, float, float]:

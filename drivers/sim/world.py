@@ -82,6 +82,11 @@ class SimWorld:
         self.pushing = Pushing(self)
         self.holding = Holding(self)
         self.events: list[str] = []
+        #: (clock time, kind, detail) of what a benchmark charges and judges by: "capture",
+        #: "follow", "move", "grasp", "base_goal", "base_done", "fault".
+        self.timeline: list[tuple[float, str, str]] = []
+        self.fault = settings.fault  # an injected fault (kind, book id), for benchmarks
+        self.fault_fired = ""
         self._hand: HandPoses | None = None
         self.approach_s = 0.0  # when the fingers last opened: the present approach began
         self.version = 0  # bumped whenever a book moves (the camera's cache key)
@@ -155,6 +160,10 @@ class SimWorld:
 
     def log(self, t: float, text: str) -> None:
         self.events.append(f"{t:8.3f} s  {text}")
+
+    def mark(self, kind: str, detail: str = "") -> None:
+        """Note a device event on the timeline (benchmarks charge and judge by it)."""
+        self.timeline.append((self.now_s, kind, detail))
 
     # --- the hand --------------------------------------------------------------------
     def _poses(self, arm: FloatArray, opening: float, t: float) -> HandPoses:

@@ -1,0 +1,122 @@
+"""Faults a benchmark injects to measure verification (``sim.fault: {kind, book}``).
+
+Each fires at most once, on the first grasp that holds the named book:
+
+- **stack**: the neighbour the book touches (the one across the narrower seam) comes out
+  with it, stuck to its cover: two books leave the board, the fingers squeeze only the
+  target, so the width the gripper reads is the target's and only the gap left or a look
+  at the hand tells.
+- **neighbour**: the fingers hold a neighbour instead: the two swap places in the row
+  (the span they fill stays), as if the hand had come down one book aside. The width and
+  the gap are the neighbour's.
+- **drop**: the held books slip out once they are 5 cm clear of the board's front edge,
+  on their way out.
+
+Nothing a skill can read says that a fault fired; the world logs it for the judge.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from drivers.sim.books import Place, SimBook
+from drivers.sim.geometry import extent_at
+
+if TYPE_CHECKING:
+    from drivers.sim.world import SimWorld
+
+#: A dropped-in-carry fault fires this far in front of the board's front edge, m.
+DROP_CLEAR_M = 0.05
+#: Heights at which the seams between books are measured, m.
+_SEAM_LEVELS = np.array([0.01, 0.05, 0.1])
+
+
+def neighbours(world: SimWorld, book: SimBook) -> list[tuple[float, SimBook]]:
+    """The book's neighbours on its board with the seam to each (m), narrowest first."""
+    row = [b for b in world.boards[(book.shelf, book.board)] if b.place is Place.SHELF]
+    row.sort(key=lambda b: -float(b.T_shelf_book[1, 3]))
+    if book not in row:
+        return []
+    i = row.index(book)
+    out = []
+    for j in (i - 1, i + 1):
+        if 0 <= j < len(row):
+            out.append((seam_m(book, row[j]), row[j]))
+    return sorted(out, key=lambda pair: pair[0])
+
+
+def seam_m(a: SimBook, b: SimBook) -> float:
+    """The narrowest gap between two books' cross-sections near the board, m."""
+    a_low, a_high = extent_at(a.section(), _SEAM_LEVELS)
+    b_low, b_high = extent_at(b.section(), _SEAM_LEVELS)
+    gaps = np.concatenate([b_low - a_high, a_low - b_high])
+    gaps = gaps[np.isfinite(gaps) & (gaps > -0.2)]
+    return float(np.max([0.0, float(np.min(np.abs(gaps)))])) if gaps.size else 1.0
+
+
+def at_attach(world: SimWorld, books: list[SimBook], opening_m: float) -> list[SimBook]:
+    """The books the fingers really hold after a close on ``books`` (a fault may fire)."""
+    if world.fault is None or world.fault_fired:
+        return books
+    kind, target_id = world.fault
+    target = next((b for b in books if b.id == target_id), None)
+    if target is None or kind == "drop":
+        return books
+    near = neighbours(world, target)
+    if kind == "stack" and near:
+        _, other = near[0]
+        _fire(world, f"stack: {other.id} comes out stuck to {target.id}")
+        return [*books, other]
+    if kind == "neighbour":
+        fitting = [n for _, n in near if n.thickness_m <= opening_m]
+        if fitting:
+            other = fitting[0]
+            _swap(world, target, other)
+            _fire(world, f"neighbour: the fingers hold {other.id} instead of {target.id}")
+            return [other if b is target else b for b in books]
+    return books
+
+
+def in_carry(world: SimWorld) -> bool:
+    """Whether an injected drop fires now (the held target is clear of its board)."""
+    if world.fault is None or world.fault_fired or world.fault[0] != "drop":
+        return False
+    target = next((b for b in world.held if b.id == world.fault[1]), None)
+    if target is None:
+        return False
+    front = target.T_shelf_book @ np.array([target.depth_m, 0.0, 0.0, 1.0])
+    if float(front[0]) > -DROP_CLEAR_M:
+        return False
+    _fire(world, f"drop: {target.id} slips out on its way from the shelf")
+    return True
+
+
+def _swap(world: SimWorld, target: SimBook, other: SimBook) -> None:
+    """Swap two neighbours in the row, keeping the span they fill together."""
+    shelf = world.library.shelf(target.shelf)
+    left, right = (
+        (target, other)
+        if target.T_shelf_book[1, 3] > other.T_shelf_book[1, 3]
+        else (
+            other,
+            target,
+        )
+    )
+    top = float(left.T_shelf_book[1, 3]) + left.thickness_m / 2
+    T_right = np.array(right.T_shelf_book)
+    T_left = np.array(left.T_shelf_book)
+    seam = float(left.T_shelf_book[1, 3] - right.T_shelf_book[1, 3]) - 0.5 * (
+        left.thickness_m + right.thickness_m
+    )
+    T_right[1, 3] = top - right.thickness_m / 2
+    T_left[1, 3] = top - right.thickness_m - max(seam, 0.0) - left.thickness_m / 2
+    world.set_pose(right, T_right, shelf, right.board)
+    world.set_pose(left, T_left, shelf, left.board)
+
+
+def _fire(world: SimWorld, text: str) -> None:
+    world.fault_fired = text
+    world.log(world.now_s, f"injected fault: {text}")
+    world.mark("fault", text)
