@@ -19,7 +19,9 @@ def skill_failures(path: Path) -> list[str]:
         str(node["id"]): str(node["name"])
         for node in recording.nodes
         if node.get("kind") in registry
-        and not registry.skill_class(str(node["kind"])).__module__.startswith("skills.builtin")
+        and not registry.skill_class(str(node["kind"])).__module__.startswith(
+            "bookbot_bt.skills.builtin"
+        )
     }
     feedback: dict[str, str] = {}
     out = []

@@ -10,7 +10,7 @@ from the world at the end (`bookbot_bt.bench.judge`), never from what the tree b
 Every suite runs twice on the same seeds: with verify+retry (the tree as shipped) and
 without (one attempt, no check: ``attempts: 1`` and ``verify: false`` when the tree
 declares them). ``--no-verify`` runs only the latter. A share of extra trials carries an
-injected fault (`drivers.sim.faults`) that verification should catch.
+injected fault (`bookbot_bt.drivers.sim.faults`) that verification should catch.
 """
 
 from __future__ import annotations

@@ -24,7 +24,7 @@ timeout_s: 600                 # clock limit of one trial
 
 Every key but ``suite`` is optional. A wrong key or value is a `ConfigError` naming the
 file and the key (``paper.yaml: targets.position_error_m: ...``); the ``sim`` section is
-checked by `drivers.sim.SimSettings` the same way.
+checked by `bookbot_bt.drivers.sim.SimSettings` the same way.
 """
 
 from __future__ import annotations
@@ -117,7 +117,7 @@ def load_suite(name_or_path: str) -> Suite:
 
 def parse_suite(data: Any, *, source: str = "<memory>") -> Suite:
     """Check a suite given as parsed YAML."""
-    from drivers.sim.settings import SimSettings
+    from bookbot_bt.drivers.sim.settings import SimSettings
 
     def fail(key: str, message: str) -> ConfigError:
         return ConfigError(message, source=source, key=key)

@@ -47,8 +47,8 @@ def world_config(suite: Suite, seed: int, world: str | None = None) -> Any:
 def choose_target(suite: Suite, seed: int, fault: str = "") -> CatalogueEntry:
     """Draw the target of trial ``seed`` and the catalogue's (wrong) entry for it."""
     from bookbot_bt.library import LibraryMap
-    from drivers.sim.books import board_books
-    from drivers.sim.settings import SimSettings
+    from bookbot_bt.drivers.sim.books import board_books
+    from bookbot_bt.drivers.sim.settings import SimSettings
 
     config = world_config(suite, seed)
     library = LibraryMap.load(config.library_path)
@@ -89,7 +89,7 @@ def choose_target(suite: Suite, seed: int, fault: str = "") -> CatalogueEntry:
 def _candidates(
     books: list[Any], length_m: float, margin_m: float, fault: str
 ) -> list[tuple[Any, float]]:
-    from drivers.sim.geometry import extent_at
+    from bookbot_bt.drivers.sim.geometry import extent_at
 
     half = length_m / 2.0 - margin_m
     out = []
