@@ -10,19 +10,44 @@ from typing import Any
 import numpy as np
 import pytest
 
-from bookbot_bt.bench.fetch_book import BASELINE_TREE, choose_target, judge, trial
+from bookbot_bt.bench.judge import Verdict, judge
+from bookbot_bt.bench.suite import load_suite
+from bookbot_bt.bench.targets import CatalogueEntry, choose_target
+from bookbot_bt.bench.timing import pick_time
 from bookbot_bt.drivers.sim.geometry import extent_at
-from bookbot_bt.runner import RunOptions, run_tree
+from bookbot_bt.runner import RunOptions, RunResult, run_tree
 
 pytestmark = pytest.mark.slow
 
 
+def _fetch_at_truth(seed: int, **params: Any) -> tuple[RunResult, Verdict, dict[str, Any]]:
+    """fetch_book on the easy world, told the target's true position (a test of the tree;
+    the benchmark tells it only the catalogue's)."""
+    entry: CatalogueEntry = choose_target(load_suite("easy"), seed)
+    found: dict[str, Any] = {}
+
+    def on_finish(drivers: Any, blackboard: Any) -> None:
+        found["verdict"] = judge(drivers.world, entry)
+        found["time"] = pick_time(drivers.world, entry, load_suite("easy").time)
+        found["grasps"] = sum(1 for _, kind, _ in drivers.world.timeline if kind == "grasp")
+
+    y_m = entry.true_position_m
+    values = {"shelf": entry.shelf, "board": entry.board, "position_m": y_m, "y_m": y_m}
+    values["by"] = "position"
+    result = run_tree(
+        "fetch_book",
+        {**values, **params},
+        RunOptions(seed=seed, display="quiet", on_finish=on_finish),
+    )
+    return result, found["verdict"], found
+
+
 def test_fetch_book_takes_the_chosen_book_and_verifies_it() -> None:
-    result = trial("fetch_book", seed=1, shelf="B1", board=1, timeout_s=300.0)
-    assert result.tree_success and result.success
-    assert result.attempts == 1
-    assert not result.unnoticed and result.on_floor == 0
-    assert result.pick_time_s is not None and result.pick_time_s < 30.0
+    result, verdict, found = _fetch_at_truth(1)
+    assert result.exit_code == 0 and verdict.success
+    assert found["grasps"] == 1
+    assert verdict.on_floor == 0
+    assert found["time"].clock_s is not None and found["time"].clock_s < 30.0
 
 
 def test_the_default_run_ends_with_a_result_line() -> None:
@@ -67,23 +92,11 @@ def test_scan_shelf_merges_three_views_into_the_books_where_they_are() -> None:
         assert abs(right - book.y_right_m) < 0.003
 
 
-def test_the_baseline_tree_runs_one_attempt_without_verifying(tmp_path: Any) -> None:
-    path = tmp_path / "fetch_book_once.yaml"
-    path.write_text(BASELINE_TREE)
-    target, y_m = choose_target(1, "B1", 1)
-    judged: dict[str, Any] = {}
-
-    def on_finish(drivers: Any, blackboard: Any) -> None:
-        judged.update(judge(drivers.world, target))
-
-    result = run_tree(
-        str(path),
-        {"shelf": "B1", "board": 1, "position_m": y_m, "y_m": y_m},
-        RunOptions(seed=1, display="quiet", on_finish=on_finish),
-    )
+def test_the_baseline_runs_one_attempt() -> None:
+    result, verdict, found = _fetch_at_truth(1, attempts=1)
     assert result.exit_code == 0
-    assert "/fetch/verified_s" not in result.blackboard
-    assert judged["target_in_gripper"] and not judged["others_in_gripper"]
+    assert found["grasps"] == 1
+    assert verdict.target_held and not verdict.others_held
 
 
 def test_fetch_and_return_puts_the_book_back_where_it_stood() -> None:
