@@ -46,9 +46,9 @@ def world_config(suite: Suite, seed: int, world: str | None = None) -> Any:
 
 def choose_target(suite: Suite, seed: int, fault: str = "") -> CatalogueEntry:
     """Draw the target of trial ``seed`` and the catalogue's (wrong) entry for it."""
-    from bookbot_bt.library import LibraryMap
     from bookbot_bt.drivers.sim.books import board_books
     from bookbot_bt.drivers.sim.settings import SimSettings
+    from bookbot_bt.library import LibraryMap
 
     config = world_config(suite, seed)
     library = LibraryMap.load(config.library_path)

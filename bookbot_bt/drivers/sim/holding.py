@@ -12,12 +12,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from bookbot_bt.drivers.sim import faults
 from bookbot_bt.drivers.sim.books import Place, SimBook
 from bookbot_bt.drivers.sim.geometry import FloatArray, frozen, invert, transform
 from bookbot_bt.drivers.sim.grip import GripResult, carries, close_on
 from bookbot_bt.drivers.sim.hand import HandPoses
 from bookbot_bt.library import Shelf
-from bookbot_bt.drivers.sim import faults
 
 if TYPE_CHECKING:
     from bookbot_bt.drivers.sim.world import SimWorld
