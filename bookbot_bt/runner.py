@@ -61,6 +61,9 @@ class RunOptions:
     max_ticks: int | None = None
     drivers: Any = None  # a ready DriverSet to use instead of building one from the config
     clock: Clock | None = None  # with ``drivers``: the clock they were built with
+    #: A `bookbot_bt.interrupt.Interrupt` installed before the run, so that a signal during
+    #: start-up (tree, config, devices) is obeyed too; None: signals count from the loop.
+    interrupt: Any = None
 
 
 @dataclass(frozen=True)
@@ -149,8 +152,13 @@ def run_tree(
     options = options or RunOptions()
     if options.rate_hz <= 0:
         raise BookbotError(f"--rate must be positive, got {options.rate_hz}")
+    interrupt = options.interrupt
     tree = load_tree(name, params or {})
+    if interrupt is not None:
+        interrupt.check("loading the tree")
     config = options.config or load_config(options.config_path)
+    if interrupt is not None:
+        interrupt.check("reading the configuration")
     if options.seed is not None:
         config = config.with_sim(seed=options.seed)
     needs_drivers = any(node.behaviour.spec.uses_drivers for node in _skill_nodes(tree))
@@ -158,7 +166,7 @@ def run_tree(
     clock: Clock = options.clock or (SimClock() if config.simulated else WallClock())
     drivers = options.drivers
     if drivers is None and needs_drivers:
-        drivers = _build_drivers(config, clock)
+        drivers = _build_drivers(config, clock, interrupt)
     return _Run(tree, config, clock, drivers, needs_robot, options).execute()
 
 
@@ -166,10 +174,10 @@ def _skill_nodes(tree: LoadedTree) -> list[Any]:
     return [node for node in tree.skills() if hasattr(node.behaviour, "spec")]
 
 
-def _build_drivers(config: RobotConfig, clock: Clock) -> Any:
+def _build_drivers(config: RobotConfig, clock: Clock, interrupt: Any = None) -> Any:
     from bookbot_bt.drivers.factory import build_drivers
 
-    return build_drivers(config, clock)
+    return build_drivers(config, clock, interrupt=interrupt)
 
 
 class _Run:
@@ -192,7 +200,7 @@ class _Run:
         self.ticks = 0  # ticks done so far, for a run that ends in an exception
 
     def execute(self) -> RunResult:
-        stop = _Stop()
+        stop = self.options.interrupt or _Stop()  # a signal before the loop is obeyed at once
         py_trees.blackboard.Blackboard.clear()
         observer = Observer(self.tree, self.options, self.stream, seed=self.config.sim.get("seed"))
         bt = py_trees.trees.BehaviourTree(self.tree.root)

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import logging
-import signal
 import sys
 from typing import Any
 
@@ -41,10 +40,26 @@ def register(subparsers: Any) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
+    from bookbot_bt.interrupt import EXIT_INTERRUPTED, Interrupt, Interrupted
+
+    # From here to the summary a signal is noted, never lost: start-up checks it between
+    # its steps (tree, config, each device), the runner at every tick; a late one cannot
+    # kill the command before the summary and its exit status.
+    interrupt = Interrupt()
+    with interrupt.installed():
+        try:
+            return _run(args, interrupt)
+        except Interrupted as error:
+            print(f"bookbot: {error}; the devices opened were stopped", file=sys.stderr)
+            return EXIT_INTERRUPTED
+
+
+def _run(args: argparse.Namespace, interrupt: Any) -> int:
     from bookbot_bt.loader import parse_cli_params
     from bookbot_bt.runner import RunOptions, run_tree
 
     logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s", stream=sys.stderr)
+    interrupt.check("starting")
     params = parse_cli_params(args.tree, args.param)
     display = "quiet" if args.quiet or args.json else "auto"
     options = RunOptions(
@@ -55,11 +70,8 @@ def handle(args: argparse.Namespace) -> int:
         record=args.record,
         realtime=args.realtime,
         display=display,
+        interrupt=interrupt,
     )
-    # Once the run has begun, a late signal must not kill the command before the summary
-    # and its exit status: the runner's own handlers obey the first one and note the rest.
-    for signum in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(signum, signal.SIG_IGN)
     result = run_tree(args.tree, params, options)
     if args.json:
         print(json.dumps(result.as_json()))

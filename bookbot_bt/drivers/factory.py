@@ -23,30 +23,45 @@ from __future__ import annotations
 
 import contextlib
 from collections.abc import Callable, Mapping
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from bookbot_bt.clock import Clock, WallClock
-from bookbot_bt.drivers.interfaces import DriverSet
+from bookbot_bt.drivers.interfaces import Device, DriverSet
 from bookbot_bt.errors import ConfigError
 
 if TYPE_CHECKING:
     from bookbot_bt.config import DeviceConfig, RobotConfig
     from bookbot_bt.drivers.dynamixel.bus import DynamixelBus
     from bookbot_bt.drivers.interfaces import Arm, Camera, Gripper, LaserProjector, MobileBase
+    from bookbot_bt.interrupt import Interrupt
 
+DeviceT = TypeVar("DeviceT", bound=Device)
 SERIAL_SCHEMES = ("serial", "loop", "socket", "rfc2217", "spy", "alt", "hwgrep", "emulator")
 DYNAMIXEL_DEVICES = ("arm", "gripper")
 
 
-def build_drivers(config: RobotConfig, clock: Clock | None = None) -> DriverSet:
-    """The five devices of ``config``, opened and ready; `ConfigError` names a bad key."""
+def build_drivers(
+    config: RobotConfig, clock: Clock | None = None, *, interrupt: Interrupt | None = None
+) -> DriverSet:
+    """The five devices of ``config``, opened and ready; `ConfigError` names a bad key.
+
+    With ``interrupt``, a signal noted while the devices open ends the build after the
+    device being opened: every device built so far is stopped and closed, the rest are
+    never opened, and `Interrupted` is raised.
+    """
     from bookbot_bt.drivers.validate import validate_devices
 
     validate_devices(config)  # every section checked before any port is opened
     clock = clock if clock is not None else WallClock()
     if config.devices["arm"].scheme == "sim":
-        return _build_sim(config, clock)
-    return _Builder(config, clock).build()
+        if interrupt is not None:
+            interrupt.check("building the simulation")
+        drivers = _build_sim(config, clock)
+        if interrupt is not None and interrupt.pending:
+            drivers.close_all()
+            interrupt.check("building the simulation")
+        return drivers
+    return _Builder(config, clock, interrupt).build()
 
 
 def _build_sim(config: RobotConfig, clock: Clock) -> DriverSet:
@@ -59,9 +74,11 @@ def _build_sim(config: RobotConfig, clock: Clock) -> DriverSet:
 class _Builder:
     """Opens each device once, sharing a Dynamixel bus between devices on one URL."""
 
-    def __init__(self, config: RobotConfig, clock: Clock) -> None:
+    def __init__(self, config: RobotConfig, clock: Clock, interrupt: Interrupt | None) -> None:
         self.config = config
         self.clock = clock
+        self.interrupt = interrupt
+        self.built: list[Device] = []
         self.buses: dict[str, DynamixelBus] = {}
         self.opened: list[Callable[[], None]] = []
         self.owned_emulators: dict[str, Callable[[], None]] = {}
@@ -74,18 +91,31 @@ class _Builder:
 
     def build(self) -> DriverSet:
         try:
-            arm = self.arm()
-            gripper = self.gripper()
-            base = self.base()
-            laser = self.laser()
-            camera = self.camera()
+            arm = self.opened_device("arm", self.arm)
+            gripper = self.opened_device("gripper", self.gripper)
+            base = self.opened_device("base", self.base)
+            laser = self.opened_device("laser", self.laser)
+            camera = self.opened_device("camera", self.camera)
             self.link(camera, laser)
         except BaseException:
+            for device in reversed(self.built):  # stop what opened, then close it
+                with contextlib.suppress(Exception):
+                    device.stop()
             for close in reversed(self.opened):
                 with contextlib.suppress(Exception):  # undo what opened; the first error matters
                     close()
             raise
         return DriverSet(base=base, arm=arm, gripper=gripper, camera=camera, laser=laser)
+
+    def opened_device(self, name: str, build: Callable[[], DeviceT]) -> DeviceT:
+        """Build one device, then obey a signal that arrived meanwhile."""
+        if self.interrupt is not None:
+            self.interrupt.check(f"opening devices.{name}")
+        device = build()
+        self.built.append(device)
+        if self.interrupt is not None:
+            self.interrupt.check(f"opening devices.{name}")
+        return device
 
     # -- Dynamixel --------------------------------------------------------------------
 
