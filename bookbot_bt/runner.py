@@ -8,7 +8,9 @@ result.exit_code   # 0 success, 1 failure, 2 invalid input, 124 timeout, 130 int
 Under the simulation the clock is simulated and stepped by the runner, as fast as the machine
 allows (``realtime`` paces it to the wall clock); on hardware it is the wall clock. On SIGINT,
 SIGTERM, an exception or the time limit the tree is halted (every running behaviour's
-``terminate()`` runs), then the drivers are stopped and closed, and only then does it return.
+``terminate()`` runs, then the `on_halted` hooks of the nodes halted), then the drivers are
+stopped and closed, and only then does it return. The tree is driven through
+`bookbot_bt.api.Executive`, the loop an embedding program would write itself.
 """
 
 from __future__ import annotations
@@ -26,11 +28,13 @@ from typing import IO, Any
 
 import py_trees
 
+from bookbot_bt.api import Executive
 from bookbot_bt.clock import Clock, SimClock, WallClock
 from bookbot_bt.config import RobotConfig, load_config
 from bookbot_bt.errors import BookbotError
 from bookbot_bt.loader import LoadedTree, load_tree
 from bookbot_bt.observe import Observer
+from bookbot_bt.ticktime import TickStats
 
 LOGGER = logging.getLogger("bookbot.runner")
 
@@ -61,6 +65,8 @@ class RunOptions:
     max_ticks: int | None = None
     drivers: Any = None  # a ready DriverSet to use instead of building one from the config
     clock: Clock | None = None  # with ``drivers``: the clock they were built with
+    handle_signals: bool = True  # SIGINT/SIGTERM halt the tree (main thread only)
+    halt_timeout_s: float = 10.0  # clock time the `on_halted` hooks get after a halt
 
 
 @dataclass(frozen=True)
@@ -76,6 +82,7 @@ class RunResult:
     reason: str = ""
     blackboard: Mapping[str, Any] = field(default_factory=dict)
     parameters: Mapping[str, Any] = field(default_factory=dict)
+    tick_stats: TickStats | None = None  # wall time of the tree's ticks
 
     @property
     def outcome(self) -> str:
@@ -110,6 +117,7 @@ class RunResult:
             "reason": self.reason,
             "parameters": to_json(self.parameters),
             "summary": extra if isinstance(extra, str) else "",
+            "tick_ms": self.tick_stats.as_json() if self.tick_stats is not None else None,
         }
 
 
@@ -126,8 +134,8 @@ class _Stop:
 
 
 @contextlib.contextmanager
-def _signals(stop: _Stop) -> Iterator[None]:
-    if threading.current_thread() is not threading.main_thread():
+def _signals(stop: _Stop, enabled: bool = True) -> Iterator[None]:
+    if not enabled or threading.current_thread() is not threading.main_thread():
         yield
         return
     previous = {sig: signal.signal(sig, stop.handler) for sig in (signal.SIGINT, signal.SIGTERM)}
@@ -192,20 +200,23 @@ class _Run:
 
     def execute(self) -> RunResult:
         stop = _Stop()
-        py_trees.blackboard.Blackboard.clear()
+        executive = Executive(
+            self.tree, clock=self.clock, drivers=self.drivers, config=self.config, owns_drivers=True
+        )
         observer = Observer(self.tree, self.options, self.stream, seed=self.config.sim.get("seed"))
-        bt = py_trees.trees.BehaviourTree(self.tree.root)
         wall_start = time.monotonic()
         ticks, status, exit_code, reason = 0, py_trees.common.Status.INVALID, EXIT_FAILURE, ""
+        handle = self.options.handle_signals
         try:
-            with _signals(stop):
-                robot = self._robot() if self.needs_robot else None
-                bt.setup(clock=self.clock, drivers=self.drivers, robot=robot, config=self.config)
-                ticks, exit_code, reason = self._loop(bt, observer, stop, wall_start)
-                status = bt.root.status
+            with _signals(stop, handle):
+                executive.robot = self._robot() if self.needs_robot else None
+                executive.setup()
+                ticks, exit_code, reason = self._loop(executive, observer, stop, wall_start)
+                status = executive.status
                 if exit_code != EXIT_SUCCESS and exit_code != EXIT_FAILURE:
                     observer.halt(self.clock.now(), ticks, reason)
-                    bt.root.stop(py_trees.common.Status.INVALID)
+                    executive.halt()
+                    ticks = self._run_hooks(executive, observer, ticks, wall_start)
         except Exception as error:  # the safe stop runs whatever went wrong
             LOGGER.exception("the run failed")
             reason = f"{type(error).__name__}: {error}"
@@ -214,11 +225,11 @@ class _Run:
             )
             with contextlib.suppress(Exception):
                 observer.halt(self.clock.now(), ticks, reason)
-                bt.root.stop(py_trees.common.Status.INVALID)
+                executive.halt()
         finally:
-            with _signals(_Stop()):  # signals during shutdown are ignored, not obeyed
-                blackboard = dict(py_trees.blackboard.Blackboard.storage)
-                self._finish(bt, blackboard)
+            with _signals(_Stop(), handle):  # signals during shutdown are ignored, not obeyed
+                blackboard = executive.blackboard()
+                self._finish(executive, blackboard)
         result = RunResult(
             tree=self.tree.name,
             status=status,
@@ -229,6 +240,7 @@ class _Run:
             reason=reason,
             blackboard=blackboard,
             parameters=dict(self.tree.file.values),
+            tick_stats=executive.tick_stats(),
         )
         observer.end(result)
         return result
@@ -239,10 +251,8 @@ class _Run:
         return Robot.load(self.config.robot_description_path)
 
     def _loop(
-        self, bt: py_trees.trees.BehaviourTree, observer: Observer, stop: _Stop, wall_start: float
+        self, executive: Executive, observer: Observer, stop: _Stop, wall_start: float
     ) -> tuple[int, int, str]:
-        period_s = 1.0 / self.options.rate_hz
-        simulated = isinstance(self.clock, SimClock)
         ticks = 0
         while True:
             if stop.signal is not None:
@@ -252,35 +262,50 @@ class _Run:
                 return ticks, EXIT_TIMEOUT, f"run timed out after {self.options.timeout_s:g} s"
             if self.options.max_ticks is not None and ticks >= self.options.max_ticks:
                 return ticks, EXIT_TIMEOUT, f"stopped after {ticks} ticks"
-            if self.drivers is not None:
-                self.drivers.step(now_s)
-            bt.tick()
+            status = executive.tick()
             ticks += 1
             observer.tick(ticks, now_s)
-            status = bt.root.status
             if status == py_trees.common.Status.SUCCESS:
                 return ticks, EXIT_SUCCESS, ""
             if status == py_trees.common.Status.FAILURE:
                 return ticks, EXIT_FAILURE, _failure_reason(self.tree)
-            if simulated:
-                assert isinstance(self.clock, SimClock)
-                self.clock.advance_to(ticks * period_s)  # no float drift over long runs
-                if self.options.realtime:
-                    _sleep_until(wall_start + self.clock.now())
-            else:
-                _sleep_until(wall_start + ticks * period_s)
+            self._pace(ticks, wall_start)
 
-    def _finish(self, bt: py_trees.trees.BehaviourTree, blackboard: Mapping[str, Any]) -> None:
+    def _pace(self, ticks: int, wall_start: float) -> None:
+        """Wait for the next tick: advance the simulated clock, or sleep on the wall clock."""
+        period_s = 1.0 / self.options.rate_hz
+        if isinstance(self.clock, SimClock):
+            self.clock.advance_to(max(self.clock.now(), ticks * period_s))  # no float drift
+            if self.options.realtime:
+                _sleep_until(wall_start + self.clock.now())
+        else:
+            _sleep_until(wall_start + ticks * period_s)
+
+    def _run_hooks(
+        self, executive: Executive, observer: Observer, ticks: int, wall_start: float
+    ) -> int:
+        """Tick the `on_halted` hooks of a halt until they finish or their time is up."""
+        deadline_s = self.clock.now() + self.options.halt_timeout_s
+        while executive.halting:
+            if self.clock.now() >= deadline_s:
+                LOGGER.warning(
+                    "on_halted hooks still running after %g s", self.options.halt_timeout_s
+                )
+                break
+            self._pace(ticks, wall_start)
+            executive.tick()
+            ticks += 1
+            observer.tick(ticks, self.clock.now())
+        return ticks
+
+    def _finish(self, executive: Executive, blackboard: Mapping[str, Any]) -> None:
         if self.drivers is not None and self.options.on_finish is not None:
             try:
                 self.options.on_finish(self.drivers, blackboard)
             except Exception:
                 LOGGER.exception("on_finish failed")
-        with contextlib.suppress(Exception):
-            bt.shutdown()
-        if self.drivers is not None:
-            for problem in self.drivers.close_all():
-                LOGGER.warning("while closing the drivers: %s", problem)
+        for problem in executive.close():
+            LOGGER.warning("while closing: %s", problem)
 
 
 def _failure_reason(tree: LoadedTree) -> str:

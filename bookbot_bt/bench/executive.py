@@ -4,7 +4,10 @@
   by hand from py_trees' own behaviours, each ticked N times, interleaved, medians compared;
 - loading and validating every shipped tree;
 - start-up of `bookbot --help` and `bookbot validate` in fresh processes, and whether
-  OpenCV or Pinocchio got imported on the way.
+  OpenCV or Pinocchio got imported on the way;
+- the wall time of each tick of `fetch_book` on the simulation at 20 Hz (the tree's tick
+  only, not the simulated world's step), over several seeds: percentiles per run. Work
+  done inside a tick (perception, planning) shows here; the target is p99 < 10 ms.
 """
 
 from __future__ import annotations
@@ -25,6 +28,9 @@ GROUPS, PER_GROUP = 11, 8  # 1 root + 11 sequences + 88 leaves = 100 nodes
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ticks", type=int, default=10_000, help="ticks per measurement")
     parser.add_argument("--repeats", type=int, default=5, help="interleaved repetitions")
+    parser.add_argument(
+        "--fetch-runs", type=int, default=5, help="fetch_book runs (seeds 0..N-1) for tick times"
+    )
 
 
 def _yaml_tree() -> str:
@@ -81,6 +87,22 @@ def _startup(args: list[str], repeats: int) -> tuple[float, list[str]]:
     return statistics.median(times), [m for m in heavy.split(",") if m]
 
 
+def _fetch_tick_times(runs: int) -> list[dict[str, Any]]:
+    """Tick-time percentiles of `fetch_book` on the simulation at 20 Hz, one entry per seed."""
+    import io
+
+    from bookbot_bt.runner import RunOptions, run_tree
+
+    found = []
+    for seed in range(runs):
+        options = RunOptions(seed=seed, rate_hz=20.0, display="quiet", stream=io.StringIO())
+        result = run_tree("fetch_book", {}, options)
+        stats = result.tick_stats
+        assert stats is not None
+        found.append({"seed": seed, "result": result.outcome, **stats.as_json()})
+    return found
+
+
 def run(args: argparse.Namespace) -> int:
     from bookbot_bt.loader import available_trees, check_tree, load_tree
 
@@ -104,6 +126,8 @@ def run(args: argparse.Namespace) -> int:
         load_times.append(time.perf_counter() - start)
     help_s, _ = _startup(["--help"], args.repeats)
     validate_s, heavy = _startup(["validate"], args.repeats)
+    fetch = _fetch_tick_times(args.fetch_runs)
+    p99s = [float(run["p99_ms"]) for run in fetch]
     figures = {
         "nodes": 100,
         "ticks": args.ticks,
@@ -115,7 +139,15 @@ def run(args: argparse.Namespace) -> int:
         "startup_help_s": help_s,
         "startup_validate_s": validate_s,
         "heavy_imports_at_startup": heavy,
-        "targets": {"tick_overhead_ratio": 1.2, "load_validate_all_s": 0.1, "startup_s": 0.3},
+        "fetch_book_ticks": fetch,
+        "fetch_book_tick_p99_ms_median": statistics.median(p99s) if p99s else None,
+        "fetch_book_tick_p99_ms_worst": max(p99s) if p99s else None,
+        "targets": {
+            "tick_overhead_ratio": 1.2,
+            "load_validate_all_s": 0.1,
+            "startup_s": 0.3,
+            "fetch_book_tick_p99_ms": 10.0,
+        },
     }
     if args.json:
         print(json.dumps(figures, indent=2))
@@ -131,4 +163,16 @@ def run(args: argparse.Namespace) -> int:
         "   (target < 0.3 s)"
     )
     print(f"heavy imports at start-up: {', '.join(heavy) or 'none'}")
+    if fetch:
+        print(f"fetch_book ticks at 20 Hz on the simulation, {len(fetch)} seeds (wall ms):")
+        for entry in fetch:
+            print(
+                f"  seed {entry['seed']}: {entry['result']:<7} {entry['count']:5d} ticks  "
+                f"p50 {entry['p50_ms']:7.3f}  p90 {entry['p90_ms']:7.3f}  "
+                f"p99 {entry['p99_ms']:8.3f}  max {entry['max_ms']:8.3f}"
+            )
+        print(
+            f"  p99: median {statistics.median(p99s):.3f} ms, worst {max(p99s):.3f} ms"
+            "   (target < 10 ms)"
+        )
     return 0

@@ -37,6 +37,7 @@ __all__ = [
     "available_trees",
     "check_tree",
     "find_tree",
+    "load_document",
     "load_tree",
     "parse_cli_params",
     "project_trees_dir",
@@ -93,6 +94,31 @@ def load_tree(
     registry = registry or load_registry()
     parser = TreeParser(registry)
     tree_file = parser.load(resolve_tree(name), dict(values or {}), allow_unbound=allow_unbound)
+    root, nodes = build(tree_file.root, registry)
+    return LoadedTree(tree_file, root, tuple(nodes))
+
+
+def load_document(
+    document: Mapping[str, Any],
+    values: Mapping[str, Any] | None = None,
+    *,
+    registry: Registry | None = None,
+    allow_unbound: bool = False,
+) -> LoadedTree:
+    """Parse, check and build a tree given as a mapping (a tree file's content as data)."""
+    import yaml
+
+    name = document.get("tree") if isinstance(document, Mapping) else None
+    label = f"<tree {name}>" if isinstance(name, str) else "<tree>"
+    try:
+        text = yaml.safe_dump(dict(document), sort_keys=False)
+    except (yaml.YAMLError, TypeError, ValueError) as error:
+        raise TreeLoadError(
+            [Problem(Position(label, 0, 0), f"not plain YAML data: {error}")]
+        ) from error
+    registry = registry or load_registry()
+    parser = TreeParser(registry)
+    tree_file = parser.load_text(text, label, dict(values or {}), allow_unbound=allow_unbound)
     root, nodes = build(tree_file.root, registry)
     return LoadedTree(tree_file, root, tuple(nodes))
 

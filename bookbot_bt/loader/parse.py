@@ -43,6 +43,21 @@ class TreeParser:
             raise TreeLoadError(self.problems or [Problem(Position(str(path), 1, 1), "empty")])
         return tree
 
+    def load_text(
+        self, text: str, label: str, values: Mapping[str, Any], *, allow_unbound: bool
+    ) -> TreeFile:
+        """Parse a document that is no file (a mapping handed to `bookbot_bt.api`).
+
+        ``label`` names it in messages; its `tree:` is its name; subtrees are looked up in
+        the working directory, then where tree names are found.
+        """
+        tree = self._file(
+            Path(label), values, stack=(), bound_at=None, allow_unbound=allow_unbound, text=text
+        )
+        if self.problems or tree is None:
+            raise TreeLoadError(self.problems or [Problem(Position(label, 1, 1), "empty")])
+        return tree
+
     def declarations(self, path: Path) -> dict[str, TreeParam]:
         """Only the parameters a tree file declares; raises TreeLoadError on problems."""
         try:
@@ -66,13 +81,18 @@ class TreeParser:
         stack: tuple[Path, ...],
         bound_at: Position | None,
         allow_unbound: bool,
+        text: str | None = None,
     ) -> TreeFile | None:
         file = str(path)
-        try:
-            text = path.read_text()
-        except OSError as error:
-            self.problems.append(Problem(Position(file, 1, 1), f"cannot read: {error.strerror}"))
-            return None
+        text_given = text is not None
+        if text is None:
+            try:
+                text = path.read_text()
+            except OSError as error:
+                self.problems.append(
+                    Problem(Position(file, 1, 1), f"cannot read: {error.strerror}")
+                )
+                return None
         try:
             root, duplicates = parse(text, file)
         except YamlSyntaxError as error:
@@ -89,9 +109,12 @@ class TreeParser:
             return None
         self._unknown_keys("", "top-level key", root, TOP_KEYS)
         name_node = root.get("tree")
+        stem = path.stem
+        if text_given and name_node is not None and isinstance(name_node.value, str):
+            stem = name_node.value  # a document that is no file is named by its `tree:`
         if name_node is None:
-            self.problems.append(Problem(start, f"missing `tree: {path.stem}`"))
-        elif name_node.text != path.stem:
+            self.problems.append(Problem(start, f"missing `tree: {stem}`"))
+        elif name_node.text != stem:
             self.problems.append(
                 Problem(
                     name_node.pos,
@@ -110,7 +133,7 @@ class TreeParser:
         if spec is None:
             return None
         return TreeFile(
-            name=path.stem,
+            name=stem,
             path=path,
             description=description,
             params=declared,
