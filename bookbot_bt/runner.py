@@ -197,6 +197,7 @@ class _Run:
         self.needs_robot = needs_robot
         self.options = options
         self.stream = options.stream or sys.stdout
+        self.ticks = 0  # ticks done so far, for a run that ends in an exception
 
     def execute(self) -> RunResult:
         stop = _Stop()
@@ -219,6 +220,7 @@ class _Run:
                     ticks = self._run_hooks(executive, observer, ticks, wall_start)
         except Exception as error:  # the safe stop runs whatever went wrong
             LOGGER.exception("the run failed")
+            ticks = self.ticks
             reason = f"{type(error).__name__}: {error}"
             exit_code = (
                 EXIT_INVALID if isinstance(error, BookbotError) and ticks == 0 else EXIT_FAILURE
@@ -262,6 +264,7 @@ class _Run:
                 return ticks, EXIT_TIMEOUT, f"run timed out after {self.options.timeout_s:g} s"
             if self.options.max_ticks is not None and ticks >= self.options.max_ticks:
                 return ticks, EXIT_TIMEOUT, f"stopped after {ticks} ticks"
+            self.ticks = ticks + 1  # a tick that raises still counts
             status = executive.tick()
             ticks += 1
             observer.tick(ticks, now_s)
@@ -293,6 +296,7 @@ class _Run:
                 )
                 break
             self._pace(ticks, wall_start)
+            self.ticks = ticks + 1
             executive.tick()
             ticks += 1
             observer.tick(ticks, self.clock.now())
