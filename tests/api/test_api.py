@@ -62,7 +62,7 @@ def test_tick_from_the_callers_loop_then_halt() -> None:
     running = ex.tree.nodes[-1].behaviour
     assert running.status == Status.RUNNING  # the wait is over: `running` has the tick
     ex.halt()
-    assert ex.status == Status.INVALID and running.status == Status.INVALID
+    assert (ex.status, running.status) == (Status.INVALID, Status.INVALID)
     assert not ex.halting
     assert ex.ticks == 6 and ex.tick_stats().count == 6
     snapshot = ex.snapshot()
