@@ -74,7 +74,7 @@ def test_a_signal_while_a_device_opens_stops_those_opened_and_opens_no_more(
     interrupt = Interrupt()
     with (
         interrupt.installed(),
-        pytest.raises(Interrupted, match="SIGTERM while opening devices.laser"),
+        pytest.raises(Interrupted, match=r"SIGTERM while opening devices\.laser"),
     ):
         factory.build_drivers(load_config(EMULATOR_CONFIG), interrupt=interrupt)
     assert opened == ["laser"]  # the camera was never opened
