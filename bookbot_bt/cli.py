@@ -30,6 +30,8 @@ COMMAND_MODULES = (
     "devices",
     "sim",
     "bench",
+    "serve",
+    "catalogue",
 )
 
 EXIT_OK = 0

@@ -17,6 +17,7 @@ BENCHMARKS = {
     "kinematics": "IK solve time and success rate, time to plan an extraction",
     "drivers": "Dynamixel sync-read round trip through the emulator, codec throughput",
     "fetch_book": "success rate and pick time of the fetch_book tree on the simulation",
+    "serve": "request-to-delivered time and API latency under concurrent readers",
 }
 
 

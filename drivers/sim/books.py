@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bookbot_bt.library import BookSpec, Shelf
+from bookbot_bt.library.catalogue import book_label
 from drivers.sim.geometry import FloatArray, book_pose, extent_at, section
 from drivers.sim.settings import SimSettings
 
@@ -43,7 +44,7 @@ class SimBook:
         T_shelf_book: pose in its board's shelf frame while on the shelf (or in the hand).
         place: shelf, gripper or floor.
         T_world_book: pose in the world (always kept up to date).
-        title: the map's title, if it listed one.
+        title: the map's title if it listed one, else the catalogue's made-up one.
     """
 
     id: str
@@ -193,7 +194,7 @@ def place_books(specs: list[BookSpec], shelf: Shelf, board: int, first_seed: int
                 title_seed=seed & 0x7FFFFFFF,
                 T_shelf_book=T,
                 T_world_book=T_world_shelf @ T,
-                title=spec.title,
+                title=spec.title or book_label(shelf.id, board, index, first_seed).title,
             )
         )
     return books
