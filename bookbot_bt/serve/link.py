@@ -71,6 +71,7 @@ class RobotState:
         tree: the name of the tree running ('' when none).
         nodes: every node of that tree, depth first, with its status (the last run's
             statuses stay until the next one starts).
+        ticks: ticks of that tree so far.
         clock_s: the robot's clock.
         reason: why it is halted ('' otherwise).
         version: rises whenever anything above changes.
@@ -81,6 +82,7 @@ class RobotState:
     request_id: int | None = None
     tree: str = ""
     nodes: tuple[NodeState, ...] = ()
+    ticks: int = 0
     clock_s: float = 0.0
     reason: str = ""
     version: int = 0
@@ -93,6 +95,7 @@ class RobotState:
             "request_id": self.request_id,
             "tree": self.tree,
             "nodes": [node.as_json() for node in self.nodes],
+            "ticks": self.ticks,
             "clock_s": round(self.clock_s, 3),
             "reason": self.reason,
             "version": self.version,

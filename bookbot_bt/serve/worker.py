@@ -241,7 +241,10 @@ class RobotWorker:
             return
         self._active = _Active(job, run, self.clock.now(), time.monotonic())
         self._emit(JobUpdate(job.request_id, "running", clock_s=self.clock.now()))
-        self._publish_state(mode="busy", request_id=job.request_id, tree=run.name)
+        nodes = run.nodes()
+        self._publish_state(
+            mode="busy", request_id=job.request_id, tree=run.name, nodes=nodes, ticks=0
+        )
 
     def _build(self, tree: str | Path, params: dict[str, Any]) -> TreeRun:
         return TreeRun(
@@ -266,7 +269,7 @@ class RobotWorker:
             active.run.halt()
             self._finish(active, "failed", f"timed out after {elapsed_s:.0f} s")
         else:
-            self._publish_state(nodes=active.run.nodes())
+            self._publish_state(nodes=active.run.nodes(), ticks=active.run.ticks)
 
     def _finish(self, active: _Active, phase: JobPhase, reason: str) -> None:
         active.run.close()
@@ -284,7 +287,7 @@ class RobotWorker:
             self._publish_state(mode="halted", request_id=None, nodes=nodes, reason=reason)
             return
         mode = "halted" if self._halted else "idle"
-        self._publish_state(mode=mode, request_id=None, nodes=nodes)
+        self._publish_state(mode=mode, request_id=None, nodes=nodes, ticks=active.run.ticks)
 
     def _update(self, active: _Active, phase: JobPhase, reason: str) -> JobUpdate:
         assert active.job is not None
@@ -302,7 +305,7 @@ class RobotWorker:
     def _hand_over(self) -> None:
         run = self._build(HAND_OVER_TREE, {})
         self._active = _Active(None, run, self.clock.now(), time.monotonic())
-        self._publish_state(mode="busy", request_id=None, tree=run.name, nodes=run.nodes())
+        self._publish_state(mode="busy", request_id=None, tree=run.name, nodes=run.nodes(), ticks=0)
 
     def _stop_active(self, reason: str, phase: JobPhase = "failed") -> None:
         active = self._active
@@ -313,7 +316,8 @@ class RobotWorker:
         if active.job is not None:
             self._emit(self._update(active, phase, reason))
         mode = "halted" if self._halted else "idle"
-        self._publish_state(mode=mode, request_id=None, nodes=active.run.nodes())
+        nodes, ticks = active.run.nodes(), active.run.ticks
+        self._publish_state(mode=mode, request_id=None, nodes=nodes, ticks=ticks)
 
     def _watch_views(self, active: _Active) -> None:
         views = active.run.blackboard("/shelf/views")
