@@ -23,9 +23,9 @@ SPINE_HEIGHT_M = 0.11
 
 def sim_catalogue(config: RobotConfig) -> list[CatalogueEntry]:
     """Every book of the simulated library of ``config``, shelf by shelf, left to right."""
-    from drivers.sim.books import board_books
-    from drivers.sim.geometry import extent_at
-    from drivers.sim.settings import SimSettings
+    from bookbot_bt.drivers.sim.books import board_books
+    from bookbot_bt.drivers.sim.geometry import extent_at
+    from bookbot_bt.drivers.sim.settings import SimSettings
 
     settings = SimSettings.from_mapping(config.sim, source=config.source)
     library = LibraryMap.load(config.library_path)

@@ -170,7 +170,7 @@ class RobotWorker:
     def _open(self) -> None:
         from bookbot_bt.kinematics import Robot
         from bookbot_bt.perception import SensorModel
-        from drivers.factory import build_drivers
+        from bookbot_bt.drivers.factory import build_drivers
 
         self.robot = Robot.load(self.config.robot_description_path)
         self.sensor = SensorModel.from_yaml(self.config.sensor_path)
