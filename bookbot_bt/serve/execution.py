@@ -1,28 +1,35 @@
-"""One tree run inside the robot worker: built, set up, ticked from the worker's loop, halted.
+"""One tree run inside the robot worker, through the embedding API (`bookbot_bt.api`).
 
 The worker owns the robot's drivers and clock for its whole life; each job builds a fresh
-tree over them. A halt stops the tree (every running behaviour's ``terminate()`` runs,
-which stops its motion) and then sends stop to every device.
+tree over them and ticks it from the worker's loop (the executive steps the world to the
+clock's time before each tick). A halt stops the tree at once: every running behaviour's
+``terminate()`` runs, which stops its motion, and then every device is told to stop. A
+gentle stop (a reader's cancel) also lets the halted nodes' ``on_halted`` hooks finish.
 """
 
 from __future__ import annotations
 
-import contextlib
 import logging
+import time
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import py_trees
 
-from bookbot_bt.loader import LoadedTree, load_tree
+from bookbot_bt import api
+from bookbot_bt.clock import SimClock
+from bookbot_bt.loader import LoadedTree
 from bookbot_bt.serve.link import NodeState
 
 LOGGER = logging.getLogger("bookbot.serve")
 
-RUNNING = py_trees.common.Status.RUNNING
-SUCCESS = py_trees.common.Status.SUCCESS
-FAILURE = py_trees.common.Status.FAILURE
+RUNNING = api.Status.RUNNING
+SUCCESS = api.Status.SUCCESS
+FAILURE = api.Status.FAILURE
+
+#: The longest time (robot's clock) the ``on_halted`` hooks of a gentle stop may take.
+HOOKS_LIMIT_S = 30.0
 
 
 class TreeRun:
@@ -41,54 +48,72 @@ class TreeRun:
         clock: Any,
         robot: Any,
         config: Any,
+        rate_hz: float = 20.0,
     ) -> None:
-        self.loaded: LoadedTree = load_tree(str(tree), dict(params))
+        self.executive = api.build(
+            str(tree), dict(params), clock=clock, drivers=drivers, robot=robot, config=config
+        )
         self.drivers = drivers
-        # One tree at a time runs in this process: the blackboard starts empty for each.
-        py_trees.blackboard.Blackboard.clear()
-        self.tree = py_trees.trees.BehaviourTree(self.loaded.root)
-        self.tree.setup(clock=clock, drivers=drivers, robot=robot, config=config)
-        self.ticks = 0
+        self.clock = clock
+        self.period_s = 1.0 / rate_hz
+        self.executive.setup()
         self.finished = False
+        self.final: dict[str, Any] = {}  # the blackboard as the run left it
 
     @property
     def name(self) -> str:
-        return self.loaded.name
+        return self.executive.tree.name
+
+    @property
+    def ticks(self) -> int:
+        return self.executive.ticks
 
     @property
     def status(self) -> py_trees.common.Status:
-        return self.loaded.root.status
+        return self.executive.status
 
     def tick(self) -> py_trees.common.Status:
-        """One tick of the tree (the caller steps the world and the clock)."""
-        self.tree.tick()
-        self.ticks += 1
-        return self.status
+        """Step the world to the clock's time and tick the tree once."""
+        return self.executive.tick()
 
-    def halt(self) -> None:
+    def halt(self, *, gently: bool = False) -> None:
         """Stop the tree now: every running behaviour's terminate() runs, then every device
-        is told to stop."""
+        is told to stop. ``gently``: first let the ``on_halted`` hooks finish."""
         if self.finished:
             return
-        if self.status == RUNNING:
-            self.loaded.root.stop(py_trees.common.Status.INVALID)
+        self.executive.halt()
+        if gently:
+            self._run_hooks()
         for problem in self.drivers.stop_all() if self.drivers is not None else ():
             LOGGER.warning("while stopping the devices: %s", problem)
         self.close()
 
+    def _run_hooks(self) -> None:
+        start_s = self.clock.now()
+        while self.executive.halting and self.clock.now() - start_s < HOOKS_LIMIT_S:
+            self.executive.tick()
+            if isinstance(self.clock, SimClock):
+                self.clock.advance(self.period_s)
+            else:
+                time.sleep(self.period_s)
+
     def close(self) -> None:
-        """Let the behaviours release what they hold (after the end or a halt)."""
+        """Shut the tree down (after its end or a halt); the worker keeps the drivers."""
         if not self.finished:
             self.finished = True
-            with contextlib.suppress(Exception):
-                self.tree.shutdown()
+            self.final = self.executive.blackboard()
+            for problem in self.executive.close():
+                LOGGER.warning("while closing tree %s: %s", self.name, problem)
 
     def blackboard(self, key: str, default: Any = None) -> Any:
+        """A blackboard value of this run (as it ended, once it has)."""
+        if self.finished:
+            return self.final.get(key, default)
         return py_trees.blackboard.Blackboard.storage.get(key, default)
 
     def nodes(self) -> tuple[NodeState, ...]:
         """Every node of the tree, depth first, with its status and feedback."""
-        return self.describe(self.loaded)
+        return self.describe(self.executive.tree)
 
     @staticmethod
     def describe(loaded: LoadedTree) -> tuple[NodeState, ...]:
@@ -107,10 +132,11 @@ class TreeRun:
 
     def failure_reason(self) -> str:
         """The feedback of the last skill that failed (a recovery's `failure` last)."""
-        skills = {node.id for node in self.loaded.skills()}
+        loaded = self.executive.tree
+        skills = {node.id for node in loaded.skills()}
         failed = [
             node
-            for node in self.loaded.nodes
+            for node in loaded.nodes
             if node.behaviour.status == FAILURE and node.behaviour.feedback_message
         ]
         chosen = [n for n in failed if n.id in skills and n.spec.kind != "failure"] or failed

@@ -19,10 +19,10 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, cast
 
+from bookbot_bt import api
 from bookbot_bt.clock import Clock, SimClock, WallClock
 from bookbot_bt.config import RobotConfig
 from bookbot_bt.library.catalogue import CatalogueEntry
-from bookbot_bt.loader import load_tree
 from bookbot_bt.serve.execution import FAILURE, SUCCESS, TreeRun
 from bookbot_bt.serve.link import (
     Job,
@@ -168,9 +168,9 @@ class RobotWorker:
                 LOGGER.warning("while closing the devices: %s", problem)
 
     def _open(self) -> None:
+        from bookbot_bt.drivers.factory import build_drivers
         from bookbot_bt.kinematics import Robot
         from bookbot_bt.perception import SensorModel
-        from bookbot_bt.drivers.factory import build_drivers
 
         self.robot = Robot.load(self.config.robot_description_path)
         self.sensor = SensorModel.from_yaml(self.config.sensor_path)
@@ -178,7 +178,7 @@ class RobotWorker:
         self.tap = FrameTap(drivers.camera)
         self.drivers = replace(drivers, camera=cast(Any, self.tap))
         # The tree a job will run, every node not yet ticked (loading it touches nothing).
-        idle = load_tree(self.options.tree)
+        idle = api.load(self.options.tree)
         nodes = TreeRun.describe(idle)
         self._publish_state(mode="idle", tree=idle.name, nodes=nodes)
 
@@ -254,10 +254,10 @@ class RobotWorker:
             clock=self.clock,
             robot=self.robot,
             config=self.config,
+            rate_hz=self.options.rate_hz,
         )
 
     def _step(self, active: _Active) -> None:
-        self.drivers.step(self.clock.now())
         status = active.run.tick()
         self._watch_views(active)
         elapsed_s = self.clock.now() - active.started_clock_s
@@ -311,7 +311,7 @@ class RobotWorker:
         active = self._active
         if active is None:
             return
-        active.run.halt()
+        active.run.halt(gently=phase == "cancelled")
         self._active = None
         if active.job is not None:
             self._emit(self._update(active, phase, reason))

@@ -68,7 +68,7 @@ def test_a_job_brings_the_right_book_to_the_desk_and_hands_it_over(worker: Robot
     view = worker.latest_view()
     assert isinstance(view, ShelfView) and (view.shelf, view.board) == ("B1", 1)
     image = cv2.imdecode(np.frombuffer(view.png, np.uint8), cv2.IMREAD_COLOR)
-    assert image.shape[:2] == (view.height_px, view.width_px)
+    assert image is not None and image.shape[:2] == (view.height_px, view.width_px)
     assert len(view.books) >= 3
     # The target is among the books outlined, where the catalogue put it.
     target = _target()
@@ -81,7 +81,7 @@ def test_a_halt_stops_the_tree_within_one_tick_and_every_terminate_runs(
     seen: list[RobotState] = []
     updates: list[JobUpdate] = []
     worker.subscribe(
-        lambda e: seen.append(e) if isinstance(e, RobotState) else updates.append(e)  # type: ignore[arg-type, func-returns-value]
+        lambda e: seen.append(e) if isinstance(e, RobotState) else updates.append(e)  # type: ignore[arg-type]
     )
     assert worker.submit(Job(1, _target()))
 
