@@ -32,6 +32,8 @@ COMMAND_MODULES = (
     "devices",
     "sim",
     "bench",
+    "serve",
+    "catalogue",
 )
 
 EXIT_OK = 0
