@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import math
 import signal
 import sys
 import threading
@@ -43,6 +44,11 @@ EXIT_FAILURE = 1
 EXIT_INVALID = 2
 EXIT_TIMEOUT = 124
 EXIT_INTERRUPTED = 130
+
+#: The fastest tick rate a run accepts (a faster one only starves the devices' I/O).
+MAX_RATE_HZ = 1000.0
+#: How far (s) a --realtime run may fall behind its schedule before it warns, once.
+BEHIND_WARNING_S = 0.5
 
 #: Blackboard key a tree may write to add its own words to the summary line.
 SUMMARY_KEY = "/result/summary"
@@ -158,8 +164,10 @@ def run_tree(
         BookbotError: for invalid input (tree, parameter, config) before anything started.
     """
     options = options or RunOptions()
-    if options.rate_hz <= 0:
-        raise BookbotError(f"--rate must be positive, got {options.rate_hz}")
+    if not 0 < options.rate_hz <= MAX_RATE_HZ:  # nan fails this too
+        raise BookbotError(f"--rate must be in (0, {MAX_RATE_HZ:g}] Hz, got {options.rate_hz}")
+    if options.timeout_s is not None and not 0 < options.timeout_s < math.inf:
+        raise BookbotError(f"--timeout must be a finite number > 0, got {options.timeout_s}")
     interrupt = options.interrupt
     tree = load_tree(name, params or {})
     if interrupt is not None:
@@ -206,6 +214,7 @@ class _Run:
         self.options = options
         self.stream = options.stream or sys.stdout
         self.ticks = 0  # ticks done so far, for a run that ends in an exception
+        self._warned_behind = False
 
     def execute(self) -> RunResult:
         stop = self.options.interrupt or _Stop()  # a signal before the loop is obeyed at once
@@ -288,9 +297,19 @@ class _Run:
         if isinstance(self.clock, SimClock):
             self.clock.advance_to(max(self.clock.now(), ticks * period_s))  # no float drift
             if self.options.realtime:
-                _sleep_until(wall_start + self.clock.now())
+                self._behind(_sleep_until(wall_start + self.clock.now()))
         else:
-            _sleep_until(wall_start + ticks * period_s)
+            self._behind(_sleep_until(wall_start + ticks * period_s))
+
+    def _behind(self, late_s: float) -> None:
+        """Warn once when the ticks fall behind the wall clock (a rate the tree cannot keep)."""
+        if late_s > BEHIND_WARNING_S and not self._warned_behind:
+            self._warned_behind = True
+            LOGGER.warning(
+                "falling behind: %.2f s late at %g Hz; the ticks take longer than their period",
+                late_s,
+                self.options.rate_hz,
+            )
 
     def _run_hooks(
         self, executive: Executive, observer: Observer, ticks: int, wall_start: float
@@ -340,7 +359,9 @@ def _failure_reason(tree: LoadedTree) -> str:
     return ""
 
 
-def _sleep_until(deadline: float) -> None:
+def _sleep_until(deadline: float) -> float:
+    """Sleep until ``deadline`` (monotonic s); returns how late it already was (s)."""
     delay = deadline - time.monotonic()
     if delay > 0:
         time.sleep(delay)
+    return max(0.0, -delay)

@@ -21,6 +21,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from bookbot_bt.commands.numbers import finite
+
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser("calibrate", help="calibrate the camera or the laser plane")
@@ -28,7 +30,12 @@ def register(subparsers: Any) -> None:
     camera = kinds.add_parser("camera", help="intrinsics and distortion from chessboard images")
     camera.add_argument("images", nargs="+", help="grey chessboard images")
     camera.add_argument("--board", default="9x6", help="inner corners, COLSxROWS (default 9x6)")
-    camera.add_argument("--square-mm", type=float, default=25.0, help="square size (mm)")
+    camera.add_argument(
+        "--square-mm",
+        type=finite(0, 1000, low_open=True),
+        default=25.0,
+        help="square size (mm), in (0, 1000]",
+    )
     camera.add_argument("-o", "--output", required=True, help="sensor file to write")
     camera.add_argument("--sensor", default=None, help="sensor file whose laser part to keep")
     camera.set_defaults(handler=_camera)
@@ -36,7 +43,11 @@ def register(subparsers: Any) -> None:
     laser.add_argument("frames", nargs="+", help="laser frames (LASER or LASER,SCENE)")
     laser.add_argument("--sensor", required=True, help="the sensor file (camera part used)")
     laser.add_argument(
-        "--distance-mm", type=float, nargs="+", required=True, help="board distance per frame"
+        "--distance-mm",
+        type=finite(0, 10_000, low_open=True),
+        nargs="+",
+        required=True,
+        help="board distance per frame (mm), in (0, 10000]",
     )
     laser.add_argument("-o", "--output", default=None, help="sensor file to write (default: print)")
     laser.set_defaults(handler=_laser)

@@ -8,6 +8,8 @@ import logging
 import sys
 from typing import Any
 
+from bookbot_bt.commands.numbers import MAX_RATE_HZ, MAX_SEED, MAX_TIMEOUT_S, finite, whole
+
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
@@ -25,10 +27,23 @@ def register(subparsers: Any) -> None:
         help="a tree parameter (repeatable), checked against its declared type",
     )
     parser.add_argument("--config", metavar="robot.yaml", help="robot configuration")
-    parser.add_argument("--rate", type=float, default=20.0, metavar="HZ", help="tick rate")
-    parser.add_argument("--timeout", type=float, metavar="S", help="run time limit (clock s)")
+    parser.add_argument(
+        "--rate",
+        type=finite(0, MAX_RATE_HZ, low_open=True),
+        default=20.0,
+        metavar="HZ",
+        help=f"tick rate, in (0, {MAX_RATE_HZ:g}]",
+    )
+    parser.add_argument(
+        "--timeout",
+        type=finite(0, MAX_TIMEOUT_S, low_open=True),
+        metavar="S",
+        help="run time limit (clock s), > 0",
+    )
     parser.add_argument("--record", metavar="FILE", help="write a JSON-lines recording")
-    parser.add_argument("--seed", type=int, help="the simulation's seed")
+    parser.add_argument(
+        "--seed", type=whole(0, MAX_SEED), help=f"the simulation's seed, 0..{MAX_SEED}"
+    )
     parser.add_argument(
         "--realtime", action="store_true", help="pace the simulated clock to the wall clock"
     )

@@ -21,6 +21,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from bookbot_bt.commands.numbers import MAX_SEED, finite, whole
+
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
@@ -37,11 +39,19 @@ def register(subparsers: Any) -> None:
         "1 the scan pose cannot be reached, 2 bad input.",
     )
     render.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")
-    render.add_argument("--seed", type=int, help="the simulation's seed (default: the config's)")
-    render.add_argument("--shelf", metavar="ID", help="shelf id (default: the map's first)")
-    render.add_argument("--board", type=int, default=0, metavar="N", help="board, 0 = lowest")
     render.add_argument(
-        "--y-m", type=float, default=0.0, metavar="Y", help="camera position along the shelf, m"
+        "--seed", type=whole(0, MAX_SEED), help="the simulation's seed (default: the config's)"
+    )
+    render.add_argument("--shelf", metavar="ID", help="shelf id (default: the map's first)")
+    render.add_argument(
+        "--board", type=whole(0, 1000), default=0, metavar="N", help="board, 0 = lowest"
+    )
+    render.add_argument(
+        "--y-m",
+        type=finite(-1000, 1000),
+        default=0.0,
+        metavar="Y",
+        help="camera position along the shelf, m",
     )
     render.add_argument("--config", metavar="robot.yaml", help="robot configuration")
     render.add_argument(
@@ -51,7 +61,12 @@ def register(subparsers: Any) -> None:
         "and render its frames at the ticks given with --at",
     )
     render.add_argument(
-        "--at", type=int, action="append", default=[], metavar="TICK", help="a tick of --record"
+        "--at",
+        type=whole(0, 10**9),
+        action="append",
+        default=[],
+        metavar="TICK",
+        help="a tick of --record",
     )
     render.set_defaults(handler=handle_render)
 
