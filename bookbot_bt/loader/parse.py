@@ -22,10 +22,12 @@ from bookbot_bt.loader.spec import (
     readable,
 )
 from bookbot_bt.loader.values import check_value, parse_declarations, substitute
-from bookbot_bt.loader.yamlpos import Node, Position, YamlSyntaxError, parse
+from bookbot_bt.loader.yamlpos import Node, Position, YamlSyntaxError, not_utf8, parse
 from bookbot_bt.registry import Registry, closest_names
 
 TOP_KEYS = ("tree", "description", "parameters", "root")
+#: The most behaviour nodes one tree may have, its subtrees' included (docs/trees.md).
+MAX_TREE_NODES = 2_000
 
 
 class TreeParser:
@@ -35,6 +37,7 @@ class TreeParser:
         self.registry = registry
         self.problems: list[Problem] = []
         self.includes: list[Path] = []
+        self.node_count = 0
 
     def load(self, path: Path, values: Mapping[str, Any], *, allow_unbound: bool) -> TreeFile:
         """Parse ``path`` with caller ``values``; raises TreeLoadError with every problem."""
@@ -62,7 +65,7 @@ class TreeParser:
         """Only the parameters a tree file declares; raises TreeLoadError on problems."""
         try:
             root, _ = parse(path.read_text(), str(path))
-        except (OSError, YamlSyntaxError):
+        except (OSError, UnicodeDecodeError, YamlSyntaxError):
             self.load(path, {}, allow_unbound=True)  # reports the problem properly
             raise
         declared = parse_declarations(
@@ -92,6 +95,9 @@ class TreeParser:
                 self.problems.append(
                     Problem(Position(file, 1, 1), f"cannot read: {error.strerror}")
                 )
+                return None
+            except UnicodeDecodeError as error:
+                self.problems.append(Problem(Position(file, 1, 1), not_utf8(error)))
                 return None
         try:
             root, duplicates = parse(text, file)
@@ -187,6 +193,12 @@ class TreeParser:
     def _node(
         self, node: Node, scope: Mapping[str, Any], stack: tuple[Path, ...]
     ) -> NodeSpec | None:
+        self.node_count += 1
+        if self.node_count > MAX_TREE_NODES:
+            if self.node_count == MAX_TREE_NODES + 1:  # said once, where it happened
+                message = f"more than {MAX_TREE_NODES} nodes (subtrees included), over the limit"
+                self.problems.append(Problem(node.pos, message))
+            return None
         if not node.is_map or len(node.items) != 1:
             if node.is_map and len(node.items) > 1:
                 kinds = ", ".join(node.key_names())

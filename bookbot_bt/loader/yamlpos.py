@@ -3,6 +3,12 @@
 The file is composed into PyYAML's node graph (which keeps marks) and turned into `Node`
 values: a mapping keeps its keys' nodes (for "unknown key" errors at the key) and its
 values' nodes; scalars are constructed by the safe constructor (so `3` is an int).
+
+Before composing, `check_limits` walks the event stream once, without building anything,
+and refuses a document that is too big (`MAX_TREE_BYTES`), nests too deep
+(`MAX_YAML_DEPTH`) or expands to too many values once aliases are followed
+(`MAX_YAML_VALUES`: a few hundred bytes of nested aliases can stand for billions). Each
+breach is a `YamlSyntaxError` at the line where it happens, naming the limit.
 """
 
 from __future__ import annotations
@@ -11,6 +17,14 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import yaml
+
+#: The largest tree file read (bytes); the shipped trees are a few kB.
+MAX_TREE_BYTES = 256 * 1024
+#: The deepest nesting of mappings and sequences (a decorator takes two levels).
+MAX_YAML_DEPTH = 64
+#: The most values (scalars, mappings, sequences) a file may stand for, aliases expanded.
+MAX_YAML_VALUES = 20_000
+_EventLoader: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # LibYAML when present
 
 
 @dataclass(frozen=True)
@@ -88,8 +102,9 @@ def parse(text: str, file: str) -> tuple[Node | None, list[tuple[Position, str]]
     """Parse one YAML document; returns (root or None when empty, duplicate-key errors).
 
     Raises:
-        YamlSyntaxError: when the text is not valid YAML.
+        YamlSyntaxError: when the text is not valid YAML or breaks a limit (see the module).
     """
+    check_limits(text, file)
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.MarkedYAMLError as error:
@@ -103,6 +118,56 @@ def parse(text: str, file: str) -> tuple[Node | None, list[tuple[Position, str]]
         return None, []
     duplicates: list[tuple[Position, str]] = []
     return _convert(root, file, yaml.constructor.SafeConstructor(), duplicates), duplicates
+
+
+def not_utf8(error: UnicodeDecodeError) -> str:
+    """A file that is not UTF-8 text, in words (the offset of the first bad byte)."""
+    bad = error.object[error.start : error.start + 1]
+    return f"not UTF-8 text: byte 0x{bad.hex()} at offset {error.start}"
+
+
+def check_limits(text: str, file: str) -> None:
+    """Refuse a document over `MAX_TREE_BYTES`, `MAX_YAML_DEPTH` or `MAX_YAML_VALUES`.
+
+    Raises:
+        YamlSyntaxError: at the line of the breach, naming the limit.
+    """
+    size = len(text.encode("utf-8", "surrogateescape"))
+    if size > MAX_TREE_BYTES:
+        message = f"the file is {size} bytes, over the limit of {MAX_TREE_BYTES} bytes"
+        raise YamlSyntaxError(message, Position(file, 1, 1))
+    sizes: dict[str, int] = {}  # anchor -> values its node stands for
+    open_nodes: list[tuple[str | None, int]] = []  # (anchor, values counted when opened)
+    total = 0
+    try:
+        for event in yaml.parse(text, Loader=_EventLoader):
+            mark = event.start_mark
+            where = Position(file, mark.line + 1, mark.column + 1) if mark else Position(file, 1, 1)
+            if isinstance(event, yaml.AliasEvent):
+                total += sizes.get(str(event.anchor), 1)
+            elif isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+                total += 1
+                open_nodes.append((event.anchor, total))
+                if len(open_nodes) > MAX_YAML_DEPTH:
+                    raise YamlSyntaxError(
+                        f"nested deeper than the limit of {MAX_YAML_DEPTH} levels", where
+                    )
+            elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+                anchor, before = open_nodes.pop()
+                if anchor is not None:
+                    sizes[anchor] = total - before + 1
+            elif isinstance(event, yaml.ScalarEvent):
+                total += 1
+                if event.anchor is not None:
+                    sizes[event.anchor] = 1
+            if total > MAX_YAML_VALUES:
+                raise YamlSyntaxError(
+                    f"stands for more than {MAX_YAML_VALUES} values (aliases expanded), "
+                    "over the limit",
+                    where,
+                )
+    except yaml.YAMLError:
+        return  # malformed: composing reports it with its position
 
 
 def _position(node: yaml.Node, file: str) -> Position:
