@@ -81,7 +81,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as done:  # --help (0) or a usage error (2, argparse's message printed)
+        return done.code if isinstance(done.code, int) else EXIT_INVALID
     handler = getattr(args, "handler", None)
     if handler is None:
         parser.print_help()
@@ -90,6 +93,10 @@ def _main(argv: Sequence[str] | None) -> int:
         status: int = handler(args)
     except BookbotError as error:
         print(f"bookbot: {error}", file=sys.stderr)
+        return EXIT_INVALID
+    except UnicodeDecodeError as error:  # a reader that did not name its file: still input
+        bad = error.object[error.start : error.start + 1].hex()
+        print(f"bookbot: an input file is not UTF-8 text (byte 0x{bad})", file=sys.stderr)
         return EXIT_INVALID
     except BrokenPipeError:
         return EXIT_OK

@@ -86,6 +86,10 @@ def load_config(path: str | Path | None = None) -> RobotConfig:
         data = yaml.safe_load(file.read_text())
     except OSError as error:
         raise ConfigError(f"cannot read: {error.strerror}", source=source) from error
+    except UnicodeDecodeError as error:
+        bad = error.object[error.start : error.start + 1].hex()
+        message = f"not UTF-8 text: byte 0x{bad} at offset {error.start}"
+        raise ConfigError(message, source=source) from error
     except yaml.YAMLError as error:
         raise ConfigError(f"not valid YAML: {error}", source=source) from error
     return parse_config(data, source=source, base_dir=file.parent)

@@ -53,6 +53,24 @@ def register(subparsers: Any) -> None:
     laser.set_defaults(handler=_laser)
 
 
+#: The most inner corners a chessboard may have each way (OpenCV's search grows with it).
+MAX_BOARD_CORNERS = 100
+SENSOR_EXTENSIONS = (".yaml", ".yml")
+
+
+def _output(path: str | None) -> str | None:
+    """The message for an output that cannot be written, checked before any work."""
+    from bookbot_bt.commands.outputs import OutputError, check_output_file
+
+    if path is None:
+        return None
+    try:
+        check_output_file(path, SENSOR_EXTENSIONS)
+    except OutputError as error:
+        return f"-o: {error}"
+    return None
+
+
 def _fail(message: str) -> int:
     print(f"bookbot calibrate: {message}", file=sys.stderr)
     return 2
@@ -60,7 +78,7 @@ def _fail(message: str) -> int:
 
 def _board(text: str) -> tuple[int, int] | None:
     parts = text.lower().split("x")
-    if len(parts) != 2 or not all(p.isdigit() and int(p) >= 2 for p in parts):
+    if len(parts) != 2 or not all(p.isdigit() and 2 <= int(p) <= MAX_BOARD_CORNERS for p in parts):
         return None
     return int(parts[0]), int(parts[1])
 
@@ -73,7 +91,13 @@ def _camera(args: argparse.Namespace) -> int:
 
     board = _board(args.board)
     if board is None:
-        return _fail(f"--board: expected COLSxROWS inner corners such as 9x6, got {args.board!r}")
+        return _fail(
+            f"--board: expected COLSxROWS inner corners (2..{MAX_BOARD_CORNERS} each) such as "
+            f"9x6, got {args.board!r}"
+        )
+    problem = _output(args.output)
+    if problem:
+        return _fail(problem)
     if not args.square_mm > 0:
         return _fail("--square-mm: expected a positive size")
     try:
@@ -108,6 +132,9 @@ def _laser(args: argparse.Namespace) -> int:
         return _fail(
             f"--distance-mm: {len(args.distance_mm)} distance(s) for {len(args.frames)} frame(s)"
         )
+    problem = _output(args.output)
+    if problem:
+        return _fail(problem)
     try:
         sensor = SensorModel.from_yaml(args.sensor)
         frames = []

@@ -6,6 +6,8 @@ import argparse
 import sys
 from typing import Any
 
+from bookbot_bt.commands.numbers import MAX_SEED, whole
+
 DEFAULT_DB = "bookbot-serve.db"
 
 
@@ -34,7 +36,7 @@ def register(subparsers: Any) -> None:
     )
     exporting.add_argument("--db", metavar="PATH", help="print this database's catalogue instead")
     exporting.add_argument("--config", metavar="FILE", help="robot configuration")
-    exporting.add_argument("--seed", type=int, help="the simulation's seed")
+    exporting.add_argument("--seed", type=whole(0, MAX_SEED), help="the simulation's seed")
     exporting.set_defaults(handler=handle_export)
 
 

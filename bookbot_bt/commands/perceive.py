@@ -30,6 +30,10 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(handler=_handler)
 
 
+#: What OpenCV's imwrite can write (the extension picks the format).
+IMAGE_EXTENSIONS = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm")
+
+
 def _fail(message: str) -> int:
     print(f"bookbot perceive: {message}", file=sys.stderr)
     return 2
@@ -58,10 +62,16 @@ def read_grey(path: str) -> Any:
 
 
 def _handler(args: argparse.Namespace) -> int:
+    from bookbot_bt.commands.outputs import OutputError, check_output_file
     from bookbot_bt.config import DATA_DIR
     from bookbot_bt.perception import PerceptionError, SensorModel, analyse
     from bookbot_bt.perception.overlay import draw_overlay
 
+    try:
+        if args.overlay:
+            check_output_file(args.overlay, IMAGE_EXTENSIONS)
+    except OutputError as error:
+        return _fail(f"--overlay: {error}")
     try:
         sensor = SensorModel.from_yaml(args.sensor or DATA_DIR / "sensor.yaml")
         laser = read_grey(args.laser)

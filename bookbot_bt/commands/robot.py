@@ -17,6 +17,8 @@ import math
 import sys
 from typing import Any
 
+from bookbot_bt.commands.numbers import finite
+
 POSES = ("home", "zero", "scan")
 VIEWS = ("oblique", "side", "front", "top")
 
@@ -31,16 +33,18 @@ def register(subparsers: Any) -> None:
     show.add_argument("--pose", choices=POSES, default="home", help="named pose to draw")
     show.add_argument(
         "--arm-deg",
-        type=float,
+        type=finite(-720, 720),
         nargs=6,
         default=None,
         metavar="J",
         help="the six arm angles in degrees (overrides --pose)",
     )
-    show.add_argument("--gripper-mm", type=float, default=30.0, help="gripper opening (mm)")
+    show.add_argument(
+        "--gripper-mm", type=finite(0, 1000), default=30.0, help="gripper opening (mm)"
+    )
     show.add_argument(
         "--base",
-        type=float,
+        type=finite(-1e6, 1e6),
         nargs=3,
         default=(0.0, 0.0, 0.0),
         metavar=("X_M", "Y_M", "YAW_DEG"),

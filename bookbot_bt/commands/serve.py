@@ -9,6 +9,8 @@ import socket
 import sys
 from typing import Any
 
+from bookbot_bt.commands.numbers import MAX_RATE_HZ, MAX_SEED, finite, whole
+
 DEFAULT_DB = "bookbot-serve.db"
 EXIT_INTERRUPTED = 130
 
@@ -23,7 +25,7 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument("--host", default="127.0.0.1", help="address to bind (127.0.0.1)")
     parser.add_argument(
-        "--port", type=int, default=8080, help="TCP port (8080; 0 picks a free one)"
+        "--port", type=whole(0, 65535), default=8080, help="TCP port (8080; 0 picks a free one)"
     )
     parser.add_argument(
         "--db", default=DEFAULT_DB, metavar="PATH", help=f"SQLite file ({DEFAULT_DB})"
@@ -39,8 +41,16 @@ def register(subparsers: Any) -> None:
         metavar="F",
         help="read the operator's token from F (else a new one is printed at start-up)",
     )
-    parser.add_argument("--seed", type=int, help="the simulation's seed (default: the config's)")
-    parser.add_argument("--rate", type=float, default=20.0, metavar="HZ", help="tick rate (20)")
+    parser.add_argument(
+        "--seed", type=whole(0, MAX_SEED), help="the simulation's seed (default: the config's)"
+    )
+    parser.add_argument(
+        "--rate",
+        type=finite(0, MAX_RATE_HZ, low_open=True),
+        default=20.0,
+        metavar="HZ",
+        help="tick rate (20)",
+    )
     parser.set_defaults(handler=handle)
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import Any
 
 FORMATS = ("ascii", "unicode", "dot", "svg", "png")
@@ -24,6 +23,7 @@ def register(subparsers: Any) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
+    from bookbot_bt.commands.outputs import check_output_file
     from bookbot_bt.display import (
         blackboard_table,
         dot_graph,
@@ -33,9 +33,9 @@ def handle(args: argparse.Namespace) -> int:
     )
     from bookbot_bt.loader import load_tree, parse_cli_params
 
+    output = check_output_file(args.output) if args.output else None  # before any work
     params = parse_cli_params(args.tree, args.param)
     tree = load_tree(args.tree, params, allow_unbound=True)
-    output = Path(args.output) if args.output else None
     if args.format in ("ascii", "unicode"):
         text = text_tree(tree.root, unicode=args.format == "unicode")
         if args.blackboard:

@@ -72,6 +72,13 @@ def register(subparsers: Any) -> None:
 
 
 def handle_render(args: argparse.Namespace) -> int:
+    from bookbot_bt.commands.outputs import OutputError, check_output_dir
+
+    try:
+        check_output_dir(args.output)  # before the minutes of simulation, not after
+    except OutputError as error:
+        print(f"bookbot: -o: {error}", file=sys.stderr)
+        return 2
     if args.record:
         return _render_recording(args)
     if args.at:

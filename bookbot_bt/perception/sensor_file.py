@@ -30,6 +30,8 @@ from bookbot_bt.perception.sensor import SensorModel
 
 CAMERA_KEYS = ("image_size", "camera_matrix", "view_angles_deg", "dist_coeffs")
 LASER_KEYS = ("baseline_m", "tilt_deg", "normal", "offset_m", "threshold")
+#: The largest image side a sensor file may declare (px).
+MAX_IMAGE_SIDE_PX = 16384
 
 
 def load_sensor(path: str | Path) -> SensorModel:
@@ -39,6 +41,10 @@ def load_sensor(path: str | Path) -> SensorModel:
         text = Path(path).read_text()
     except OSError as error:
         raise PerceptionError(f"cannot read: {error.strerror}", source=source) from error
+    except UnicodeDecodeError as error:
+        bad = error.object[error.start : error.start + 1].hex()
+        message = f"not UTF-8 text: byte 0x{bad} at offset {error.start}"
+        raise PerceptionError(message, source=source) from error
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as error:
@@ -73,6 +79,18 @@ def _section(data: Mapping[str, Any], name: str, keys: tuple[str, ...], source: 
     return section
 
 
+def _check_camera_matrix(K: Any, source: str) -> None:
+    """A pinhole matrix [[fx, s, cx], [0, fy, cy], [0, 0, 1]] with fx, fy > 0 (invertible)."""
+    pinhole = K[1, 0] == 0 and K[2, 0] == 0 and K[2, 1] == 0 and K[2, 2] == 1
+    if not pinhole or not (K[0, 0] > 0 and K[1, 1] > 0):
+        raise PerceptionError(
+            "expected a pinhole matrix [[fx, s, cx], [0, fy, cy], [0, 0, 1]] with fx, fy > 0 "
+            f"(this one is {'singular' if abs(np.linalg.det(K)) < 1e-12 else 'not of that form'})",
+            source=source,
+            key="camera.camera_matrix",
+        )
+
+
 def parse_sensor(data: Any, *, source: str = "<memory>") -> SensorModel:
     """Check a sensor mapping and build the model."""
     if not isinstance(data, Mapping):
@@ -86,9 +104,11 @@ def parse_sensor(data: Any, *, source: str = "<memory>") -> SensorModel:
     if "image_size" not in camera:
         raise PerceptionError("missing", source=source, key="camera.image_size")
     size = _numbers(camera["image_size"], source, "camera.image_size", (2,))
-    if any(s != int(s) or s < 8 for s in size):
+    if any(s != int(s) or not 8 <= s <= MAX_IMAGE_SIDE_PX for s in size):
         raise PerceptionError(
-            "expected two whole numbers >= 8", source=source, key="camera.image_size"
+            f"expected two whole numbers in 8..{MAX_IMAGE_SIDE_PX}",
+            source=source,
+            key="camera.image_size",
         )
     width, height = int(size[0]), int(size[1])
     if ("camera_matrix" in camera) == ("view_angles_deg" in camera):
@@ -115,6 +135,7 @@ def parse_sensor(data: Any, *, source: str = "<memory>") -> SensorModel:
         fx = width / 2 / math.tan(math.radians(angles[0]) / 2)
         fy = height / 2 / math.tan(math.radians(angles[1]) / 2)
         K = np.array([[fx, 0, (width - 1) / 2], [0, fy, (height - 1) / 2], [0, 0, 1]])
+    _check_camera_matrix(K, source)
     if "dist_coeffs" not in camera:
         raise PerceptionError("missing", source=source, key="camera.dist_coeffs")
     dist = _numbers(camera["dist_coeffs"], source, "camera.dist_coeffs", (4, 5, 8, 12, 14))
@@ -147,6 +168,8 @@ def parse_sensor(data: Any, *, source: str = "<memory>") -> SensorModel:
                 )
         normal = np.array(_numbers(laser["normal"], source, "laser.normal", (3,)))
         offset = _number(laser["offset_m"], source, "laser.offset_m")
+        if not float(np.linalg.norm(normal)) > 1e-9:
+            raise PerceptionError("the plane normal is zero", source=source, key="laser.normal")
     elif baseline is not None and tilt is not None:
         normal = np.array([-math.sin(tilt), 0.0, math.cos(tilt)])
         offset = -baseline * math.cos(tilt)

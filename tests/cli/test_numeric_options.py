@@ -38,9 +38,7 @@ def test_non_finite_and_out_of_range_numbers_exit_2(
         if option == "--y-m" and bad in ("-1", "0"):
             continue  # a position may be zero or negative
         start = time.monotonic()
-        with pytest.raises(SystemExit) as caught:
-            main([*argv, bad])
-        assert caught.value.code == 2, (option, bad)
+        assert main([*argv, bad]) == 2, (option, bad)
         assert option in capsys.readouterr().err
         assert time.monotonic() - start < 5  # refused at once, never a hang
 
@@ -51,9 +49,8 @@ def test_non_finite_and_out_of_range_numbers_exit_2(
 def test_integer_options_are_checked_too(
     option: str, bad: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    with pytest.raises(SystemExit) as caught:
-        main(["run", "demo", option, bad])
-    assert caught.value.code == 2 and option in capsys.readouterr().err
+    assert main(["run", "demo", option, bad]) == 2
+    assert option in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("rate_hz", [math.nan, math.inf, 0.0, -5.0, 1e308])
