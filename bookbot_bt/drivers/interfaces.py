@@ -183,6 +183,17 @@ class Arm(Device):
     def joint_velocities(self) -> FloatArray:
         """Measured joint velocities in rad/s (read-only array)."""
 
+    def joint_loads(self) -> FloatArray:
+        """Measured joint loads, signed fractions of each servo's rated torque (read-only).
+
+        Readings are noisy and lag the truth (a servo's present load or current); NaN for
+        a joint whose driver cannot tell. A joint pressing against something shows a
+        load near 1 well before the servo's own overload error fails the goal.
+        """
+        out = np.full(len(self.joint_names), np.nan)
+        out.setflags(write=False)
+        return out
+
 
 class Gripper(Device):
     """Two flat fingers sliding symmetrically."""

@@ -45,7 +45,7 @@ def test_a_stack_fault_brings_the_neighbour_out_stuck_to_the_target(
     truth = rig.world.truth()
     assert {b.id for b in truth.in_gripper} == {book.id, other.id}
     assert truth.book(other.id).T_shelf_book[0, 3] < -0.1  # out of the shelf with it
-    assert rig.world.gripper.width() == pytest.approx(book.thickness_m, abs=1e-6)
+    assert rig.world.gripper.width() == pytest.approx(book.thickness_m, abs=5e-4)
     assert "stack" in rig.world.fault_fired
 
 

@@ -37,6 +37,12 @@ GOAL_TOLERANCE_RAD = 1e-3
 #: A move's duration is this times the slowest joint's distance over its speed limit
 #: (a smoothstep's peak speed is 1.5 times its mean speed).
 SMOOTHSTEP_PEAK = 1.5
+#: A smoothstep over distance D and time T peaks at this times D / T^2 in acceleration.
+SMOOTHSTEP_ACCEL = 6.0
+#: The joint controllers' time constant: velocity = reference's + error / this, s.
+TRACKING_S = 0.1
+#: The position error at which a servo gives its full torque (its P gain), rad.
+FULL_LOAD_RAD = 0.02
 
 
 class Waver:
@@ -59,7 +65,9 @@ class Waver:
 class SimArm(Arm):
     """The arm of the simulated robot, stepped by the world."""
 
-    def __init__(self, world: SimWorld, start: FloatArray) -> None:
+    def __init__(
+        self, world: SimWorld, start: FloatArray, rng: np.random.Generator | None = None
+    ) -> None:
         robot = world.robot
         self.world = world
         self._names = tuple(robot.arm_joint_names)
@@ -75,6 +83,11 @@ class SimArm(Arm):
         self._duration = 0.0
         self._trajectory: JointTrajectory | None = None
         self._status: GoalStatus = IDLE
+        self.accel = float(world.settings.arm_accel)
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.blocked_since: float | None = None
+        self._load = np.zeros(len(self._names))  # the readings' lagging truth
+        self._pending_qd = np.zeros(len(self._names))
 
     @property
     def joint_names(self) -> tuple[str, ...]:
@@ -95,7 +108,11 @@ class SimArm(Arm):
         if goal.shape != (len(self._names),):
             raise ValueError(f"move_to needs {len(self._names)} positions")
         self._check(goal)
-        fastest = SMOOTHSTEP_PEAK * float(np.max(np.abs(goal - self.q) / self.speed_limits))
+        distance = np.abs(goal - self.q)
+        fastest = max(
+            SMOOTHSTEP_PEAK * float(np.max(distance / self.speed_limits)),
+            math.sqrt(SMOOTHSTEP_ACCEL * float(np.max(distance)) / self.accel),
+        )
         self._start = self.q.copy()
         self._goal = goal
         self._trajectory = None
@@ -135,6 +152,10 @@ class SimArm(Arm):
     def joint_velocities(self) -> FloatArray:
         return frozen(self.qd)
 
+    def joint_loads(self) -> FloatArray:
+        noise = self.world.settings.load_noise * self.rng.standard_normal(len(self._names))
+        return frozen(np.clip(self._load + noise, -1.5, 1.5))
+
     def status(self) -> GoalStatus:
         return self._status
 
@@ -160,30 +181,67 @@ class SimArm(Arm):
         return out
 
     def proposal(self, t_s: float, dt_s: float) -> FloatArray:
-        """The joint angles after ``dt_s`` toward the reference, within the speed limits."""
+        """The joint angles after ``dt_s`` toward the reference, within the speed and
+        acceleration limits: the controller tracks the reference's velocity plus its
+        error, brakes in time for the goal, and changes speed by at most
+        ``arm_accel * dt``, so a reference that asks for more lags behind."""
         ref = self.reference(t_s)
-        if ref is None:
+        if ref is None or dt_s <= 0:
+            self._pending_qd = np.zeros(len(self._names))
             current: FloatArray = self.q.copy()
             return current
-        step = np.clip(ref - self.q, -self.speed_limits * dt_s, self.speed_limits * dt_s)
-        out: FloatArray = self.q + step
+        before = self.reference(max(t_s - dt_s, self._t0))
+        v_ref = (ref - before) / dt_s if before is not None else np.zeros_like(ref)
+        v = v_ref + (ref - self.q) / TRACKING_S
+        assert self._goal is not None
+        to_goal = self._goal - self.q
+        brake = np.sqrt(2.0 * self.accel * np.abs(to_goal))
+        toward = np.sign(v) == np.sign(to_goal)
+        v = np.where(toward, np.clip(v, -brake, brake), v)
+        v = np.clip(v, -self.speed_limits, self.speed_limits)
+        v = np.clip(v, self.qd - self.accel * dt_s, self.qd + self.accel * dt_s)
+        self._pending_qd = v
+        out: FloatArray = self.q + v * dt_s
         return out
 
     def commit(self, q: FloatArray, t_s: float, dt_s: float) -> None:
         """Accept the new joint angles at time ``t_s`` (after the world's contact check)."""
         self.qd = (q - self.q) / dt_s if dt_s > 0 else np.zeros_like(q)
         self.q = np.array(q)
+        self.blocked_since = None
+        self._track_load(t_s, dt_s)
         if self._goal is not None and self._status.running:
             ended = t_s >= self._t0 + self._duration - 1e-9
-            if ended and np.all(np.abs(self.q - self._goal) < GOAL_TOLERANCE_RAD):
+            close = np.all(np.abs(self.q - self._goal) < GOAL_TOLERANCE_RAD)
+            if ended and close and np.all(np.abs(self.qd) < 0.05):
                 self._status = DONE
                 self._goal = None
                 self._trajectory = None
                 self.qd = np.zeros_like(q)
 
-    def block(self, reason: str) -> None:
-        """The world found the motion blocked: hold still and fail the goal."""
-        self._goal = None
-        self._trajectory = None
+    def block(self, reason: str, t_s: float = 0.0, dt_s: float = 0.0) -> None:
+        """The world found the step blocked: the joints hold, pressing, the goal runs on.
+
+        The servos only notice through their load (the position error grows), until a
+        block that lasts ``overload_s`` trips their overload error and fails the goal.
+        """
         self.qd = np.zeros(len(self._names))
-        self._status = failed(reason)
+        if self.blocked_since is None:
+            self.blocked_since = t_s
+        self._track_load(t_s, dt_s)
+        if t_s - self.blocked_since >= self.world.settings.overload_s - 1e-9:
+            self._goal = None
+            self._trajectory = None
+            self.blocked_since = None
+            self._status = failed(
+                f"overload after {self.world.settings.overload_s:.2f} s pressing: {reason}"
+            )
+
+    def _track_load(self, t_s: float, dt_s: float) -> None:
+        """The servos' loads (torque from the position error), read through a lag."""
+        ref = self.reference(t_s)
+        error = (ref - self.q) if ref is not None else np.zeros(len(self._names))
+        true = np.clip(error / FULL_LOAD_RAD, -1.0, 1.0)
+        lag = self.world.settings.load_delay_s
+        k = 1.0 if lag <= 0 else min(1.0, dt_s / lag)
+        self._load = self._load + k * (true - self._load)

@@ -22,6 +22,8 @@ from bookbot_bt.library import Shelf
 if TYPE_CHECKING:
     from bookbot_bt.drivers.sim.world import SimWorld
 
+#: Gravity, m/s^2.
+GRAVITY = 9.81
 #: How many times the books may give way to the plates within one step.
 MAX_PUSH_ROUNDS = 4
 
@@ -111,30 +113,48 @@ class Pushing:
         return ""
 
     def _slide(self, book: SimBook, dy: float, shelf: Shelf) -> str:
-        """Slide ``book`` sideways by ``dy`` and push the books it meets along (a chain)."""
+        """Slide ``book`` sideways by ``dy`` and push the books it meets along (a chain).
+
+        Nothing moves when the chain would press a book into a side panel, or when the
+        board's friction under the chain is more than the finger can push
+        (``push_force_n``): the finger stalls instead.
+        """
         direction = 1.0 if dy > 0 else -1.0
         row = [b for b in self.world.boards[(shelf.id, book.board)] if b.place is Place.SHELF]
         order = sorted(row, key=lambda b: -float(b.T_shelf_book[1, 3]))
         i = order.index(book)
         chain = order[i::-1] if direction > 0 else order[i:]
-        board = book.board
-        amount = dy
+        before = {b.id: b.T_shelf_book for b in chain}
+        moved = [book]
+        T = np.array(book.T_shelf_book)
+        T[1, 3] += dy
+        book.T_shelf_book = T  # tentative: set for real (or undone) below
         pusher = book
-        T = np.array(pusher.T_shelf_book)
-        T[1, 3] += amount
-        self.world.set_pose(pusher, T, shelf, board)
         for other in chain[1:]:
             need = overlap_y(pusher, other, direction)
             if need <= 0.0:
                 break
             T = np.array(other.T_shelf_book)
             T[1, 3] += direction * need
-            self.world.set_pose(other, T, shelf, board)
+            other.T_shelf_book = T
+            moved.append(other)
             pusher = other
         edge = pusher.section()[:, 0]
+        settings = self.world.settings
+        load_n = sum(settings.board_friction * b.mass_kg * GRAVITY for b in moved)
+        reason = ""
         if edge.max() > shelf.length_m / 2 + 1e-6 or edge.min() < -shelf.length_m / 2 - 1e-6:
-            return f"stalled on book {book.id} (the row is pressed against the side panel)"
-        return ""
+            reason = f"stalled on book {book.id} (the row is pressed against the side panel)"
+        elif load_n > settings.push_force_n:
+            reason = (
+                f"stalled on book {book.id} ({len(moved)} books, {load_n:.1f} N of friction"
+                f" against at most {settings.push_force_n:.1f} N)"
+            )
+        for b in moved:
+            T, b.T_shelf_book = b.T_shelf_book, before[b.id]
+            if not reason:
+                self.world.set_pose(b, T, shelf, b.board)
+        return reason
 
 
 def _near(book: SimBook, low: FloatArray, high: FloatArray, margin_m: float = 0.01) -> bool:

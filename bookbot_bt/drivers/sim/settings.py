@@ -50,6 +50,7 @@ NUMBERS: dict[str, tuple[float, float, float]] = {
     "neighbour_press_n": (1.0, 0.0, 50.0),
     "paper_friction": (0.35, 0.0, 2.0),
     "board_friction": (0.4, 0.0, 2.0),
+    "push_force_n": (10.0, 0.5, 100.0),
     "load_noise": (0.03, 0.0, 1.0),
     "load_delay_ms": (40.0, 0.0, 1000.0),
     "overload_s": (0.5, 0.0, 10.0),
@@ -105,6 +106,7 @@ class SimSettings:
         arm_accel: the arm joints' acceleration limit (rad/s^2).
         neighbour_press_n: the normal force between two books touching in a row (N).
         paper_friction, board_friction: cover-to-cover and cover-to-board coefficients.
+        push_force_n: the most a finger pushes sideways before the arm stalls (N).
         load_noise: standard deviation of the servo load readings (fraction of torque).
         load_delay_s: the load readings' lag.
         overload_s: a joint blocked this long trips the servo's overload error (the
@@ -152,6 +154,7 @@ class SimSettings:
     neighbour_press_n: float = 1.0
     paper_friction: float = 0.35
     board_friction: float = 0.4
+    push_force_n: float = 10.0
     load_noise: float = 0.03
     load_delay_s: float = 0.04
     overload_s: float = 0.5
@@ -234,6 +237,7 @@ class SimSettings:
             neighbour_press_n=value["neighbour_press_n"],
             paper_friction=value["paper_friction"],
             board_friction=value["board_friction"],
+            push_force_n=value["push_force_n"],
             load_noise=value["load_noise"],
             load_delay_s=value["load_delay_ms"] / 1000.0,
             overload_s=value["overload_s"],

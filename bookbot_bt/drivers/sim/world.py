@@ -72,7 +72,7 @@ class SimWorld:
         pose = start if start is not None else self._start_pose()
         self.base = SimBase(self, pose, np.random.default_rng(seeds[0]))
         arm0 = start_arm if start_arm is not None else _home_arm()
-        self.arm = SimArm(self, np.asarray(arm0, dtype=np.float64))
+        self.arm = SimArm(self, np.asarray(arm0, dtype=np.float64), np.random.default_rng(seeds[3]))
         self.waver = Waver(
             np.random.default_rng(seeds[1]), settings.waver_m, settings.waver_period_s
         )
@@ -146,8 +146,9 @@ class SimWorld:
         blocked = self.pushing.resolve(hand)
         if blocked:
             if self.arm.status().running:
-                self.arm.block(blocked)
-                self.log(t, blocked)
+                if self.arm.blocked_since is None:
+                    self.log(t, blocked)
+                self.arm.block(blocked, t, dt)
             hand = self._poses(self.arm.q, opening, t)
         else:
             self.arm.commit(proposal, t, dt)
