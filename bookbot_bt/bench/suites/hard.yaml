@@ -16,6 +16,7 @@ sim:
   lean_max_deg: 20.0
   touching_fraction: 0.7
   gap_max_mm: 1.0
+  neighbour_press_n: 3.0
   image_noise: 6.0
   render_variation: true
   camera_offset_mm: 1.0

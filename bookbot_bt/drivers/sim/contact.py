@@ -147,7 +147,7 @@ def choose_push(
     return Push("back", back)
 
 
-def _about_corner(T: FloatArray, half_m: float, angle: float, side: float) -> FloatArray:
+def about_corner(T: FloatArray, half_m: float, angle: float, side: float) -> FloatArray:
     """``T`` turned by ``angle`` more lean about its bottom edge on ``side`` (+1: +y)."""
     corner = T @ np.array([0.0, side * half_m, 0.0, 1.0])
     R = rot_x(-(lean_of(T) + angle))
@@ -168,12 +168,12 @@ def tilted(book: SimBook, angle: float) -> FloatArray:
     lean = lean_of(T)
     target = lean + angle
     if abs(lean) > 1e-12 and (target == 0.0 or np.sign(target) != np.sign(lean)):
-        upright = _about_corner(T, half, -lean, float(np.sign(lean)))
+        upright = about_corner(T, half, -lean, float(np.sign(lean)))
         if abs(target) < 1e-12:
             return upright
-        return _about_corner(upright, half, target, float(np.sign(target)))
+        return about_corner(upright, half, target, float(np.sign(target)))
     side = float(np.sign(lean)) if abs(lean) > 1e-12 else (1.0 if angle >= 0 else -1.0)
-    return _about_corner(T, half, angle, side)
+    return about_corner(T, half, angle, side)
 
 
 def overlap_y(pusher: SimBook, other: SimBook, direction: float) -> float:

@@ -12,11 +12,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bookbot_bt.drivers.sim import faults
+from bookbot_bt.drivers.sim import faults, friction
 from bookbot_bt.drivers.sim.books import Place, SimBook
 from bookbot_bt.drivers.sim.geometry import FloatArray, frozen, invert, transform
 from bookbot_bt.drivers.sim.grip import GripResult, carries, close_on
 from bookbot_bt.drivers.sim.hand import HandPoses
+from bookbot_bt.drivers.sim.settle import settle
 from bookbot_bt.library import Shelf
 
 if TYPE_CHECKING:
@@ -36,6 +37,8 @@ class Holding:
         self.clean = False
         self._T_gripper_book: dict[str, FloatArray] = {}
         self._pending: GripResult | None = None
+        self.force_n = 10.0
+        self._settled_s = -1.0
 
     def contact_width(self, opening_m: float) -> float | None:
         """The opening at which closing fingers would touch books now (None: nothing)."""
@@ -59,6 +62,7 @@ class Holding:
         self._pending = None
         if result is None:
             return False
+        self.force_n = force_n
         hand = self.world.hand()
         shift = 0.5 * (result.travel_left_m - result.travel_right_m)
         g = hand["gripper"]
@@ -99,25 +103,53 @@ class Holding:
             return
         g = hand["gripper"]
         unsupported = False
+        dx: dict[str, float] = {}
+        resting = False
         for book in self.held:
             shelf = self.world.library.shelf(book.shelf)
             T_world = g @ self._T_gripper_book[book.id]
             T_shelf = invert(shelf.T_world_shelf(book.board)) @ T_world
+            dx[book.id] = float(T_shelf[0, 3] - book.T_shelf_book[0, 3])
             book.T_shelf_book = frozen(T_shelf)
             book.T_world_book = frozen(T_world)
             if not _resting(book, shelf):
                 unsupported = True
+            else:
+                resting = True
         self.world.version += 1
+        if not friction.pull(self.world, self.held, dx, self.force_n) and resting:
+            self._slip_off()
+            return
+        self._settle()
         if faults.in_carry(self.world):
             unsupported, self.clean = True, False
         if unsupported and not self.clean:
             names = ", ".join(b.id for b in self.held)
             self.world.log(self.world.now_s, f"{names} slipped out of the fingers")
+            boards = {(b.shelf, b.board) for b in self.held}
             for book in self.held:
                 self.drop(book)
             self.held = []
             self.grip = None
             self.world.gripper.lost_grip()
+            for key in boards:
+                settle(self.world, *key)
+
+    def _settle(self, every_s: float = 0.02) -> None:
+        """Let leaning books whose prop moved away fall (at most every ``every_s``)."""
+        if self.world.now_s - self._settled_s < every_s:
+            return
+        self._settled_s = self.world.now_s
+        for key in {(b.shelf, b.board) for b in self.held}:
+            settle(self.world, *key)
+
+    def _slip_off(self) -> None:
+        """The drag and the weight beat the grasp: the fingers slide off the books."""
+        names = ", ".join(b.id for b in self.held)
+        self.world.log(self.world.now_s, f"the fingers slid off {names} (drag beat the grasp)")
+        self.clean = False
+        self.release()
+        self.world.gripper.lost_grip()
 
     def release(self) -> None:
         """The fingers open: a book over its board stays there, any other falls."""
@@ -132,8 +164,11 @@ class Holding:
             else:
                 self.world.log(self.world.now_s, f"released {book.id} in the air")
                 self.drop(book)
+        boards = {(b.shelf, b.board) for b in self.held}
         self.held = []
         self.grip = None
+        for key in boards:
+            settle(self.world, *key)
 
     def drop(self, book: SimBook) -> None:
         """The book falls to the floor below its centre and lies there on its side."""
