@@ -82,7 +82,8 @@ def handle(args: argparse.Namespace) -> int:
     else:
         print(f"bookbot serve: operator token read from {args.operator_token_file}")
     sys.stdout.flush()
-    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", access_log=False))
+    config = uvicorn.Config(app, log_level="warning", access_log=False, timeout_graceful_shutdown=3)
+    server = uvicorn.Server(config)
     previous = signal.signal(signal.SIGTERM, _terminated)
     interrupted = False
     try:

@@ -212,7 +212,7 @@ class RobotWorker:
             if active is not None and active.job is not None and active.job.request_id == value:
                 self._stop_active("cancelled by the reader", phase="cancelled")
         elif command == "halt":
-            self._stop_active(f"halted: {value}")
+            self._stop_active(value)
             self._publish_state(mode="halted", request_id=None, reason=value)
         elif command == "resume":
             with self._lock:

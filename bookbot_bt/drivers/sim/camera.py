@@ -124,6 +124,7 @@ class SimCamera(Camera):
                 edge_radius_m=book.edge_radius_m,
                 albedo=book.albedo,
                 title_seed=book.title_seed,
+                title=book.title or None,
             )
         self._boxes[book.id] = (key, box)
         return box
