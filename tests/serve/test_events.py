@@ -6,6 +6,7 @@ import json
 import socket
 import threading
 from collections.abc import Iterator
+from typing import Any
 
 import httpx
 import pytest
@@ -30,7 +31,7 @@ def base_url(api: Api) -> Iterator[str]:
     sock.close()
 
 
-def _events(lines: Iterator[str]) -> Iterator[tuple[str, dict[str, object]]]:
+def _events(lines: Iterator[str]) -> Iterator[tuple[str, dict[str, Any]]]:
     kind = ""
     for line in lines:
         if line.startswith("event: "):

@@ -25,7 +25,7 @@ def serving(db: Path, *extra: str) -> Iterator[tuple[subprocess.Popen[str], str]
         [*command, *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )
     try:
-        assert process.stdout is not None
+        assert process.stdout is not None and process.stderr is not None
         first = process.stdout.readline()
         assert first.startswith("bookbot serve: http://"), first + process.stderr.read()
         url = first.split()[2].rstrip("/")
