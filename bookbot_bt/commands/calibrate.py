@@ -71,6 +71,23 @@ def _output(path: str | None) -> str | None:
     return None
 
 
+#: A laser baseline D outside this range (m) is no projector on a hand: the fit is wrong.
+BASELINE_RANGE_M = (0.005, 1.0)
+
+
+def _duplicates(images: list[tuple[str, Any]]) -> str | None:
+    """The message for two inputs with the same pixels (the same view twice adds nothing)."""
+    import hashlib
+
+    seen: dict[str, str] = {}
+    for name, image in images:
+        digest = hashlib.sha256(image.tobytes() + str(image.shape).encode()).hexdigest()
+        if digest in seen:
+            return f"{name} is the same image as {seen[digest]}; give each view once"
+        seen[digest] = name
+    return None
+
+
 def _fail(message: str) -> int:
     print(f"bookbot calibrate: {message}", file=sys.stderr)
     return 2
@@ -106,6 +123,9 @@ def _camera(args: argparse.Namespace) -> int:
         )
         base = SensorModel.from_yaml(base_path)
         images = [(path, read_grey(path)) for path in args.images]
+        same = _duplicates(images)
+        if same:
+            return _fail(same)
         result = calibrate_camera(images, board=board, square_m=args.square_mm / 1000)
     except PerceptionError as error:
         return _fail(str(error))
@@ -143,9 +163,19 @@ def _laser(args: argparse.Namespace) -> int:
             laser = check_frame(read_grey(laser_path), sensor, laser_path)
             scene = check_frame(read_grey(scene_path), sensor, scene_path) if scene_path else None
             frames.append((laser_path, laser, scene, distance_mm / 1000))
+        same = _duplicates([(frame[0], frame[1]) for frame in frames])
+        if same:
+            return _fail(same)
         result = calibrate_laser(sensor, frames)
     except PerceptionError as error:
         return _fail(str(error))
+    low, high = BASELINE_RANGE_M
+    if result.baseline_m is not None and not low <= result.baseline_m <= high:
+        return _fail(
+            f"the fitted plane gives a baseline D = {result.baseline_m * 1e3:.1f} mm, outside "
+            f"{low * 1e3:g}..{high * 1e3:g} mm: not a physical projector (check --distance-mm "
+            "and that each frame shows a flat board)"
+        )
     n = result.normal
     offset_mm, rms_mm = result.offset_m * 1e3, result.rms_m * 1e3
     print(f"laser plane: normal ({n[0]:.5f}, {n[1]:.5f}, {n[2]:.5f}), offset {offset_mm:.3f} mm")

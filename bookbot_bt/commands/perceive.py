@@ -61,6 +61,34 @@ def read_grey(path: str) -> Any:
     return image
 
 
+#: Above this share of saturated pixels (>= 250) a frame's stripe cannot be trusted.
+SATURATED_SHARE = 0.2
+#: Below this share of columns holding the stripe, the view is mostly without it.
+STRIPE_SHARE = 0.1
+
+
+def frame_warnings(laser: Any, stripe_columns: int, books: int, name: str) -> list[str]:
+    """What makes a result doubtful: a saturated frame, a short stripe, no books found."""
+    import numpy as np
+
+    warnings = []
+    saturated = float(np.count_nonzero(laser >= 250)) / laser.size
+    if saturated > SATURATED_SHARE:
+        warnings.append(
+            f"{name}: {saturated:.0%} of the frame is saturated; the stripe cannot be told "
+            "from the scene (lower the exposure or the laser power)"
+        )
+    width = laser.shape[1]
+    if stripe_columns < STRIPE_SHARE * width:
+        warnings.append(
+            f"{name}: the stripe shows in only {stripe_columns} of {width} columns "
+            "(is the laser on and aimed at the shelf?)"
+        )
+    if books == 0:
+        warnings.append(f"{name}: no books found in the stripe")
+    return warnings
+
+
 def _handler(args: argparse.Namespace) -> int:
     from bookbot_bt.commands.outputs import OutputError, check_output_file
     from bookbot_bt.config import DATA_DIR
@@ -88,6 +116,8 @@ def _handler(args: argparse.Namespace) -> int:
         return _fail(str(error))
     if len(result.stripe) == 0:
         return _fail(f"{args.laser}: no laser stripe (no column reaches {sensor.threshold})")
+    for warning in frame_warnings(laser, len(result.stripe), len(result.books), args.laser):
+        print(f"bookbot perceive: warning: {warning}", file=sys.stderr)
     if args.overlay:
         import cv2
 

@@ -2,12 +2,22 @@
 
 from __future__ import annotations
 
+import logging
 import os
 from pathlib import Path
 
 import bookbot_bt
 
 TREES_ENV = "BOOKBOT_TREES"
+LOGGER = logging.getLogger("bookbot.loader")
+_said: set[str] = set()
+
+
+def _warn_once(message: str) -> None:
+    """Log ``message`` as a warning the first time only (a lookup runs many times)."""
+    if message not in _said:
+        _said.add(message)
+        LOGGER.warning("%s", message)
 
 
 def project_trees_dir() -> Path:
@@ -47,12 +57,20 @@ def find_tree(name: str, near: Path | None = None) -> Path | None:
         if not path.is_absolute() and near is not None and (near / path).is_file():
             return (near / path).resolve()
         return path.resolve() if path.is_file() else None
-    for directory in search_dirs(near):
-        for suffix in (".yaml", ".yml"):
-            candidate = directory / f"{name}{suffix}"
-            if candidate.is_file():
-                return candidate.resolve()
-    return None
+    for entry in os.environ.get(TREES_ENV, "").split(os.pathsep):
+        if entry and not Path(entry).expanduser().is_dir():
+            _warn_once(f"{TREES_ENV}: no such directory {entry}")
+    found = [
+        candidate.resolve()
+        for directory in search_dirs(near)
+        for suffix in (".yaml", ".yml")
+        if (candidate := directory / f"{name}{suffix}").is_file()
+    ]
+    unique = list(dict.fromkeys(found))
+    if len(unique) > 1:
+        others = ", ".join(str(path) for path in unique[1:])
+        _warn_once(f"tree {name!r} is found twice: {unique[0]} is used, not {others}")
+    return unique[0] if unique else None
 
 
 def available_trees(near: Path | None = None) -> dict[str, Path]:

@@ -198,5 +198,10 @@ def _convert(
     if isinstance(node, yaml.SequenceNode):
         items = tuple(_convert(item, file, constructor, duplicates) for item in node.value)
         return Node("seq", None, pos, items)
-    value = constructor.construct_object(node, deep=True)
+    try:
+        value = constructor.construct_object(node, deep=True)
+    except (yaml.YAMLError, ValueError, TypeError, OverflowError) as error:
+        # an unknown tag (`!!python/object`), bad `!!binary`, a date like 2001-13-45
+        problem = getattr(error, "problem", None) or str(error).splitlines()[0]
+        raise YamlSyntaxError(f"cannot read this value: {problem}", pos) from error
     return Node("scalar", value, pos, text=str(node.value))
