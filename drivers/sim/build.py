@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 from drivers.interfaces import DriverSet
 from drivers.sim.settings import SimSettings
@@ -15,6 +15,9 @@ if TYPE_CHECKING:
 
 def build_world(config: RobotConfig, *, robot: Any = None, sensor: Any = None) -> SimWorld:
     """The simulated world of a robot config (its ``sim`` section, library, robot, sensor).
+
+    ``sim.world: physics`` gives the MuJoCo world (`drivers.sim.physics.PhysicsWorld`), which
+    has the same face as the geometric `SimWorld`.
 
     Raises:
         ConfigError: a bad ``sim`` key, library map, robot description or sensor file.
@@ -30,6 +33,11 @@ def build_world(config: RobotConfig, *, robot: Any = None, sensor: Any = None) -
         robot = Robot.load(config.robot_description_path)
     if sensor is None:
         sensor = SensorModel.from_yaml(config.sensor_path)
+    if settings.world == "physics":
+        from drivers.sim.physics import PhysicsWorld
+
+        # the same face as SimWorld (every attribute the drivers and benchmarks use)
+        return cast("SimWorld", PhysicsWorld(library, settings, robot, sensor=sensor))
     return SimWorld(library, settings, robot, sensor=sensor)
 
 

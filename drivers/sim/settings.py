@@ -38,7 +38,9 @@ NUMBERS: dict[str, tuple[float, float, float]] = {
     "spine_spread_mm": (10.0, 0.0, 40.0),
     "image_noise": (2.0, 0.0, 50.0),
 }
-OTHER_KEYS = ("seed", "start", "books")
+OTHER_KEYS = ("seed", "start", "books", "world")
+#: The worlds a ``sim.world`` key may name (docs/simulation.md, The two worlds).
+WORLDS = ("geometric", "physics")
 
 
 @dataclass(frozen=True)
@@ -70,6 +72,8 @@ class SimSettings:
         lean_fraction, lean_max: generated leaning books and their largest lean (rad).
         spine_spread_m: generated spine faces spread over this range of depth.
         image_noise: standard deviation of the camera's grey-level noise.
+        world: "geometric" (the hand-written contact rules, `drivers.sim.world`) or
+            "physics" (MuJoCo decides the contacts, `drivers.sim.physics`).
     """
 
     seed: int = 0
@@ -96,6 +100,7 @@ class SimSettings:
     lean_max: float = math.radians(25.0)
     spine_spread_m: float = 0.010
     image_noise: float = 2.0
+    world: str = "geometric"
 
     @classmethod
     def from_mapping(cls, data: Mapping[str, Any], *, source: str = "") -> SimSettings:
@@ -124,6 +129,9 @@ class SimSettings:
         if books not in ("generate", "listed"):
             raise fail("books", f"expected 'generate' or 'listed', got {books!r}")
         start = _start(data.get("start", "home"), fail)
+        world = data.get("world", "geometric")
+        if world not in WORLDS:
+            raise fail("world", f"expected one of {', '.join(WORLDS)}, got {world!r}")
         return cls(
             seed=seed,
             start=start,
@@ -149,6 +157,7 @@ class SimSettings:
             lean_max=math.radians(value["lean_max_deg"]),
             spine_spread_m=value["spine_spread_mm"] / 1000.0,
             image_noise=value["image_noise"],
+            world=str(world),
         )
 
 
