@@ -11,6 +11,9 @@ uncoated board higher), paper on varnished wood 0.4 to 0.5.
 
 from __future__ import annotations
 
+#: The integration step, s. Books are 0.1 to 0.4 kg; contacts are stiff at 2 ms.
+TIMESTEP_S = 0.002
+
 #: Static friction of book cover on book cover (paper on paper).
 PAPER_ON_PAPER = 0.35
 #: Static friction of book cover on a varnished wooden board or panel.
@@ -39,8 +42,9 @@ LINK_DENSITY_KGPM3 = 1200.0
 #: Density of the finger plates (aluminium), kg/m^3.
 FINGER_DENSITY_KGPM3 = 2700.0
 
-#: The integration step, s. Books are 0.1 to 0.4 kg; contacts are stiff at 2 ms.
-TIMESTEP_S = 0.002
+#: Time constant of every contact (MuJoCo's solref; its default 20 ms lets a book thrown at
+#: 3 m/s sink through an 18 mm panel), s: twice the step, the stiffest MuJoCo advises.
+CONTACT_TIMECONST_S = 2 * TIMESTEP_S
 #: Frictional to normal impedance ratio of the elliptic cones: MuJoCo's soft contacts let
 #: loaded books creep (a leaning row slides mm/s at 1); at 20 they stand still.
 IMPRATIO = 20.0

@@ -97,9 +97,13 @@ def build_spec(
         conaffinity=mat.GROUP_WORLD | mat.GROUP_ROBOT,
     )
     for shelf in library.shelves.values():
-        _shelf(world, shelf, library.board_thickness_m)
+        # each shelf a static body of its own: its bounding box, not the whole library's,
+        # is what the broad phase sets against the books
+        _shelf(world.add_body(name=f"shelf:{shelf.id}"), shelf, library.board_thickness_m)
     for book in books:
         _book(world, book)
+    for geom in spec.geoms:
+        geom.solref = [mat.CONTACT_TIMECONST_S, 1.0]
     return spec
 
 
@@ -113,6 +117,7 @@ def _options(spec: Any) -> None:
     option.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
     option.sleep_tolerance = mat.SLEEP_TOLERANCE
     spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_AUTO
+    spec.compiler.fusestatic = False  # keep the shelves' static bodies apart
 
 
 def _robot(spec: Any, effort_limits: dict[str, float], pad_friction: float) -> None:
@@ -121,10 +126,6 @@ def _robot(spec: Any, effort_limits: dict[str, float], pad_friction: float) -> N
         joint = spec.joint(name)
         joint.armature = BASE_ARMATURE
         joint.limited = mujoco.mjtLimited.mjLIMITED_FALSE
-        if not joint.parent.geoms:  # the URDF's massless links between the planar joints
-            joint.parent.explicitinertial = True
-            joint.parent.mass = 1.0
-            joint.parent.inertia = [0.01, 0.01, 0.01]
     moving = False
     for body in spec.bodies:
         if body.name == "link1":
@@ -140,6 +141,11 @@ def _robot(spec: Any, effort_limits: dict[str, float], pad_friction: float) -> N
                 geom.condim = 4
         if moving:
             body.gravcomp = 1.0
+    for name in BASE_JOINTS:
+        body = spec.joint(name).parent
+        if not body.geoms:  # the URDF's massless links between the planar joints: a mass
+            mass = body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.05, 0, 0])
+            mass.mass, mass.contype, mass.conaffinity, mass.group = 1.0, 0, 0, 3
     for name in ARM_JOINTS:
         joint = spec.joint(name)
         armature = mat.ARMATURE_SMALL_KGM2 if name in WRIST_JOINTS else mat.ARMATURE_LARGE_KGM2

@@ -19,6 +19,7 @@ kinematically in long steps, as the geometric world does.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any, cast
 
@@ -135,6 +136,7 @@ class PhysicsWorld:
         self._order = {body: k for k, body in enumerate(self._book_ids)}
         self._poses: tuple[FloatArray, FloatArray] | None = None
         self._in_hand: frozenset[int] = frozenset()
+        self._fallen: set[str] = set()
         self._left = m.body("finger_left_link").id
         self._right = m.body("finger_right_link").id
         self._floor = m.geom("floor").id
@@ -329,10 +331,16 @@ class PhysicsWorld:
 
     # --- the books -------------------------------------------------------------------
     def contacts(self) -> ContactSets:
+        """The present contacts' sets; while the fingers squeeze, a book that was held and
+        still touches a pad stays held (one pad's contact may flicker for a step)."""
         if self._contacts is None:
-            self._contacts = contact_sets(
+            sets = contact_sets(
                 self.model, self.data, self._book_set, self._left, self._right, self._floor
             )
+            if not sets.held and self._in_hand and self.gripper.holding():
+                kept = self._in_hand & (sets.left | sets.right)
+                sets = dataclasses.replace(sets, held=kept)
+            self._contacts = sets
         return self._contacts
 
     def held_ids(self) -> frozenset[int]:
@@ -374,14 +382,17 @@ class PhysicsWorld:
                 book.T_world_book = frozen(T)
                 book.T_shelf_book = frozen(invert(shelf.T_world_shelf(book.board)) @ T)
             place = self._place_of(book, body, contacts)
-            if place is not book.place and book.place is not Place.FLOOR:
+            if place is not book.place:
                 self.log(self.now_s, f"{book.id}: {book.place.value} -> {place.value}")
                 book.place = place
         if np.any(moved):
             self.version += 1
 
     def _place_of(self, book: SimBook, body: int, contacts: ContactSets) -> Place:
-        if book.place is Place.FLOOR or body in contacts.floor:
+        """On the floor (once it touched it, for good), held, on a shelf, or else loose in
+        the aisle (falling, or lying on the robot), which counts as the floor."""
+        if book.id in self._fallen or body in contacts.floor:
+            self._fallen.add(book.id)
             return Place.FLOOR
         if body in contacts.held:
             return Place.GRIPPER
