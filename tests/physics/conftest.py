@@ -7,7 +7,7 @@ from typing import Any
 import pytest
 
 from bookbot_bt.config import load_config
-from drivers.sim.build import build_world
+from bookbot_bt.drivers.sim.build import build_world
 
 pytest.importorskip("mujoco")
 

@@ -8,15 +8,15 @@ import mujoco
 import numpy as np
 import pytest
 
-from drivers.interfaces import Pose2D
-from drivers.sim.physics import materials, scene
-from drivers.sim.physics.world import PhysicsWorld
+from bookbot_bt.drivers.interfaces import Pose2D
+from bookbot_bt.drivers.sim.physics import scene
+from bookbot_bt.drivers.sim.physics.world import PhysicsWorld
 from tests.physics.conftest import physics_world
 
 
 def test_every_book_of_the_geometric_world_is_a_body_of_its_mass(world0: PhysicsWorld) -> None:
     from bookbot_bt.config import load_config
-    from drivers.sim.build import build_world
+    from bookbot_bt.drivers.sim.build import build_world
 
     geometric = build_world(load_config(None).with_sim(seed=0))
     assert set(geometric.books) == set(world0.books)
@@ -79,8 +79,8 @@ def test_contacts_take_the_friction_of_their_pair() -> None:
     for i in range(d.ncon):
         c = d.contact[i]
         seen[frozenset(_kind(m, g) for g in (c.geom1, c.geom2))] = float(c.friction[0])
-    assert seen[frozenset({"paper", "wood"})] == pytest.approx(materials.PAPER_ON_WOOD)
-    assert seen[frozenset({"paper"})] == pytest.approx(materials.PAPER_ON_PAPER)
+    assert seen[frozenset({"paper", "wood"})] == pytest.approx(world.settings.board_friction)
+    assert seen[frozenset({"paper"})] == pytest.approx(world.settings.paper_friction)
     pad = m.geom("finger_left_plate")
     assert pad.friction[0] == pytest.approx(0.8)
     # higher priority decides a pair's friction in MuJoCo: pads over paper and wood

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from bookbot_bt.config import load_config
+from bookbot_bt.drivers.sim.physics.world import PhysicsWorld
+from bookbot_bt.drivers.sim.settings import SimSettings
 from bookbot_bt.kinematics import Robot
 from bookbot_bt.library import LibraryMap
-from drivers.sim.physics.world import PhysicsWorld
-from drivers.sim.settings import SimSettings
 
 pytestmark = pytest.mark.slow
 
@@ -70,7 +70,7 @@ def test_awake_books_gain_no_energy_at_rest() -> None:
 
 
 def _throw(world: PhysicsWorld, book: Any, T_world: np.ndarray, velocity: np.ndarray) -> None:
-    from drivers.sim.physics.scene import quat_of
+    from bookbot_bt.drivers.sim.physics.scene import quat_of
 
     joint = world.model.body(f"book:{book.id}").jntadr[0]
     qpos, dof = world.model.jnt_qposadr[joint], world.model.jnt_dofadr[joint]
