@@ -118,7 +118,6 @@ class Executive:
         self.timer = TickTimer()
         self.ticks = 0
         self._set_up = False
-        self._halted = False
         self._closed = False
 
     # -- lifecycle -------------------------------------------------------------------------
@@ -142,7 +141,8 @@ class Executive:
     def tick(self) -> Status:
         """Step the drivers to the clock's time, tick the tree once, return its status.
 
-        While `on_halted` hooks of a halt are pending, only they are ticked.
+        `on_halted` hooks queued by nodes halted are ticked after the tree; once the tree has
+        stopped (halted or finished) while hooks still run, only the hooks are ticked.
         """
         if self._closed:
             raise BookbotError(f"tree {self.tree.name}: tick after close()")
@@ -150,9 +150,7 @@ class Executive:
         if self.drivers is not None:
             self.drivers.step(self.clock.now())
         start = time.perf_counter()
-        if self._halted and not self.hooks.pending:
-            self._halted = False  # the hooks are done: a tick after a halt starts afresh
-        if not self._halted:
+        if not self.halting:  # once the hooks are done, a tick after the end starts afresh
             self.bt.tick()
         self.hooks.tick()
         self.timer.add(time.perf_counter() - start)
@@ -167,12 +165,12 @@ class Executive:
         """
         if self.bt.root.status == Status.RUNNING:
             self.bt.root.stop(Status.INVALID)
-            self._halted = True
 
     @property
     def halting(self) -> bool:
-        """Whether `on_halted` hooks of a halt are still running (keep ticking until False)."""
-        return self._halted and self.hooks.pending
+        """Whether the tree has stopped (halted or finished) and `on_halted` hooks still run:
+        keep ticking until this is False."""
+        return self.hooks.pending and self.bt.root.status != Status.RUNNING
 
     def close(self) -> list[str]:
         """Halt, shut the tree down, close owned drivers; returns problems met on the way."""

@@ -217,7 +217,7 @@ class _Run:
                 if exit_code != EXIT_SUCCESS and exit_code != EXIT_FAILURE:
                     observer.halt(self.clock.now(), ticks, reason)
                     executive.halt()
-                    ticks = self._run_hooks(executive, observer, ticks, wall_start)
+                ticks = self._run_hooks(executive, observer, ticks, wall_start)
         except Exception as error:  # the safe stop runs whatever went wrong
             LOGGER.exception("the run failed")
             ticks = self.ticks

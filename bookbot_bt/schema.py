@@ -59,7 +59,12 @@ def _composite(extra: dict[str, Any]) -> dict[str, Any]:
             children,
             {
                 "type": "object",
-                "properties": {"name": {"type": "string"}, "children": children, **extra},
+                "properties": {
+                    "name": {"type": "string"},
+                    "children": children,
+                    "on_halted": NODE,
+                    **extra,
+                },
                 "required": ["children"],
                 "additionalProperties": False,
             },
@@ -68,7 +73,7 @@ def _composite(extra: dict[str, Any]) -> dict[str, Any]:
 
 
 def _decorator(setting: str | None, setting_schema: dict[str, Any]) -> dict[str, Any]:
-    properties: dict[str, Any] = {"name": {"type": "string"}, "child": NODE}
+    properties: dict[str, Any] = {"name": {"type": "string"}, "child": NODE, "on_halted": NODE}
     required = ["child"]
     if setting is not None:
         properties[setting] = setting_schema
@@ -84,7 +89,10 @@ def _decorator(setting: str | None, setting_schema: dict[str, Any]) -> dict[str,
 def tree_schema(registry: Registry) -> dict[str, Any]:
     """The JSON Schema (draft 2020-12) of a tree file."""
     memory = {"memory": {"anyOf": [{"type": "boolean"}, REFERENCE]}}
-    count = {"anyOf": [{"type": "integer", "minimum": 1}, REFERENCE]}
+    count = {
+        "anyOf": [{"type": "integer", "minimum": 1}, {"const": -1}, REFERENCE],
+        "description": "a count, -1 for ever",
+    }
     seconds = {"anyOf": [{"type": "number", "minimum": 0}, REFERENCE, QUANTITY]}
     kinds: list[dict[str, Any]] = [
         _node_kind("sequence", _composite(memory)),
@@ -97,6 +105,22 @@ def tree_schema(registry: Registry) -> dict[str, Any]:
         _node_kind("invert", _decorator(None, {})),
         _node_kind("force_success", _decorator(None, {})),
         _node_kind("force_failure", _decorator(None, {})),
+        _node_kind("until_success", _decorator(None, {})),
+        _node_kind("until_failure", _decorator(None, {})),
+        _node_kind(
+            "guard",
+            {
+                "type": "object",
+                "properties": {
+                    "name": {"type": "string"},
+                    "while": {"anyOf": [NODE, {"type": "object", "required": ["key"]}]},
+                    "child": NODE,
+                    "on_halted": NODE,
+                },
+                "required": ["while", "child"],
+                "additionalProperties": False,
+            },
+        ),
         _node_kind(
             "subtree",
             {
@@ -105,6 +129,12 @@ def tree_schema(registry: Registry) -> dict[str, Any]:
                     "tree": {"type": "string"},
                     "name": {"type": "string"},
                     "with": {"type": "object"},
+                    "remap": {
+                        "type": "object",
+                        "propertyNames": {"pattern": "^/"},
+                        "additionalProperties": {"type": "string", "pattern": "^/"},
+                    },
+                    "on_halted": NODE,
                 },
                 "required": ["tree"],
                 "additionalProperties": False,
@@ -114,6 +144,7 @@ def tree_schema(registry: Registry) -> dict[str, Any]:
     for spec in registry.specs():
         properties: dict[str, Any] = {
             "name": {"type": "string"},
+            "on_halted": NODE,
             "remap": {
                 "type": "object",
                 "propertyNames": {"enum": list(spec.keys)} if spec.keys else {"not": {}},

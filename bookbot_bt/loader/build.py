@@ -6,8 +6,9 @@ from dataclasses import dataclass
 
 import py_trees
 
-from bookbot_bt.loader.decorators import ClockTimeout
-from bookbot_bt.loader.spec import NodeSpec
+from bookbot_bt.halting import OnHalted
+from bookbot_bt.loader.decorators import ClockTimeout, Guard, Retry, UntilFailure
+from bookbot_bt.loader.spec import FOREVER, GUARD, ON_HALTED, NodeSpec
 from bookbot_bt.registry import Registry
 
 
@@ -19,6 +20,7 @@ class BuiltNode:
     behaviour: py_trees.behaviour.Behaviour
     spec: NodeSpec
     parent: str | None
+    hook: bool = False  # a node of an `on_halted` subtree (not ticked by its parent)
 
 
 def build(
@@ -31,16 +33,26 @@ def build(
 
 
 def _build(
-    spec: NodeSpec, registry: Registry, node_id: str, parent: str | None, index: list[BuiltNode]
+    spec: NodeSpec,
+    registry: Registry,
+    node_id: str,
+    parent: str | None,
+    index: list[BuiltNode],
+    hook: bool = False,
 ) -> py_trees.behaviour.Behaviour:
     position = len(index)
     index.append(None)  # type: ignore[arg-type]  # placeholder, keeps depth-first order
     children = [
-        _build(child, registry, f"{node_id}.{i}", node_id, index)
+        _build(child, registry, f"{node_id}.{i}", node_id, index, hook)
         for i, child in enumerate(spec.children)
     ]
-    behaviour = _make(spec, registry, children)
-    index[position] = BuiltNode(node_id, behaviour, spec, parent)
+    if spec.kind == ON_HALTED and spec.hook is not None:
+        # The hook's nodes are indexed under the wrapper as "<id>.h", after its child.
+        hook_root = _build(spec.hook, registry, f"{node_id}.h", node_id, index, True)
+        behaviour: py_trees.behaviour.Behaviour = OnHalted(spec.name, children[0], hook_root)
+    else:
+        behaviour = _make(spec, registry, children)
+    index[position] = BuiltNode(node_id, behaviour, spec, parent, hook)
     return behaviour
 
 
@@ -64,7 +76,13 @@ def _make(
         )
         return py_trees.composites.Parallel(name, policy=policy, children=children)
     if kind == "retry":
-        return py_trees.decorators.Retry(name, children[0], num_failures=int(settings["attempts"]))
+        return Retry(name, children[0], num_failures=int(settings["attempts"]))
+    if kind == "until_success":
+        return Retry(name, children[0], num_failures=FOREVER)
+    if kind == "until_failure":
+        return UntilFailure(name, children[0])
+    if kind == GUARD:
+        return Guard(name, children[0], children[1])
     if kind == "timeout":
         return ClockTimeout(name, children[0], duration_s=float(settings["seconds"]))
     if kind == "repeat":

@@ -7,13 +7,18 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from bookbot_bt.loader.keys import apply_subtree_remap
+from bookbot_bt.loader.outcomes import outcomes
 from bookbot_bt.loader.problems import Problem, TreeLoadError, did_you_mean
+from bookbot_bt.loader.rules import type_errors
 from bookbot_bt.loader.search import available_trees, find_tree
 from bookbot_bt.loader.spec import (
     COMPOSITES,
     DECORATOR_PARAMS,
     DECORATORS,
+    GUARD,
     NODE_KINDS,
+    ON_HALTED,
     SUBTREE,
     NodeSpec,
     TreeFile,
@@ -39,9 +44,7 @@ class TreeParser:
     def load(self, path: Path, values: Mapping[str, Any], *, allow_unbound: bool) -> TreeFile:
         """Parse ``path`` with caller ``values``; raises TreeLoadError with every problem."""
         tree = self._file(path, values, stack=(), bound_at=None, allow_unbound=allow_unbound)
-        if self.problems or tree is None:
-            raise TreeLoadError(self.problems or [Problem(Position(str(path), 1, 1), "empty")])
-        return tree
+        return self._checked(tree, str(path))
 
     def load_text(
         self, text: str, label: str, values: Mapping[str, Any], *, allow_unbound: bool
@@ -54,8 +57,15 @@ class TreeParser:
         tree = self._file(
             Path(label), values, stack=(), bound_at=None, allow_unbound=allow_unbound, text=text
         )
+        return self._checked(tree, label)
+
+    def _checked(self, tree: TreeFile | None, file: str) -> TreeFile:
+        """The whole tree, once its type errors across nodes are counted; or TreeLoadError."""
+        if tree is not None and not self.problems:
+            for finding in type_errors(tree.root, self.registry):
+                self.problems.append(Problem(finding.pos, f"{finding.message} [{finding.rule}]"))
         if self.problems or tree is None:
-            raise TreeLoadError(self.problems or [Problem(Position(label, 1, 1), "empty")])
+            raise TreeLoadError(self.problems or [Problem(Position(file, 1, 1), "empty")])
         return tree
 
     def declarations(self, path: Path) -> dict[str, TreeParam]:
@@ -197,17 +207,47 @@ class TreeParser:
             return None
         key_node, body = node.items[0]
         kind = str(key_node.value)
+        hook_node = body.get(ON_HALTED) if body.is_map else None
+        if hook_node is not None:
+            body = Node(
+                "map", None, body.pos, tuple(i for i in body.items if i[1] is not hook_node)
+            )
+        spec = self._kind(kind, key_node.pos, body, scope, stack)
+        if spec is None or hook_node is None:
+            return spec
+        hook = self._node(hook_node, scope, stack)
+        if hook is None:
+            return spec
+        return NodeSpec(
+            kind=ON_HALTED,
+            name=f"On halted: {hook.name}",
+            pos=hook_node.pos,
+            children=[spec],
+            origin=hook_node.pos.file,
+            hook=hook,
+        )
+
+    def _kind(
+        self,
+        kind: str,
+        pos: Position,
+        body: Node,
+        scope: Mapping[str, Any],
+        stack: tuple[Path, ...],
+    ) -> NodeSpec | None:
         if kind in COMPOSITES:
-            return self._composite(kind, key_node.pos, body, scope, stack)
+            return self._composite(kind, pos, body, scope, stack)
         if kind in DECORATORS:
-            return self._decorator(kind, key_node.pos, body, scope, stack)
+            return self._decorator(kind, pos, body, scope, stack)
+        if kind == GUARD:
+            return self._guard(pos, body, scope, stack)
         if kind == SUBTREE:
-            return self._subtree(key_node.pos, body, scope, stack)
+            return self._subtree(pos, body, scope, stack)
         if kind in self.registry:
-            return self._skill(kind, key_node.pos, body, scope)
+            return self._skill(kind, pos, body, scope)
         hint = closest_names(kind, [*NODE_KINDS, *self.registry])
         self.problems.append(
-            Problem(key_node.pos, f"unknown node kind or skill {kind!r}{did_you_mean(hint)}")
+            Problem(pos, f"unknown node kind or skill {kind!r}{did_you_mean(hint)}")
         )
         return None
 
@@ -258,6 +298,10 @@ class TreeParser:
             value, error = check_value(value, DECORATOR_PARAMS[key])
             if error:
                 self.problems.append(Problem(value_node.pos, f"{kind}: `{key}` {error}"))
+            elif DECORATOR_PARAMS[key].type is int and isinstance(value, int) and value == 0:
+                self.problems.append(
+                    Problem(value_node.pos, f"{kind}: `{key}` must be at least 1, or -1 for ever")
+                )
         return value
 
     def _composite(
@@ -333,10 +377,44 @@ class TreeParser:
             spec.children.append(child)
         return spec
 
+    def _guard(
+        self, pos: Position, body: Node, scope: Mapping[str, Any], stack: tuple[Path, ...]
+    ) -> NodeSpec | None:
+        if not self._body(GUARD, pos, body, ("name", "while", "child")) or not body.is_map:
+            self.problems.append(
+                Problem(pos, "guard: expected {while: {check: {...}}, child: ...}")
+            )
+            return None
+        spec = NodeSpec(kind=GUARD, name=self._label(GUARD, body, scope), pos=pos, origin=pos.file)
+        condition_node, child_node = body.get("while"), body.get("child")
+        for key, value in (("while", condition_node), ("child", child_node)):
+            if value is None:
+                self.problems.append(Problem(body.pos, f"guard: missing `{key}`"))
+        if condition_node is None or child_node is None:
+            return spec
+        if condition_node.is_map and condition_node.get("key") is not None:
+            check = Node("scalar", "check", condition_node.pos, text="check")
+            condition_node = Node("map", None, condition_node.pos, ((check, condition_node),))
+        condition = self._node(condition_node, scope, stack)
+        child = self._node(child_node, scope, stack)
+        if condition is not None:
+            if outcomes(condition, self.registry).running:
+                self.problems.append(
+                    Problem(
+                        condition_node.pos,
+                        "guard: the `while` condition must finish in the tick it starts "
+                        "(checks, success, failure, set, log and composites of them)",
+                    )
+                )
+            spec.children.append(condition)
+        if child is not None:
+            spec.children.append(child)
+        return spec
+
     def _subtree(
         self, pos: Position, body: Node, scope: Mapping[str, Any], stack: tuple[Path, ...]
     ) -> NodeSpec | None:
-        if not self._body(SUBTREE, pos, body, ("tree", "name", "with")) or not body.is_map:
+        if not self._body(SUBTREE, pos, body, ("tree", "name", "with", "remap")) or not body.is_map:
             self.problems.append(Problem(pos, "subtree: expected {tree: NAME, with: {...}}"))
             return None
         name_node = body.get("tree")
@@ -377,6 +455,12 @@ class TreeParser:
             return None
         if body.get("name") is not None:
             tree.root.name = self._label(SUBTREE, body, scope)
+        remap_node = body.get("remap")
+        if remap_node is not None:
+            self.problems.extend(
+                Problem(where, f"subtree {path.stem}: {message}")
+                for where, message in apply_subtree_remap(tree.root, remap_node, self.registry)
+            )
         return tree.root
 
     def _skill(
@@ -400,6 +484,9 @@ class TreeParser:
             if error:
                 self.problems.append(Problem(value_node.pos, f"{kind}: `{pname}` {error}"))
             spec.settings[pname] = value
+        if not any(isinstance(value, Unbound) for value in spec.settings.values()):
+            for message in self.registry.skill_class(kind).check_params(spec.settings):
+                self.problems.append(Problem(pos, f"{kind}: {message}"))
         remap_entry = given.get("remap")
         if remap_entry is not None:
             dynamic = [spec.settings.get(name) for name in skill_spec.key_params]

@@ -20,15 +20,25 @@ DECORATORS: dict[str, str | None] = {
     "invert": None,
     "force_success": None,
     "force_failure": None,
+    "until_success": None,
+    "until_failure": None,
 }
+#: A decorator whose setting is a node: `guard: {while: CONDITION, child: NODE}`.
+GUARD = "guard"
 SUBTREE = "subtree"
-NODE_KINDS = (*COMPOSITES, *DECORATORS, SUBTREE)
+#: The kind of the node `on_halted:` wraps around the node that carries it.
+ON_HALTED = "on_halted"
+NODE_KINDS = (*COMPOSITES, *DECORATORS, GUARD, SUBTREE)
+#: Keys every node may carry besides its own: its label and its clean-up hook.
+GENERIC_KEYS = ("name", ON_HALTED)
+#: A count of -1 means for ever (`retry: {attempts: -1}`, `repeat: {times: -1}`).
+FOREVER = -1
 
 #: The settings of decorators, as parameters (so that `$p` values are checked alike).
 DECORATOR_PARAMS: dict[str, Param] = {
-    "attempts": Param(int, low=1, description="attempts in all"),
+    "attempts": Param(int, low=-1, description="attempts in all, -1 for ever"),
     "seconds": Param(float, unit="s", low=0.0, description="time limit on the executive's clock"),
-    "times": Param(int, low=1, description="successes in a row"),
+    "times": Param(int, low=-1, description="successes in a row, -1 for ever"),
 }
 
 
@@ -63,11 +73,15 @@ class NodeSpec:
     children: list[NodeSpec] = field(default_factory=list)
     remap: dict[str, str] = field(default_factory=dict)
     origin: str = ""  # the tree file the node was written in
+    hook: NodeSpec | None = None  # the `on_halted` subtree (kind ON_HALTED only)
 
     def walk(self) -> list[NodeSpec]:
+        """This node and every node beneath it, hooks included, depth first."""
         nodes = [self]
         for child in self.children:
             nodes.extend(child.walk())
+        if self.hook is not None:
+            nodes.extend(self.hook.walk())
         return nodes
 
 

@@ -53,6 +53,12 @@ class Skill(py_trees.behaviour.Behaviour):
                 key, access=py_trees.common.Access.WRITE, remap_to=self.remap.get(key)
             )
 
+    @classmethod
+    def check_params(cls, given: Mapping[str, Any]) -> list[str]:
+        """Problems with the parameters a node gives, taken together (each one's type and
+        range are checked already); the loader reports them at the node. Default: none."""
+        return []
+
     def setup(self, **kwargs: Any) -> None:
         """Receive the run's clock, drivers, kinematic model and config."""
         self.clock = kwargs.get("clock", self.clock)

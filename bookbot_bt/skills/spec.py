@@ -27,6 +27,9 @@ class _Required:
         return "REQUIRED"
 
 
+#: Keys of a node's body that are the loader's, not a skill's parameters.
+RESERVED_PARAMS = ("name", "remap", "on_halted")
+
 #: The default of a parameter that every node must give.
 REQUIRED: Any = _Required()
 
@@ -112,6 +115,13 @@ class SkillSpec:
             such skills runs without building any driver).
         key_params: parameters whose value is a blackboard key the skill uses (``set``'s
             ``key``); such keys can be remapped like declared ones.
+        instant: the skill finishes in the tick it starts (never RUNNING from one tick to
+            the next); conditions and bookkeeping are, anything that moves is not. The
+            linter and `guard` conditions rely on it.
+        outcomes: what it can end with, a subset of ("success", "failure"); empty for a
+            skill that runs until halted.
+        types: absolute key -> the type of the value the skill writes there (bool, int,
+            float, str, list), where known; `check` comparisons are checked against it.
     """
 
     name: str
@@ -122,14 +132,23 @@ class SkillSpec:
     uses_robot: bool = False
     uses_drivers: bool = True
     key_params: tuple[str, ...] = ()
+    instant: bool = False
+    outcomes: tuple[str, ...] = ("success", "failure")
+    types: Mapping[str, type] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         for key in (*self.reads, *self.writes):
             if not key.startswith("/"):
                 raise ValueError(f"skill {self.name}: blackboard key {key!r} must be absolute")
         for pname in self.params:
-            if pname in ("name", "remap"):
+            if pname in RESERVED_PARAMS:
                 raise ValueError(f"skill {self.name}: parameter name {pname!r} is reserved")
+        for outcome in self.outcomes:
+            if outcome not in ("success", "failure"):
+                raise ValueError(f"skill {self.name}: outcome {outcome!r} is not success/failure")
+        for key, value_type in self.types.items():
+            if key not in self.writes or value_type not in PARAM_TYPES:
+                raise ValueError(f"skill {self.name}: types[{key!r}] names no written key or type")
 
     @property
     def keys(self) -> tuple[str, ...]:

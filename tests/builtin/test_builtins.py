@@ -75,7 +75,7 @@ def test_set_then_check() -> None:
     assert py_trees.blackboard.Blackboard.storage["/target/index"] == 2
     differs = Check("no", {"key": "target/index", "equals": 3})
     differs.tick_once()
-    assert differs.status == S.FAILURE and "is 2, expected 3" in differs.feedback_message
+    assert differs.status == S.FAILURE and "= 2, not == 3" in differs.feedback_message
     missing = Check("missing", {"key": "/nothing", "equals": 1})
     missing.tick_once()
     assert missing.status == S.FAILURE and missing.feedback_message == "/nothing is not set"

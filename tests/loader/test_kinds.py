@@ -5,8 +5,9 @@ from __future__ import annotations
 import py_trees
 import pytest
 
+from bookbot_bt.halting import OnHalted
 from bookbot_bt.loader import load_tree
-from bookbot_bt.loader.decorators import ClockTimeout
+from bookbot_bt.loader.decorators import ClockTimeout, Guard, Retry, UntilFailure
 from bookbot_bt.skills.builtin.success import Success
 from tests.loader.conftest import TreeWriter
 
@@ -30,6 +31,10 @@ def test_every_kind_builds_its_class(write_tree: TreeWriter) -> None:
               - force_success: {child: {failure: {}}}
               - force_failure: {child: {success: {}}}
               - sequence: [{success: }]
+              - until_success: {child: {success: {}}}
+              - until_failure: {child: {failure: {}}}
+              - guard: {while: {check: {key: /go, exists: false}}, child: {success: {}}}
+              - success: {on_halted: {log: {message: parked}}}
         """,
     )
     tree = load_tree(str(path))
@@ -41,13 +46,17 @@ def test_every_kind_builds_its_class(write_tree: TreeWriter) -> None:
         py_trees.composites.Selector,
         py_trees.composites.Selector,
         py_trees.composites.Parallel,
-        py_trees.decorators.Retry,
+        Retry,
         ClockTimeout,
         py_trees.decorators.Repeat,
         py_trees.decorators.Inverter,
         py_trees.decorators.FailureIsSuccess,
         py_trees.decorators.SuccessIsFailure,
         py_trees.composites.Sequence,
+        Retry,
+        UntilFailure,
+        Guard,
+        OnHalted,
     ]
     selector, fallback, parallel, retry, timeout, repeat = root.children[:6]
     assert selector.memory is False and fallback.memory is True  # type: ignore[attr-defined]
@@ -55,7 +64,9 @@ def test_every_kind_builds_its_class(write_tree: TreeWriter) -> None:
     assert retry.num_failures == 3  # type: ignore[attr-defined]
     assert timeout.duration_s == 2.5  # type: ignore[attr-defined]
     assert repeat.num_success == 2  # type: ignore[attr-defined]
-    assert isinstance(root.children[-1].children[0], Success)
+    assert isinstance(root.children[9].children[0], Success)
+    assert root.children[10].num_failures == -1  # type: ignore[attr-defined]
+    assert isinstance(root.children[-1].decorated, Success)  # type: ignore[attr-defined]
 
 
 def test_default_names_are_readable_and_ids_are_paths(write_tree: TreeWriter) -> None:

@@ -16,6 +16,8 @@ class Failure(Skill):
         description="Fail at once.",
         params={"reason": Param(str, "", description="why, shown as the node's feedback")},
         uses_drivers=False,
+        instant=True,
+        outcomes=("failure",),
     )
 
     def update(self) -> py_trees.common.Status:

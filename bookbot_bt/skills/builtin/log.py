@@ -25,6 +25,8 @@ class Log(Skill):
             ),
         },
         uses_drivers=False,
+        instant=True,
+        outcomes=("success",),
     )
 
     def update(self) -> py_trees.common.Status:

@@ -16,7 +16,10 @@ class Running(Skill):
     """Always RUNNING."""
 
     spec = SkillSpec(
-        name="running", description="Stay RUNNING until preempted.", uses_drivers=False
+        name="running",
+        description="Stay RUNNING until preempted.",
+        uses_drivers=False,
+        outcomes=(),
     )
 
     def update(self) -> py_trees.common.Status:

@@ -22,6 +22,8 @@ class Set(KeyedSkill):
         },
         uses_drivers=False,
         key_params=("key",),
+        instant=True,
+        outcomes=("success",),
     )
 
     def update(self) -> py_trees.common.Status:

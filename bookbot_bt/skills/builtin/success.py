@@ -11,7 +11,13 @@ from bookbot_bt.skills.spec import SkillSpec
 class Success(Skill):
     """Always SUCCESS."""
 
-    spec = SkillSpec(name="success", description="Succeed at once.", uses_drivers=False)
+    spec = SkillSpec(
+        name="success",
+        description="Succeed at once.",
+        uses_drivers=False,
+        instant=True,
+        outcomes=("success",),
+    )
 
     def update(self) -> py_trees.common.Status:
         return py_trees.common.Status.SUCCESS

@@ -22,6 +22,7 @@ class Wait(Skill):
             "seconds": Param(float, 1.0, unit="s", low=0.0, description="how long to wait"),
         },
         uses_drivers=False,
+        outcomes=("success",),
     )
 
     def initialise(self) -> None:
