@@ -46,7 +46,8 @@ def test_a_node_running_across_ticks_ahead_in_a_reactive_composite(tmp_path: Pat
         # conditions first, the action last: the BT.CPP ReactiveSequence pattern
         "sequence: {memory: false, children: [{check: {key: /k, exists: false}}, {wait: {}}]}",
         # with memory, a RUNNING child is resumed, not restarted
-        "fallback: {memory: true, children: [{retry: {attempts: 3, child: {failure: {}}}}, {success: {}}]}",
+        "fallback: {memory: true, children: [{retry: {attempts: 3, child: {failure: {}}}},"
+        " {success: {}}]}",
         # a retry of an instant child that is tried once finishes in its tick
         "fallback: [{retry: {attempts: 1, child: {failure: {}}}}, {success: {}}]",
     ],
@@ -89,18 +90,20 @@ def test_timeout_shorter_than_its_child_and_retry_for_ever(tmp_path: Path) -> No
         tmp_path,
         """
         sequence:
-          - timeout: {seconds: 1, child: {sequence: [{wait: {seconds: 0.7}}, {wait: {seconds: 0.7}}]}}
+          - timeout:
+              {seconds: 1, child: {sequence: [{wait: {seconds: 0.7}}, {wait: {seconds: 0.7}}]}}
           - retry: {attempts: -1, child: {success: {}}}
           - timeout: {seconds: 10, child: {until_success: {child: {wait: {seconds: 2}}}}}
         """,
     )
-    assert where(findings) == [("timeout-too-short", 4, 7), ("retry-forever", 5, 7)]
+    assert where(findings) == [("timeout-too-short", 4, 7), ("retry-forever", 6, 7)]
     assert "minimum of 1.4 s" in findings[0].message
 
 
 def test_rules_see_through_subtrees(tmp_path: Path) -> None:
     (tmp_path / "inner.yaml").write_text(
-        "tree: inner\nroot:\n  selector: [{timeout: {seconds: 1, child: {running: {}}}}, {success: {}}]\n"
+        "tree: inner\nroot:\n"
+        "  selector: [{timeout: {seconds: 1, child: {running: {}}}}, {success: {}}]\n"
     )
     findings = lint(tmp_path, "subtree: {tree: inner}")
     assert [(f.rule, Path(f.pos.file).name, f.pos.line) for f in findings] == [
@@ -113,7 +116,8 @@ def test_validate_warns_and_strict_fails(
 ) -> None:
     path = tmp_path / "hazard.yaml"
     path.write_text(
-        "tree: hazard\nroot:\n  fallback: [{timeout: {seconds: 1, child: {running: {}}}}, {success: {}}]\n"
+        "tree: hazard\nroot:\n"
+        "  fallback: [{timeout: {seconds: 1, child: {running: {}}}}, {success: {}}]\n"
     )
     assert main(["validate", str(path)]) == 0
     out = capsys.readouterr()
