@@ -83,18 +83,14 @@ def test_bad_comparisons_are_load_errors(body: dict[str, Any], message: str) -> 
 
 
 def test_a_check_is_typed_against_the_writers_type() -> None:
-    tree = {
-        "tree": "typed",
-        "root": {
-            "sequence": [
-                {"set": {"key": "/count", "value": 3}},
-                {"check": {"key": "/count", "equals": "3"}},
-            ]
-        },
-    }
+    steps: list[dict[str, Any]] = [
+        {"set": {"key": "/count", "value": 3}},
+        {"check": {"key": "/count", "equals": "3"}},
+    ]
+    tree = {"tree": "typed", "root": {"sequence": steps}}
     with pytest.raises(TreeLoadError) as caught:
         load_document(tree)
     assert "<tree typed>:" in str(caught.value)
     assert "compares a str with /count, which is written as a number" in str(caught.value)
-    tree["root"]["sequence"][1] = {"check": {"key": "/count", "in": [1, 2.5, 3]}}
+    steps[1] = {"check": {"key": "/count", "in": [1, 2.5, 3]}}
     assert load_document(tree).name == "typed"

@@ -21,10 +21,7 @@ from bookbot_bt.runner import RunOptions, run_tree
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "trees.md"
 BLOCKS = re.findall(r"```yaml\n(.*?)```", DOC.read_text(), flags=re.S)
-NAMES = [
-    re.match(r"tree: (\w+)", block).group(1) if block.startswith("tree: ") else "?"
-    for block in BLOCKS
-]  # type: ignore[union-attr]
+NAMES = [block.split("\n", 1)[0].removeprefix("tree: ").split("#")[0].strip() for block in BLOCKS]
 
 
 def expected(block: str, what: str) -> list[str]:
@@ -42,7 +39,7 @@ def examples(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def test_every_yaml_block_is_a_whole_tree() -> None:
     assert len(BLOCKS) >= 8
-    assert "?" not in NAMES, "a YAML block of docs/trees.md is not a whole tree file"
+    assert all(block.startswith("tree: ") for block in BLOCKS), "a block is not a tree file"
     assert len(set(NAMES)) == len(NAMES)
 
 

@@ -23,7 +23,7 @@ def ticked(
     doc: dict[str, Any],
     ticks: int,
     *,
-    before: Callable[[int], None] | None = None,
+    before: Callable[[int], object] | None = None,
     blackboard: dict[str, Any] | None = None,
 ) -> tuple[str, api.Executive]:
     """The statuses of ``ticks`` ticks as letters (R, S, F, I), and the executive."""
@@ -37,6 +37,11 @@ def ticked(
         letters += ex.tick().name[0]
         clock.advance(0.1)
     return letters, ex
+
+
+def halting(ex: api.Executive) -> bool:
+    """Read through a call, so that narrowing does not stick across ticks."""
+    return ex.halting
 
 
 def node(ex: api.Executive, kind: str) -> py_trees.behaviour.Behaviour:
@@ -82,16 +87,16 @@ def test_on_halted_runs_its_hook_once_when_the_node_is_halted() -> None:
     letters, ex = ticked(doc, 2)
     assert letters == "RR" and "/parked" not in ex.blackboard()
     ex.halt()
-    assert ex.halting
+    assert halting(ex)
     clock = ex.clock
     assert isinstance(clock, SimClock)
     rounds = 0
-    while ex.halting:
+    while halting(ex):
         ex.tick()
         clock.advance(0.1)
         rounds += 1
     assert rounds == 3 and ex.blackboard()["/parked"] is True
-    assert ex.status == S.INVALID  # the tree itself was not ticked while the hook ran
+    assert ex.snapshot().status == "INVALID"  # the tree was not ticked while the hook ran
     ex.close()
 
 
