@@ -202,6 +202,8 @@ class RobotWorker:
                 self.clock.advance(period_s)
             if not self.options.fast or not isinstance(self.clock, SimClock):
                 _sleep_until(deadline)
+            else:
+                time.sleep(0)  # let the web server's threads have the interpreter a moment
 
     def _obey(self, command: str, value: Any) -> bool:
         """Carry out one command; True when the worker must end."""
