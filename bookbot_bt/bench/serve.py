@@ -68,10 +68,7 @@ def run(args: argparse.Namespace) -> int:
     if args.skip != "delivery":
         figures["delivery"] = deliveries(args.requests, args.seed, fast=not args.realtime)
     if args.skip != "load":
-        figures["load"] = {
-            "baseline": asyncio.run(load(1, args.seconds, args.interval, args.seed)),
-            "loaded": asyncio.run(load(args.readers, args.seconds, args.interval, args.seed)),
-        }
+        figures["load"] = asyncio.run(load(args.readers, args.seconds, args.interval, args.seed))
     print(json.dumps(figures, indent=2) if args.json else render(figures))
     return 0
 
@@ -138,7 +135,8 @@ def _deliver(service: Any, book_id: str) -> dict[str, Any]:
 
 # --- latency under load ----------------------------------------------------------------
 async def load(readers: int, seconds: float, interval_s: float, seed: int) -> dict[str, Any]:
-    """``readers`` readers polling a fresh `bookbot serve --fast` for ``seconds``."""
+    """One reader, then ``readers`` readers, polling a fresh `bookbot serve` for ``seconds``
+    each (the baseline and the load, on the same server with its robot at work)."""
     import httpx
 
     with tempfile.TemporaryDirectory(prefix="bookbot-bench-serve-") as folder:
@@ -155,15 +153,24 @@ async def load(readers: int, seconds: float, interval_s: float, seed: int) -> di
             limits = httpx.Limits(max_connections=readers * 2 + 8)
             async with httpx.AsyncClient(base_url=url, timeout=30, limits=limits) as warm:
                 await _keep_busy(warm)
-            stop_at = time.monotonic() + seconds
-            results = await asyncio.gather(
-                *(_reader(url, i, stop_at, interval_s, seed) for i in range(readers))
-            )
+            runs = {}
+            for name, count in (("baseline", 1), ("loaded", readers)):
+                stop_at = time.monotonic() + seconds
+                results = await asyncio.gather(
+                    *(_reader(url, i, stop_at, interval_s, seed) for i in range(count))
+                )
+                runs[name] = _figures(results, count, seconds, interval_s)
         finally:
             process.terminate()
             process.wait(30)
             if process.stdout is not None:
                 process.stdout.close()
+    return runs
+
+
+def _figures(
+    results: list[tuple[list[float], int]], readers: int, seconds: float, interval_s: float
+) -> dict[str, Any]:
     latencies = [ms for result in results for ms in result[0]]
     errors = sum(result[1] for result in results)
     return {

@@ -31,7 +31,13 @@ MAX_LIMIT = 100
 
 def create_app(service: Service, operator_token: str) -> Any:
     """The app (wrapped in the 16 KiB body limit) over a started ``service``."""
-    app = FastAPI(title="bookbot", version="1", docs_url="/api/docs", redoc_url=None)
+    app = FastAPI(
+        title="bookbot",
+        version="1",
+        docs_url=None,  # Swagger's page loads scripts from a CDN: refused by the CSP
+        redoc_url=None,
+        openapi_url="/api/openapi.json",
+    )
     store = service.store
 
     @app.exception_handler(ServiceError)
