@@ -54,6 +54,20 @@ def parse_declarations(node: Node | None, problems: list[Problem]) -> dict[str, 
                 )
             )
             continue
+        bad_bound = next(
+            (
+                bound
+                for bound in ("low", "high")
+                if fields.get(bound) is not None
+                and (isinstance(fields[bound], bool) or not isinstance(fields[bound], (int, float)))
+            ),
+            None,
+        )
+        if bad_bound is not None:  # a bound compared with a number must be one
+            where = body.get(bad_bound) or body
+            message = f"parameter {name}: {bad_bound} must be a number, got {fields[bad_bound]!r}"
+            problems.append(Problem(where.pos, message))
+            continue
         try:
             param = Param(
                 TYPE_NAMES[type_name],

@@ -3,6 +3,8 @@ own errors (`PacketError`, `ReplyError`), never another exception, never stuck."
 
 from __future__ import annotations
 
+from functools import partial
+
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -89,7 +91,7 @@ def test_odrive_lines_decode_or_raise_reply_error(raw: bytes, checksum: bool) ->
     lines = bounded(lambda: reader.feed(raw), ())
     assert lines is not None
     for line in lines:
-        text = bounded(lambda line=line: od.decode(line, with_checksum=checksum), (od.ReplyError,))
+        text = bounded(partial(od.decode, line, with_checksum=checksum), (od.ReplyError,))
         if text is not None:
-            bounded(lambda text=text: od.parse_feedback(text), (od.ReplyError,))
-            bounded(lambda text=text: od.parse_number(text), (od.ReplyError,))
+            bounded(partial(od.parse_feedback, text), (od.ReplyError,))
+            bounded(partial(od.parse_number, text), (od.ReplyError,))
