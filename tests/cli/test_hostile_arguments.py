@@ -90,6 +90,7 @@ CASES: dict[str, list[list[str]]] = {
     "bench kinematics": [["bench", "kinematics", "--no-such-option"]],
     "bench drivers": [["bench", "drivers", "--no-such-option"]],
     "bench fetch_book": [["bench", "fetch_book", "--no-such-option"]],
+    "bench serve": [["bench", "serve", "--no-such-option"]],
     "catalogue import": [["catalogue", "import", BINARY], ["catalogue", "import", DIRECTORY]],
     "catalogue export": [["catalogue", "export", "--seed", "nan"]],
     "serve": [],  # run in a subprocess below: a serve that starts would not return
