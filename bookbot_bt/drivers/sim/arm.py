@@ -46,19 +46,38 @@ FULL_LOAD_RAD = 0.02
 
 
 class Waver:
-    """The hand's slow wavering: per axis, two sines of seeded phase and period."""
+    """The hand's slow wavering: per axis, two sines of seeded phase and period; and, with
+    ``rotation_rad``, a rotation about the wrist made the same way from its own draws."""
 
-    def __init__(self, rng: np.random.Generator, amplitude_m: float, period_s: float) -> None:
+    def __init__(
+        self,
+        rng: np.random.Generator,
+        amplitude_m: float,
+        period_s: float,
+        rotation_rad: float = 0.0,
+    ) -> None:
         self.amplitude_m = amplitude_m
         self.periods = period_s * rng.uniform(0.6, 1.6, size=(3, 2))
         self.phases = rng.uniform(0.0, 2.0 * math.pi, size=(3, 2))
         self.weights = rng.uniform(0.5, 1.0, size=(3, 2))
         self.weights /= self.weights.sum(axis=1, keepdims=True)
+        self.rotation_rad = rotation_rad
+        # drawn after the translation's, so that a seed's translation stays as it was
+        self.rot_periods = period_s * rng.uniform(0.6, 1.6, size=(3, 2))
+        self.rot_phases = rng.uniform(0.0, 2.0 * math.pi, size=(3, 2))
 
     def offset(self, t_s: float) -> FloatArray:
         """The hand's displacement (x, y, z) in the world at time ``t_s``, metres."""
         angles = 2.0 * math.pi * t_s / self.periods + self.phases
         out: FloatArray = self.amplitude_m * (self.weights * np.sin(angles)).sum(axis=1)
+        return out
+
+    def rotation(self, t_s: float) -> FloatArray:
+        """The hand's rotation about the wrist at ``t_s``: a rotation vector (rad), world."""
+        if self.rotation_rad == 0.0:
+            return np.zeros(3)
+        angles = 2.0 * math.pi * t_s / self.rot_periods + self.rot_phases
+        out: FloatArray = self.rotation_rad * 0.5 * np.sin(angles).sum(axis=1)
         return out
 
 

@@ -4,11 +4,16 @@ A capture renders the board the camera looks at, from the camera's true pose (fo
 kinematics of the arm, wavering included), through the perception package's renderer
 (`bookbot_bt.perception.render`): rounded spine edges, titles, the laser sheet from the
 projector with its shadows, the sensor file's lens distortion and noise. The frame shows
-the stripe when the projector is on.
+the stripe when the projector is on. With ``render_variation`` each board gets the
+perception renderer's randomised frame factors and each book a randomised look, drawn
+once from the seed; with ``latency_s`` a frame shows (and is stamped with) the camera's
+pose that long before the capture.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import zlib
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -49,20 +54,34 @@ class SimCamera(Camera):
         self.world = world
         self.rng = rng
         self._boxes: dict[str, tuple[bytes, Any]] = {}
+        self._variations: dict[tuple[str, int], Any] = {}
         self.captures = 0
 
     def capture(self) -> Frame:
         world = self.world
         if world.sensor is None:
             raise DriverError("the simulation has no sensor description", device=self.name)
-        T_world_camera = world.hand()["camera"]
+        stamp_s, T_world_camera = world.camera_pose_at(world.now_s - world.settings.latency_s)
         laser, plain = self.render_pair(T_world_camera)
         self.captures += 1
         world.mark("capture")
         on = world.laser.is_on()
         image = laser if on else plain
         image.setflags(write=False)
-        return Frame(image=image, stamp_s=world.now_s, laser_on=on)
+        return Frame(image=image, stamp_s=stamp_s, laser_on=on)
+
+    def variation(self, shelf_id: str, board: int) -> Any:
+        """The randomised look of a board's frames (``render_variation``), drawn once per
+        board from the seed: exposure, stripe, ghosts, blur, lighting, noise and the
+        sensor's calibration error (`bookbot_bt.perception.render.RenderVariation`)."""
+        from bookbot_bt.perception.render import FRAME_FACTORS, RenderVariation
+
+        key = (shelf_id, board)
+        if key not in self._variations:
+            crc = zlib.crc32(f"{shelf_id}/{board}".encode())
+            rng = np.random.default_rng([self.world.settings.seed, crc, 11])
+            self._variations[key] = RenderVariation.sample(rng, factors=FRAME_FACTORS)
+        return self._variations[key]
 
     def view(self, T_world_camera: FloatArray) -> tuple[Any, int] | None:
         """The shelf and board in front of a camera pose (None: nothing in view)."""
@@ -100,10 +119,17 @@ class SimCamera(Camera):
             return dark, dark.copy()
         shelf, board = where
         T_shelf_camera = invert(shelf.T_world_shelf(board)) @ T_world_camera
-        options = RenderOptions(noise_sigma=self.world.settings.image_noise)
-        laser, plain = render_pair(
-            self.scene(shelf, board), T_shelf_camera, sensor, self.rng, options
-        )
+        scene = self.scene(shelf, board)
+        sigma = self.world.settings.image_noise
+        if self.world.settings.render_variation:
+            variation = self.variation(shelf.id, board)
+            options = variation.exposed(scene)
+            options = dataclasses.replace(options, noise_sigma=max(options.noise_sigma, sigma))
+            return render_pair(
+                scene, T_shelf_camera, variation.true_sensor(sensor), self.rng, options
+            )
+        options = RenderOptions(noise_sigma=sigma)
+        laser, plain = render_pair(scene, T_shelf_camera, sensor, self.rng, options)
         return laser, plain
 
     def _box(self, book: SimBook) -> Any:
@@ -126,5 +152,10 @@ class SimCamera(Camera):
                 title_seed=book.title_seed,
                 title=book.title or None,
             )
+        if cached is None and self.world.settings.render_variation:
+            from bookbot_bt.perception.render import BookLook
+
+            rng = np.random.default_rng([self.world.settings.seed, zlib.crc32(book.id.encode())])
+            box = BookLook.sample(rng, ("appearance",)).apply(box)
         self._boxes[book.id] = (key, box)
         return box

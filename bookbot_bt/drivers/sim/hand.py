@@ -53,15 +53,25 @@ class HandModel:
         self._fingers = list(robot.finger_indices)
         geometry = robot.finger_geometry
         self.geometry = geometry
+        self.camera_error: FloatArray | None = None
         self._plate_offsets = {
             "left": np.array([geometry.length_m / 2, 0.0, geometry.thickness_m / 2]),
             "right": np.array([geometry.length_m / 2, 0.0, -geometry.thickness_m / 2]),
         }
 
     def poses(
-        self, base: Pose2D, arm: FloatArray, gripper_width_m: float, waver: FloatArray
+        self,
+        base: Pose2D,
+        arm: FloatArray,
+        gripper_width_m: float,
+        waver: FloatArray,
+        waver_rotation: FloatArray | None = None,
     ) -> HandPoses:
-        """The hand frames at a base pose, arm angles and opening, displaced by ``waver``."""
+        """The hand frames at a base pose, arm angles and opening, displaced by ``waver``
+        and turned by ``waver_rotation`` (a rotation vector, world) about the wrist.
+
+        ``camera_error`` (a 4 x 4 in the camera frame) is where the camera really sits on
+        the hand compared with the robot description (a calibration error)."""
         q = np.zeros(self.model.nq)
         q[self._base] = (base.x, base.y, base.yaw)
         q[self._arm] = arm
@@ -69,11 +79,17 @@ class HandModel:
         q.setflags(write=False)
         pin.framesForwardKinematics(self.model, self.data, q)
         frames: dict[str, FloatArray] = {}
+        turn = np.eye(3)
+        if waver_rotation is not None and np.any(waver_rotation):
+            turn = pin.exp3(np.asarray(waver_rotation, dtype=np.float64))
+        wrist = np.array(self.data.oMf[self.ids["hand"]].translation)
         for name, fid in self.ids.items():
             M = self.data.oMf[fid]
             T = np.eye(4)
-            T[:3, :3] = M.rotation
-            T[:3, 3] = M.translation + waver
+            T[:3, :3] = turn @ M.rotation
+            T[:3, 3] = wrist + turn @ (M.translation - wrist) + waver
+            if name == "camera" and self.camera_error is not None:
+                T = T @ self.camera_error
             T.setflags(write=False)
             frames[name] = T
         plates = []

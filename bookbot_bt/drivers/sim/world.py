@@ -12,6 +12,7 @@ tests and benchmarks what really happened.
 from __future__ import annotations
 
 import math
+from collections import deque
 from typing import Any
 
 import numpy as np
@@ -20,6 +21,7 @@ from bookbot_bt.drivers.interfaces import Pose2D
 from bookbot_bt.drivers.sim.arm import SimArm, Waver
 from bookbot_bt.drivers.sim.base import SimBase
 from bookbot_bt.drivers.sim.books import Place, SimBook, board_books
+from bookbot_bt.drivers.sim.calibration import camera_error, offset_library
 from bookbot_bt.drivers.sim.contact import PlateSamples, plate_samples
 from bookbot_bt.drivers.sim.geometry import FloatArray, frozen, invert
 from bookbot_bt.drivers.sim.gripper import SimGripper
@@ -53,16 +55,24 @@ class SimWorld:
     ) -> None:
         from bookbot_bt.drivers.sim.camera import SimCamera, SimLaser
 
-        self.library = library
+        calibration = np.random.default_rng([settings.seed, 99])
+        self.map = library  # what the robot is told
+        self.library = offset_library(library, settings.shelf_offset_m, calibration)
         self.settings = settings
         self.robot = robot
         self.sensor = sensor
         self.now_s = 0.0
         seeds = np.random.SeedSequence(settings.seed).spawn(4)
         self.hand_model = HandModel(robot)
+        self.hand_model.camera_error = camera_error(
+            settings.camera_offset_m, settings.camera_rot, calibration
+        )
+        n_arm = len(robot.arm_joint_names)
+        #: true joint angle minus what the encoders read (a calibration error), rad
+        self.joint_offsets = settings.joint_offset * calibration.uniform(-1.0, 1.0, n_arm)
         self.books: dict[str, SimBook] = {}
         self.boards: dict[tuple[str, int], list[SimBook]] = {}
-        for shelf in library.shelves.values():
+        for shelf in self.library.shelves.values():
             for board in shelf.boards:
                 books = board_books(shelf, board.index, settings)
                 self.boards[(shelf.id, board.index)] = books
@@ -74,7 +84,10 @@ class SimWorld:
         arm0 = start_arm if start_arm is not None else _home_arm()
         self.arm = SimArm(self, np.asarray(arm0, dtype=np.float64), np.random.default_rng(seeds[3]))
         self.waver = Waver(
-            np.random.default_rng(seeds[1]), settings.waver_m, settings.waver_period_s
+            np.random.default_rng(seeds[1]),
+            settings.waver_m,
+            settings.waver_period_s,
+            settings.waver_rot,
         )
         self.gripper = SimGripper(self, robot.max_gripper_opening_m, settings.gripper_speed_mps)
         self.laser = SimLaser(self)
@@ -88,6 +101,7 @@ class SimWorld:
         self.fault = settings.fault  # an injected fault (kind, book id), for benchmarks
         self.fault_fired = ""
         self._hand: HandPoses | None = None
+        self._cameras: deque[tuple[float, FloatArray]] = deque()
         self.approach_s = 0.0  # when the fingers last opened: the present approach began
         self.version = 0  # bumped whenever a book moves (the camera's cache key)
 
@@ -109,6 +123,7 @@ class SimWorld:
             self.gripper.stop()
             self.gripper.opening_m = float(opening_m)
         self._hand = None
+        self._cameras.clear()
 
     def _start_pose(self) -> Pose2D:
         start = self.settings.start
@@ -154,6 +169,12 @@ class SimWorld:
             self.arm.commit(proposal, t, dt)
         self.now_s = t
         self._hand = hand
+        if self.settings.latency_s > 0:
+            self._cameras.append((t, hand["camera"]))
+            while (
+                len(self._cameras) > 2 and self._cameras[1][0] < t - self.settings.latency_s - 0.1
+            ):
+                self._cameras.popleft()
         self.gripper.step(dt)
         if self.gripper.opening_m != opening:
             self._hand = None
@@ -168,7 +189,22 @@ class SimWorld:
 
     # --- the hand --------------------------------------------------------------------
     def _poses(self, arm: FloatArray, opening: float, t: float) -> HandPoses:
-        return self.hand_model.poses(self.base.true_pose, arm, opening, self.waver.offset(t))
+        return self.hand_model.poses(
+            self.base.true_pose,
+            arm + self.joint_offsets,
+            opening,
+            self.waver.offset(t),
+            self.waver.rotation(t),
+        )
+
+    def camera_pose_at(self, t_s: float) -> tuple[float, FloatArray]:
+        """The camera's true pose at (about) ``t_s``, not later than now: (time, pose)."""
+        if t_s >= self.now_s - 1e-9 or not self._cameras:
+            return self.now_s, self.hand()["camera"]
+        for when, pose in reversed(self._cameras):
+            if when <= t_s + 1e-9:
+                return when, pose
+        return self._cameras[0]
 
     def hand(self) -> HandPoses:
         """The true poses of the hand's frames now."""
