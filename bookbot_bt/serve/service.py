@@ -79,6 +79,7 @@ class Service:
         self._changed = threading.Condition()
         self._thread = threading.Thread(target=self._dispatch, name="bookbot-queue", daemon=True)
         self.interrupted: list[int] = []
+        self._on_loan: dict[str, int] = {}  # book id -> the request that delivered it
 
     # --- life -------------------------------------------------------------------------
     def start(self) -> None:
@@ -118,6 +119,12 @@ class Service:
         if state.mode != "idle":
             return
         request = self.store.next_queued()
+        while request is not None and request.book_id in self._on_loan:
+            # Handed over at the desk since this server started: not on its shelf now.
+            reason = f"on loan: delivered by request {self._on_loan[request.book_id]}"
+            if self.store.cancel_queued(request.id, reason, state="failed"):
+                self._request_changed(request.id)
+            request = self.store.next_queued()
         if request is None or not self.store.mark_running(request.id):
             return
         target = Target(request.shelf, request.board, request.position_m)
@@ -129,6 +136,10 @@ class Service:
 
     def _on_event(self, event: LinkEvent) -> None:
         if isinstance(event, JobUpdate):
+            if event.phase == "delivered":
+                delivered = self.store.request(event.request_id)
+                if delivered is not None and delivered.book_id is not None:
+                    self._on_loan[delivered.book_id] = event.request_id
             if event.phase != "running":
                 self.store.finish(
                     event.request_id,

@@ -306,13 +306,15 @@ class Store:
                 (request_id,),
             )
 
-    def cancel_queued(self, request_id: int, reason: str) -> bool:
-        """queued -> cancelled; False when it is not queued."""
+    def cancel_queued(self, request_id: int, reason: str, state: str = "cancelled") -> bool:
+        """queued -> cancelled (or ``state``, an end state); False when it is not queued."""
+        if state not in END_STATES:
+            raise ValueError(f"not an end state: {state}")
         with self._transaction() as db:
             cursor = db.execute(
-                "UPDATE requests SET state = 'cancelled', reason = ?, finished_at = ?"
+                "UPDATE requests SET state = ?, reason = ?, finished_at = ?"
                 " WHERE id = ? AND state = 'queued'",
-                (reason, time.time(), request_id),
+                (state, reason, time.time(), request_id),
             )
         return cursor.rowcount == 1
 

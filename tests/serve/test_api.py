@@ -280,3 +280,20 @@ def test_the_pages_and_the_map_are_served(api: Api) -> None:
     plan = client.get("/api/map").json()
     assert {shelf["id"] for shelf in plan["shelves"]} >= {"A1", "B1", "C2"}
     assert "home" in plan["poses"]
+
+
+def test_a_book_delivered_since_start_fails_a_later_request_for_it_without_moving(
+    api: Api,
+) -> None:
+    client, csrf = api.reader()
+    headers = {"X-CSRF-Token": csrf}
+    first = client.post("/api/requests", json={"book_id": "B1-1-00"}, headers=headers).json()
+    again = client.post("/api/requests", json={"book_id": "B1-1-00"}, headers=headers).json()
+    other = client.post("/api/requests", json={"book_id": "B1-1-01"}, headers=headers).json()
+    wait_until(lambda: _state(client, first["id"]) == "running")
+    api.robot.finish("delivered")
+    wait_until(lambda: _state(client, other["id"]) == "running")
+    refused = client.get(f"/api/requests/{again['id']}").json()
+    assert refused["state"] == "failed"
+    assert refused["reason"] == f"on loan: delivered by request {first['id']}"
+    assert [job.request_id for job in api.robot.jobs] == [first["id"], other["id"]]
