@@ -41,6 +41,11 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument("--seed", type=int, help="the simulation's seed (default: the config's)")
     parser.add_argument("--rate", type=float, default=20.0, metavar="HZ", help="tick rate (20)")
+    parser.add_argument(
+        "--in-process",
+        action="store_true",
+        help="run the robot worker in the server's process (default: a process of its own)",
+    )
     parser.set_defaults(handler=handle)
 
 
@@ -73,6 +78,7 @@ def handle(args: argparse.Namespace) -> int:
         token_file=args.operator_token_file,
         seed=args.seed,
         rate_hz=args.rate,
+        robot_process=not args.in_process,
     )
     service, token, app = opened
     host, port = sock.getsockname()[:2]

@@ -13,6 +13,7 @@ from bookbot_bt.config import RobotConfig, load_config
 from bookbot_bt.errors import BookbotError
 from bookbot_bt.library import LibraryMap
 from bookbot_bt.serve.auth import operator_token
+from bookbot_bt.serve.remote import ProcessLink
 from bookbot_bt.serve.service import Service, ServiceOptions
 from bookbot_bt.serve.store import Store
 from bookbot_bt.serve.worker import RobotWorker, WorkerOptions
@@ -47,12 +48,14 @@ def open_service(
     rate_hz: float = 20.0,
     token: str | None = None,
     options: ServiceOptions | None = None,
+    robot_process: bool = False,
 ) -> tuple[Service, str, Any]:
     """A started service over a started robot worker, its operator token and its app.
 
     On the simulation the catalogue of the simulated library is written to the store
     (entries of the same ids are updated); a real library imports its own
-    (`bookbot catalogue import`).
+    (`bookbot catalogue import`). ``robot_process`` runs the robot worker in a process of
+    its own (`ProcessLink`), else in a thread of this one.
 
     Raises:
         BookbotError: a bad config, database, token file, or devices that do not open.
@@ -63,7 +66,12 @@ def open_service(
     library = LibraryMap.load(config.library_path)
     token = token or operator_token(token_file)
     store = open_store(db)
-    worker = RobotWorker(config, WorkerOptions(fast=fast, rate_hz=rate_hz))
+    worker_options = WorkerOptions(fast=fast, rate_hz=rate_hz)
+    worker: RobotWorker | ProcessLink
+    if robot_process:
+        worker = ProcessLink(config, worker_options)
+    else:
+        worker = RobotWorker(config, worker_options)
     try:
         worker.start()
     except BaseException:

@@ -39,6 +39,28 @@ def serving(db: Path, *extra: str) -> Iterator[tuple[subprocess.Popen[str], str]
                 stream.close()
 
 
+def _children(pid: int) -> list[int]:
+    """The processes whose parent is ``pid`` (from /proc)."""
+    found = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            found.append(int(stat.parent.name))
+    return found
+
+
+def _alive(pid: int) -> bool:
+    """Whether ``pid`` runs (a zombie waiting to be reaped does not)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state not in ("Z", "X")
+
+
 def _state(client: httpx.Client, request_id: int) -> str:
     state: str = client.get(f"/api/requests/{request_id}").json()["state"]
     return state
@@ -60,8 +82,12 @@ def test_a_killed_server_loses_nothing_and_the_running_request_comes_back_interr
             ids = (first.json()["id"], second.json()["id"])
             wait_until(lambda: _state(client, ids[0]) == "running", 30, "the first to run")
             cookies.update(client.cookies)
+        robots = _children(process.pid)
+        assert robots, "the robot runs in a process of its own"
         os.kill(process.pid, signal.SIGKILL)
         process.wait(30)
+        # The robot's process notices its parent is gone, stops the robot and ends.
+        wait_until(lambda: not any(_alive(pid) for pid in robots), 30, "the robot to stop")
     with serving(db, "--fast") as (process, url):
         with httpx.Client(base_url=url, cookies=cookies, timeout=20) as client:
             before = client.get(f"/api/requests/{ids[0]}").json()
