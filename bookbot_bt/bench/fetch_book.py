@@ -49,9 +49,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--world",
-        choices=("geometric", "physics"),
+        choices=("geometric", "physics", "both"),
         default=None,
-        help="the world to run on (default: the suite's sim.world, geometric)",
+        help="the world to run on (default: the suite's sim.world, geometric); both: every"
+        " trial on each, side by side, with the trials where they disagree",
     )
     parser.add_argument(
         "--jobs", type=int, default=0, help="trials run in parallel (0 = one per CPU core)"
@@ -97,8 +98,14 @@ def run(args: argparse.Namespace) -> int:
         print(f"bookbot bench fetch_book: {error}", file=sys.stderr)
         return 2
     modes = [False] if args.no_verify else [True, False]
-    work = work_of(suites, args.trials, args.seed, modes, args.world)
     jobs = args.jobs if args.jobs > 0 else (os.cpu_count() or 1)
+    if args.world == "both":
+        from bookbot_bt.bench.worlds import render_comparison, run_both
+
+        figures = run_both(suites, args.trials, args.seed, modes, jobs)
+        print(json.dumps(figures, indent=2) if args.json else render_comparison(figures))
+        return 0
+    work = work_of(suites, args.trials, args.seed, modes, args.world)
     records = run_work(work, jobs)
     results = []
     for suite in suites:
