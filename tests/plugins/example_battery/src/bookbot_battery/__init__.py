@@ -1,0 +1,1 @@
+"""An example package that registers a bookbot skill through an entry point."""
