@@ -8,6 +8,12 @@ from bookbot_bt.registry import Registry
 from bookbot_bt.skills.spec import Param
 
 NODE = {"$ref": "#/$defs/node"}
+#: `remap` of a composite, decorator or subtree: keys of the nodes beneath -> keys.
+KEY_REMAP = {
+    "type": "object",
+    "propertyNames": {"pattern": "^/"},
+    "additionalProperties": {"type": "string", "pattern": "^/"},
+}
 REFERENCE = {"type": "string", "pattern": r"^\$[A-Za-z_][A-Za-z0-9_]*$"}
 QUANTITY = {
     "type": "string",
@@ -63,6 +69,7 @@ def _composite(extra: dict[str, Any]) -> dict[str, Any]:
                     "name": {"type": "string"},
                     "children": children,
                     "on_halted": NODE,
+                    "remap": KEY_REMAP,
                     **extra,
                 },
                 "required": ["children"],
@@ -73,7 +80,12 @@ def _composite(extra: dict[str, Any]) -> dict[str, Any]:
 
 
 def _decorator(setting: str | None, setting_schema: dict[str, Any]) -> dict[str, Any]:
-    properties: dict[str, Any] = {"name": {"type": "string"}, "child": NODE, "on_halted": NODE}
+    properties: dict[str, Any] = {
+        "name": {"type": "string"},
+        "child": NODE,
+        "on_halted": NODE,
+        "remap": KEY_REMAP,
+    }
     required = ["child"]
     if setting is not None:
         properties[setting] = setting_schema
@@ -116,6 +128,7 @@ def tree_schema(registry: Registry) -> dict[str, Any]:
                     "while": {"anyOf": [NODE, {"type": "object", "required": ["key"]}]},
                     "child": NODE,
                     "on_halted": NODE,
+                    "remap": KEY_REMAP,
                 },
                 "required": ["while", "child"],
                 "additionalProperties": False,
@@ -129,11 +142,7 @@ def tree_schema(registry: Registry) -> dict[str, Any]:
                     "tree": {"type": "string"},
                     "name": {"type": "string"},
                     "with": {"type": "object"},
-                    "remap": {
-                        "type": "object",
-                        "propertyNames": {"pattern": "^/"},
-                        "additionalProperties": {"type": "string", "pattern": "^/"},
-                    },
+                    "remap": KEY_REMAP,
                     "on_halted": NODE,
                 },
                 "required": ["tree"],

@@ -208,24 +208,32 @@ class TreeParser:
         key_node, body = node.items[0]
         kind = str(key_node.value)
         hook_node = body.get(ON_HALTED) if body.is_map else None
-        if hook_node is not None:
-            body = Node(
-                "map", None, body.pos, tuple(i for i in body.items if i[1] is not hook_node)
-            )
+        # A skill's `remap` moves its declared keys; on any other node it moves the keys of
+        # every node beneath (`bookbot_bt.loader.keys`).
+        remap_node = body.get("remap") if body.is_map and kind not in self.registry else None
+        if hook_node is not None or remap_node is not None:
+            kept = tuple(i for i in body.items if i[1] is not hook_node and i[1] is not remap_node)
+            body = Node("map", None, body.pos, kept)
         spec = self._kind(kind, key_node.pos, body, scope, stack)
-        if spec is None or hook_node is None:
-            return spec
-        hook = self._node(hook_node, scope, stack)
-        if hook is None:
-            return spec
-        return NodeSpec(
-            kind=ON_HALTED,
-            name=f"On halted: {hook.name}",
-            pos=hook_node.pos,
-            children=[spec],
-            origin=hook_node.pos.file,
-            hook=hook,
-        )
+        if spec is not None and hook_node is not None:
+            hook = self._node(hook_node, scope, stack)
+            if hook is not None:
+                spec = NodeSpec(
+                    kind=ON_HALTED,
+                    name=f"On halted: {hook.name}",
+                    pos=hook_node.pos,
+                    children=[spec],
+                    origin=hook_node.pos.file,
+                    hook=hook,
+                )
+        if spec is not None and remap_node is not None:
+            tree = body.get("tree") if kind == SUBTREE else None
+            label = f"subtree {tree.value}" if tree is not None else kind
+            self.problems.extend(
+                Problem(where, f"{label}: {message}")
+                for where, message in apply_subtree_remap(spec, remap_node, self.registry)
+            )
+        return spec
 
     def _kind(
         self,
@@ -414,7 +422,7 @@ class TreeParser:
     def _subtree(
         self, pos: Position, body: Node, scope: Mapping[str, Any], stack: tuple[Path, ...]
     ) -> NodeSpec | None:
-        if not self._body(SUBTREE, pos, body, ("tree", "name", "with", "remap")) or not body.is_map:
+        if not self._body(SUBTREE, pos, body, ("tree", "name", "with")) or not body.is_map:
             self.problems.append(Problem(pos, "subtree: expected {tree: NAME, with: {...}}"))
             return None
         name_node = body.get("tree")
@@ -455,12 +463,6 @@ class TreeParser:
             return None
         if body.get("name") is not None:
             tree.root.name = self._label(SUBTREE, body, scope)
-        remap_node = body.get("remap")
-        if remap_node is not None:
-            self.problems.extend(
-                Problem(where, f"subtree {path.stem}: {message}")
-                for where, message in apply_subtree_remap(tree.root, remap_node, self.registry)
-            )
         return tree.root
 
     def _skill(

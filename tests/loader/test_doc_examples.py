@@ -1,4 +1,4 @@
-"""Every example tree of docs/trees.md loads, lints as it says and runs to the outcome it says.
+"""Every example tree of docs/trees.md loads, fits the schema, lints and runs as it says.
 
 A YAML block of that page is a whole tree file; a trailing comment `# outcome: STATUS` gives
 what a run ends with (RUNNING: still running after 400 ticks), `# lint: RULE, ...` the
@@ -12,12 +12,15 @@ import io
 import re
 from pathlib import Path
 
+import jsonschema
 import pytest
+import yaml
 
 from bookbot_bt.loader import check_tree
 from bookbot_bt.loader.lint import lint_tree
 from bookbot_bt.registry import load_registry
 from bookbot_bt.runner import RunOptions, run_tree
+from bookbot_bt.schema import tree_schema
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "trees.md"
 BLOCKS = re.findall(r"```yaml\n(.*?)```", DOC.read_text(), flags=re.S)
@@ -47,6 +50,7 @@ def test_every_yaml_block_is_a_whole_tree() -> None:
 def test_example(examples: Path, name: str, block: str) -> None:
     path = examples / f"{name}.yaml"
     tree = check_tree(str(path))
+    jsonschema.validate(yaml.safe_load(block), tree_schema(load_registry()))
     assert [f.rule for f in lint_tree(tree, load_registry())] == expected(block, "lint")
     (outcome,) = expected(block, "outcome") or ["none"]
     if outcome == "none":

@@ -224,3 +224,31 @@ def test_subtree_remap_of_a_key_the_subtree_does_not_use(write_tree: TreeWriter)
     text = str(caught.value)
     assert "outer.yaml:3:34: subtree inner: remap of '/b', which no node of it reads" in text
     assert "(its keys: /a)" in text and "must be an absolute key" in text
+
+
+def test_remap_on_a_composite_moves_the_keys_of_every_node_beneath() -> None:
+    doc = {
+        "tree": "moved",
+        "root": {
+            "sequence": {
+                "remap": {"/job": "/jobs/first"},
+                "children": [
+                    {"set": {"key": "/job/state", "value": "done"}},
+                    {"running": {"on_halted": {"set": {"key": "/job/halted", "value": True}}}},
+                ],
+            }
+        },
+    }
+    with api.build(doc, clock=SimClock()) as ex:
+        ex.tick()
+        ex.halt()
+        while halting(ex):
+            ex.tick()
+        assert ex.blackboard() == {"/jobs/first/state": "done", "/jobs/first/halted": True}
+    with pytest.raises(TreeLoadError, match="sequence: remap of '/other', which no node"):
+        load_document(
+            {
+                "tree": "t",
+                "root": {"sequence": {"remap": {"/other": "/x"}, "children": [{"success": {}}]}},
+            }
+        )

@@ -165,3 +165,12 @@ def test_failure_reason_prefers_the_skill_over_decorators_and_recovery(tmp_path:
     result = run_tree(path, options=quiet())
     assert result.exit_code == EXIT_FAILURE
     assert result.reason == "Look: /book is not set"
+
+
+def test_bench_executive_reports_fetch_book_tick_percentiles() -> None:
+    from bookbot_bt.bench.executive import _fetch_tick_times
+
+    (run,) = _fetch_tick_times(1)
+    assert run["seed"] == 0 and run["result"] == "SUCCESS"
+    assert run["count"] > 100  # one figure per tick of a whole fetch at 20 Hz
+    assert 0 < run["p50_ms"] <= run["p90_ms"] <= run["p99_ms"] <= run["max_ms"]
