@@ -83,7 +83,8 @@ def contacts(world: SimWorld, held: SimBook, row: list[SimBook]) -> list[Contact
     half = world.library.shelf(held.shelf).length_m / 2.0
     out = []
     for book in row:
-        if book is held or abs(float(book.T_shelf_book[1, 3] - held.T_shelf_book[1, 3])) > 0.1:
+        dy = abs(float(book.T_shelf_book[1, 3] - held.T_shelf_book[1, 3]))
+        if book is held or dy > 0.5 * (book.thickness_m + held.thickness_m) + 0.05:
             continue
         if _overlap_x(held, book) and seam_m(held, book) < reach:
             packed = _packed(book, held, row, half)
@@ -103,8 +104,8 @@ def pull(world: SimWorld, held: list[SimBook], dx: dict[str, float], force_n: fl
     drag_n = 0.0
     for book in held:
         step = dx.get(book.id, 0.0)
-        if abs(step) < 1e-7:
-            continue
+        if abs(step) < 1e-6 or float(book.bounds()[1][0]) < 0.0:
+            continue  # still, or out of the row
         shelf = world.library.shelf(book.shelf)
         row = [b for b in world.boards[(book.shelf, book.board)] if b.place is Place.SHELF]
         for contact in contacts(world, book, row):

@@ -23,6 +23,8 @@ from bookbot_bt.library import Shelf
 if TYPE_CHECKING:
     from bookbot_bt.drivers.sim.world import SimWorld
 
+#: Leaning books are checked once a held book's back is this close to the board's front, m.
+SETTLE_OUT_M = 0.03
 #: A held book still rests on the board while its bottom is this close to it, m.
 RESTING_M = 0.01
 
@@ -136,12 +138,17 @@ class Holding:
                 settle(self.world, *key)
 
     def _settle(self, every_s: float = 0.02) -> None:
-        """Let leaning books whose prop moved away fall (at most every ``every_s``)."""
+        """Let leaning books whose prop moved away fall (at most every ``every_s``, and
+        only once a held book is nearly out of the row's depth: until then it props)."""
         if self.world.now_s - self._settled_s < every_s:
             return
+        out = [b for b in self.held if float(b.bounds()[1][0]) < SETTLE_OUT_M]
+        if not out:
+            return
         self._settled_s = self.world.now_s
-        for key in {(b.shelf, b.board) for b in self.held}:
-            settle(self.world, *key)
+        for key in {(b.shelf, b.board) for b in out}:
+            near = [float(b.T_shelf_book[1, 3]) for b in out if (b.shelf, b.board) == key]
+            settle(self.world, *key, near_y_m=near)
 
     def _slip_off(self) -> None:
         """The drag and the weight beat the grasp: the fingers slide off the books."""

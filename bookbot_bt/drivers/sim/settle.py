@@ -37,6 +37,9 @@ NEAR_M = 0.35
 
 def polygons_overlap(a: FloatArray, b: FloatArray, tolerance_m: float = 1e-5) -> bool:
     """Whether two convex polygons (N x 2) overlap by more than ``tolerance_m``."""
+    a_low, a_high, b_low, b_high = a.min(axis=0), a.max(axis=0), b.min(axis=0), b.max(axis=0)
+    if np.any(a_high <= b_low + tolerance_m) or np.any(b_high <= a_low + tolerance_m):
+        return False
     for poly in (a, b):
         edges = np.roll(poly, -1, axis=0) - poly
         normals = np.stack([-edges[:, 1], edges[:, 0]], axis=1)
@@ -71,8 +74,13 @@ def _blocked(book: SimBook, T: FloatArray, others: Sequence[SimBook], half_lengt
     return ""
 
 
-def settle(world: SimWorld, shelf_id: str, board: int) -> int:
-    """Let the unsupported leaning books of a board fall; how many fell."""
+def settle(
+    world: SimWorld, shelf_id: str, board: int, near_y_m: Sequence[float] | None = None
+) -> int:
+    """Let the unsupported leaning books of a board fall; how many fell.
+
+    With ``near_y_m``, only the books within `NEAR_M` of one of those shelf y are checked
+    (those a moving book can have propped)."""
     shelf = world.library.shelf(shelf_id)
     row = [b for b in world.boards[(shelf_id, board)] if b.place is Place.SHELF]
     obstacles = row + [b for b in world.held if (b.shelf, b.board) == (shelf_id, board)]
@@ -81,6 +89,9 @@ def settle(world: SimWorld, shelf_id: str, board: int) -> int:
     for _ in range(4):  # a fall may take away the prop of another book
         changed = False
         for book in row:
+            y = float(book.T_shelf_book[1, 3])
+            if near_y_m is not None and all(abs(y - near) > NEAR_M for near in near_y_m):
+                continue
             lean = lean_of(book.T_shelf_book)
             if abs(lean) < STANDING or abs(lean) >= FLAT - 1e-6:
                 continue

@@ -139,10 +139,9 @@ class SimWorld:
             self._substep(min(step, now_s - self.now_s))
 
     def _quiet(self, hand: HandPoses) -> bool:
-        """Whether nothing can touch anything for a while: no book held and the fingertips
-        more than ``QUIET_M`` from every shelf (then the world takes longer steps)."""
-        if self.held:
-            return False
+        """Whether nothing can touch anything for a while: the fingertips more than
+        ``QUIET_M`` from every shelf (then the world takes longer steps; a held book is
+        carried along all the same)."""
         tips = self.tips(hand)
         for shelf in self.library.shelves.values():
             sx, sy = shelf.to_shelf(float(tips[0]), float(tips[1]))
