@@ -6,7 +6,9 @@ time from the base's first arrival at the target's shelf to the carry's start (t
 base motion with the target held), plus, for every camera frame captured and every arm
 trajectory started in that window, a stated fixed cost (the suite's ``time`` section: by
 default 1 s a frame, the order of the paper's image processing, section 2.4, and 0.2 s a
-plan, above the planner's measured 0.14 s).
+plan, above the planner's measured 0.14 s). Skills that hold the clock for their own
+work's measured cost (``/work/charged_s`` on the blackboard) already have that on the
+clock; the stated costs are charged less it.
 """
 
 from __future__ import annotations
@@ -31,8 +33,14 @@ class PickTime:
     plans: int
 
 
-def pick_time(world: Any, entry: CatalogueEntry, charge: TimeCharge) -> PickTime:
-    """The pick time of a run on ``world`` for the target of ``entry``."""
+def pick_time(
+    world: Any, entry: CatalogueEntry, charge: TimeCharge, on_clock_s: float = 0.0
+) -> PickTime:
+    """The pick time of a run on ``world`` for the target of ``entry``.
+
+    ``on_clock_s`` is what the robot's skills already held the clock for their own work
+    (``/work/charged_s``): the stated costs are charged less that, so nothing is counted
+    twice (and never less than the clock shows)."""
     timeline = list(getattr(world, "timeline", ()))
     shelf = world.library.shelf(entry.shelf)
     start = None
@@ -59,5 +67,6 @@ def pick_time(world: Any, entry: CatalogueEntry, charge: TimeCharge) -> PickTime
     if end is None:
         return PickTime(None, None, frames, plans)
     clock = end - start
-    charged = clock + frames * charge.frame_cost_s + plans * charge.plan_cost_s
+    stated = frames * charge.frame_cost_s + plans * charge.plan_cost_s
+    charged = clock + max(0.0, stated - on_clock_s)
     return PickTime(round(clock, 3), round(charged, 3), frames, plans)

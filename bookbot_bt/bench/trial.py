@@ -99,7 +99,8 @@ def run_trial(
 
     def on_finish(drivers: Any, blackboard: Mapping[str, Any]) -> None:
         found["verdict"] = judge(drivers.world, entry)
-        found["timing"] = pick_time(drivers.world, entry, suite.time)
+        on_clock = blackboard.get("/work/charged_s") or 0.0
+        found["timing"] = pick_time(drivers.world, entry, suite.time, float(on_clock))
         found["fired"] = bool(getattr(drivers.world, "fault_fired", ""))
         found["grasps"] = sum(1 for _, kind, _ in drivers.world.timeline if kind == "grasp")
 

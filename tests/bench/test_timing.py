@@ -57,3 +57,17 @@ def test_no_carry_no_pick_time() -> None:
     timing = pick_time(world, _entry(), TimeCharge())
     assert timing.charged_s is None and timing.frames == 1
     assert pick_time(_World(library), _entry(), TimeCharge()).clock_s is None
+
+
+def test_what_the_skills_charged_on_the_clock_is_not_charged_twice() -> None:
+    library = LibraryMap.load()
+    world = _World(library)
+    world.timeline = [
+        (9.0, "base_done", _stand(library)),
+        (10.0, "capture", ""),
+        (10.5, "capture", ""),
+        (20.0, "base_goal", "B1-1-03"),
+    ]
+    charge = TimeCharge(frame_cost_s=1.0, plan_cost_s=0.2)
+    assert pick_time(world, _entry(), charge, on_clock_s=0.5).charged_s == pytest.approx(12.5)
+    assert pick_time(world, _entry(), charge, on_clock_s=5.0).charged_s == pytest.approx(11.0)
