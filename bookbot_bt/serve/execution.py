@@ -41,7 +41,7 @@ class TreeRun:
 
     def __init__(
         self,
-        tree: str | Path,
+        tree: str | Path | Mapping[str, Any],
         params: Mapping[str, Any],
         *,
         drivers: Any,
@@ -51,7 +51,7 @@ class TreeRun:
         rate_hz: float = 20.0,
     ) -> None:
         self.executive = api.build(
-            str(tree), dict(params), clock=clock, drivers=drivers, robot=robot, config=config
+            tree if isinstance(tree, Mapping) else str(tree), dict(params), clock=clock, drivers=drivers, robot=robot, config=config
         )
         self.drivers = drivers
         self.clock = clock
@@ -59,6 +59,13 @@ class TreeRun:
         self.executive.setup()
         self.finished = False
         self.final: dict[str, Any] = {}  # the blackboard as the run left it
+        loaded = self.executive.tree
+        skill_ids = {node.id for node in loaded.skills()}
+        # Skills that can tell why an attempt failed (a recovery's `failure` cannot).
+        self._telling = [
+            node for node in loaded.nodes if node.id in skill_ids and node.spec.kind != "failure"
+        ]
+        self.last_failure = ""  # "Skill: why" of the latest skill seen failing
 
     @property
     def name(self) -> str:
@@ -74,7 +81,12 @@ class TreeRun:
 
     def tick(self) -> py_trees.common.Status:
         """Step the world to the clock's time and tick the tree once."""
-        return self.executive.tick()
+        status = self.executive.tick()
+        for node in self._telling:
+            behaviour = node.behaviour
+            if behaviour.status == FAILURE and behaviour.feedback_message:
+                self.last_failure = f"{behaviour.name}: {behaviour.feedback_message}"
+        return status
 
     def halt(self, *, gently: bool = False) -> None:
         """Stop the tree now: every running behaviour's terminate() runs, then every device
@@ -131,7 +143,10 @@ class TreeRun:
         )
 
     def failure_reason(self) -> str:
-        """The feedback of the last skill that failed (a recovery's `failure` last)."""
+        """Why the tree failed: the latest skill seen failing during the run (retries reset
+        the nodes' statuses), else the last failed node with a message."""
+        if self.last_failure:
+            return self.last_failure
         loaded = self.executive.tree
         skills = {node.id for node in loaded.skills()}
         failed = [
