@@ -51,6 +51,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--skip", choices=("delivery", "load"), help="leave out one of the two measurements"
     )
+    parser.add_argument(
+        "--in-process",
+        action="store_true",
+        help="load a server whose robot worker runs in its own process's thread",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -68,7 +73,9 @@ def run(args: argparse.Namespace) -> int:
     if args.skip != "delivery":
         figures["delivery"] = deliveries(args.requests, args.seed, fast=not args.realtime)
     if args.skip != "load":
-        figures["load"] = asyncio.run(load(args.readers, args.seconds, args.interval, args.seed))
+        figures["load"] = asyncio.run(
+            load(args.readers, args.seconds, args.interval, args.seed, args.in_process)
+        )
     print(json.dumps(figures, indent=2) if args.json else render(figures))
     return 0
 
@@ -134,7 +141,9 @@ def _deliver(service: Any, book_id: str) -> dict[str, Any]:
 
 
 # --- latency under load ----------------------------------------------------------------
-async def load(readers: int, seconds: float, interval_s: float, seed: int) -> dict[str, Any]:
+async def load(
+    readers: int, seconds: float, interval_s: float, seed: int, in_process: bool = False
+) -> dict[str, Any]:
     """One reader, then ``readers`` readers, polling a fresh `bookbot serve` for ``seconds``
     each (the baseline and the load, on the same server with its robot at work)."""
     import httpx
@@ -144,6 +153,8 @@ async def load(readers: int, seconds: float, interval_s: float, seed: int) -> di
             sys.executable, "-m", "bookbot_bt.cli", "serve", "--port", "0",
             "--db", str(Path(folder) / "serve.db"), "--seed", str(seed),
         ]  # fmt: skip
+        if in_process:
+            command.append("--in-process")
         process = subprocess.Popen(
             command, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True
         )
@@ -153,7 +164,7 @@ async def load(readers: int, seconds: float, interval_s: float, seed: int) -> di
             limits = httpx.Limits(max_connections=readers * 2 + 8)
             async with httpx.AsyncClient(base_url=url, timeout=30, limits=limits) as warm:
                 await _keep_busy(warm)
-            runs = {}
+            runs: dict[str, Any] = {}
             for name, count in (("baseline", 1), ("loaded", readers)):
                 stop_at = time.monotonic() + seconds
                 results = await asyncio.gather(
@@ -165,6 +176,7 @@ async def load(readers: int, seconds: float, interval_s: float, seed: int) -> di
             process.wait(30)
             if process.stdout is not None:
                 process.stdout.close()
+    runs["robot_worker"] = "in-process thread" if in_process else "own process"
     return runs
 
 
@@ -267,7 +279,10 @@ def render(figures: dict[str, Any]) -> str:
         lines += [f"  failed: {failure}" for failure in delivery["failures"]]
     load_figures = figures.get("load")
     if load_figures:
-        lines.append("API latency, readers polling on 127.0.0.1 (ms)")
+        lines.append(
+            f"API latency, readers polling on 127.0.0.1 (ms; robot worker:"
+            f" {load_figures['robot_worker']})"
+        )
         lines.append("  readers  calls/s  errors    p50    p95    p99    max")
         for key in ("baseline", "loaded"):
             f = load_figures[key]

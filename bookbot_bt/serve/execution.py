@@ -51,7 +51,12 @@ class TreeRun:
         rate_hz: float = 20.0,
     ) -> None:
         self.executive = api.build(
-            tree if isinstance(tree, Mapping) else str(tree), dict(params), clock=clock, drivers=drivers, robot=robot, config=config
+            tree if isinstance(tree, Mapping) else str(tree),
+            dict(params),
+            clock=clock,
+            drivers=drivers,
+            robot=robot,
+            config=config,
         )
         self.drivers = drivers
         self.clock = clock
