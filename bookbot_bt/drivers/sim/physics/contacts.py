@@ -1,9 +1,10 @@
 """Who touches whom in the physics world: the books between the fingers, those on the floor.
 
-MuJoCo's active contacts are read as a graph of bodies. A book is held when the fingers
-squeeze: it touches a finger pad, and the books touching the pads reach from one finger to
-the other (directly, or through a book they both touch). A book lies on the floor when it
-touches the floor.
+MuJoCo's contacts are read as a graph of bodies; those found near but apart (the world's
+look-ahead with a margin, `materials.CLEARANCE_M`) are not contacts yet and are left out.
+A book is held when the fingers squeeze: it touches a finger pad, and the books touching
+the pads reach from one finger to the other (directly, or through a book they both
+touch). A book lies on the floor when it touches the floor.
 """
 
 from __future__ import annotations
@@ -12,6 +13,9 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+
+#: A contact this close (or overlapping) is a touch, m.
+TOUCH_M = 1e-4
 
 
 @dataclass(frozen=True)
@@ -45,7 +49,8 @@ def contact_sets(
     floor: set[int] = set()
     pairs: list[tuple[int, int]] = []
     if n:
-        geoms = np.asarray(data.contact.geom[:n])
+        touching = np.asarray(data.contact.dist[:n]) < TOUCH_M
+        geoms = np.asarray(data.contact.geom[:n])[touching]
         bodies = model.geom_bodyid[geoms]
         for (g1, g2), (b1, b2) in zip(geoms.tolist(), bodies.tolist(), strict=True):
             for a, b, ga in ((b1, b2, g1), (b2, b1, g2)):

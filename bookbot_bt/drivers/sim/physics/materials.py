@@ -35,6 +35,12 @@ GROUP_ROBOT = 2
 #: ... and the books' rounded spines touch only the robot (cheap contacts between books).
 GROUP_SPINE = 4
 
+#: Before a kinematic step the robot's geoms look for anything this near (MuJoCo's collision
+#: with this margin): while nothing is, nothing can touch the robot within the step
+#: (`CLEAR_STEP_S` at up to 1.5 m/s), m.
+CLEARANCE_M = 0.015
+CLEAR_STEP_S = 0.01
+
 #: Thickness of the side panels, the back and the top of a shelf, m.
 PANEL_M = 0.018
 #: Density of the arm's links (hollow aluminium and servos), kg/m^3.

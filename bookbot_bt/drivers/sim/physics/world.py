@@ -36,16 +36,21 @@ from bookbot_bt.drivers.sim.physics.arm import JointWaver, PhysicsArm
 from bookbot_bt.drivers.sim.physics.base import PhysicsBase
 from bookbot_bt.drivers.sim.physics.contacts import ContactSets, contact_sets
 from bookbot_bt.drivers.sim.physics.gripper import PhysicsGripper
-from bookbot_bt.drivers.sim.physics.materials import TIMESTEP_S
+from bookbot_bt.drivers.sim.physics.materials import CLEAR_STEP_S, CLEARANCE_M, TIMESTEP_S
 from bookbot_bt.drivers.sim.settings import SimSettings
 from bookbot_bt.drivers.sim.truth import BookTruth, WorldTruth, book_truth
 from bookbot_bt.library import LibraryMap, Shelf
 
-#: How long the generated shelves may settle before time 0, s (simulated).
+#: How long the generated shelves may settle before time 0, s (simulated), in steps of
+#: SETTLE_STEP_S (twice the world's: the contacts' time constant is then twice the step).
 SETTLE_S = 4.0
-#: Far from every shelf (fingertips, m) the robot moves kinematically in steps of QUIET_STEP_S.
+SETTLE_STEP_S = 0.004
+#: Far from every shelf (fingertips, m) the robot moves kinematically in steps of
+#: QUIET_STEP_S; nearer, in steps of CLEAR_STEP_S while nothing is within its margins.
 QUIET_M = 0.3
 QUIET_STEP_S = 0.05
+#: Physics steps before the robot's surroundings are looked at again after something was near.
+RECHECK_STEPS = 10
 #: The books' places are brought up to date (and their changes logged) every this many steps.
 SYNC_EVERY = 25
 #: How far outside its front edge a shelf still counts as the hand's workplace, m.
@@ -147,9 +152,13 @@ class PhysicsWorld:
         self._poses: tuple[FloatArray, FloatArray] | None = None
         self._in_hand: frozenset[int] = frozenset()
         self._fallen: set[str] = set()
+        self._recheck_at = 0
         self._left = m.body("finger_left_link").id
         self._right = m.body("finger_right_link").id
         self._floor = m.geom("floor").id
+        first = m.body("link1").id  # the arm and the base's links are the robot's bodies
+        robot = {b for b in range(m.nbody) if m.body_rootid[b] == m.body_rootid[first]}
+        self._robot_geom = np.isin(m.geom_bodyid, sorted(robot))
 
     def _start_pose(self) -> Pose2D:
         start = self.settings.start
@@ -214,23 +223,62 @@ class PhysicsWorld:
     def step_to(self, now_s: float) -> None:
         """Advance the whole world to clock time ``now_s`` (earlier times are ignored)."""
         while self.now_s < now_s - 1e-9:
-            if self._quiet():
-                self._kinematic_step(min(QUIET_STEP_S, now_s - self.now_s))
+            quiet_s = self._quiet_s()
+            if quiet_s > 0.0:
+                self._kinematic_step(min(quiet_s, now_s - self.now_s))
             else:
                 self._physics_step()
 
-    def _quiet(self) -> bool:
+    def _quiet_s(self) -> float:
+        """How long the robot may move kinematically now (0: MuJoCo must step).
+
+        Only while no book is awake or held and no geom of the robot reports anything
+        within its margin: then `QUIET_STEP_S` with the fingers far from every shelf and
+        every book on a shelf, else `CLEAR_STEP_S` (no robot point moves past its margin).
+        """
         awake = self.data.body_awake[self._book_ids]
         if np.any(awake == int(mujoco.mjtSleepState.mjS_AWAKE)) or self.held_ids():
-            return False
-        tips = self.tips(self.hand())
+            return 0.0
+        if not self._robot_clear():
+            return 0.0
+        if self._fallen:
+            return CLEAR_STEP_S
+        tips = self._tips_now()
         for shelf in self.library.shelves.values():
             sx, sy = shelf.to_shelf(float(tips[0]), float(tips[1]))
             dx = max(-NEAR_SHELF_M - sx, 0.0, sx - shelf.depth_m)
             dy = max(abs(sy) - shelf.length_m / 2 - 0.05, 0.0)
             if math.hypot(dx, dy) < QUIET_M:
-                return False
-        return True
+                return CLEAR_STEP_S
+        return QUIET_STEP_S
+
+    def _tips_now(self) -> FloatArray:
+        """The middle between the fingertips from the model's own kinematics (cheap)."""
+        d = self.data
+        length = self.hand_model.geometry.length_m
+        tips = [
+            d.xpos[b] + length * d.xmat[b].reshape(3, 3)[:, 0] for b in (self._left, self._right)
+        ]
+        out: FloatArray = 0.5 * (tips[0] + tips[1])
+        return out
+
+    def _robot_clear(self) -> bool:
+        """Whether no geom of the robot has anything within `CLEARANCE_M` now (MuJoCo's
+        collision run with that margin on the robot's geoms; not again for
+        `RECHECK_STEPS` steps after it found something)."""
+        if self.steps < self._recheck_at:
+            return False
+        m, d = self.model, self.data
+        m.geom_margin[self._robot_geom] = CLEARANCE_M
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_collision(m, d)
+        m.geom_margin[self._robot_geom] = 0.0
+        self._contacts = None
+        n = int(d.ncon)
+        near = n > 0 and bool(np.any(self._robot_geom[np.asarray(d.contact.geom[:n])]))
+        if near:
+            self._recheck_at = self.steps + RECHECK_STEPS
+        return not near
 
     def _physics_step(self) -> None:
         dt = TIMESTEP_S
@@ -281,12 +329,14 @@ class PhysicsWorld:
         """Let the generated shelves come to rest before time 0; returns how long it took."""
         m, d = self.model, self.data
         awake = int(mujoco.mjtSleepState.mjS_AWAKE)
-        steps = round(SETTLE_S / TIMESTEP_S)
+        m.opt.timestep = SETTLE_STEP_S  # coarser: only resting books move
+        steps = round(SETTLE_S / SETTLE_STEP_S)
         k = 0
         for k in range(1, steps + 1):
             mujoco.mj_step(m, d)
-            if k % 50 == 0 and not np.any(d.body_awake[self._book_ids] == awake):
+            if k % 25 == 0 and not np.any(d.body_awake[self._book_ids] == awake):
                 break
+        m.opt.timestep = TIMESTEP_S
         d.time = 0.0
         self._contacts = None
         self._sync(force=True)
@@ -301,7 +351,7 @@ class PhysicsWorld:
                     f" {math.degrees(lean_of(before)):.1f} -> "
                     f"{math.degrees(lean_of(book.T_shelf_book)):.1f} deg",
                 )
-        return k * TIMESTEP_S
+        return k * SETTLE_STEP_S
 
     def log(self, t: float, text: str) -> None:
         self.events.append(f"{t:8.3f} s  {text}")
