@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections import deque
 from typing import Any, cast
 
 import mujoco
@@ -124,6 +125,7 @@ class PhysicsWorld:
         self.version = 0
         self.approach_s = 0.0
         self._hand: HandPoses | None = None
+        self._cameras: deque[tuple[float, FloatArray]] = deque()
         self._contacts: ContactSets | None = None
         self._synced = -1
         self.steps = 0
@@ -300,6 +302,7 @@ class PhysicsWorld:
         if reason:
             self.log(t, f"arm: {reason}")
         self.gripper.observe(dt)
+        self._remember_camera()
         if self.steps % SYNC_EVERY == 0:
             self._sync()  # the books' places, and their changes logged, every few steps
 
@@ -324,6 +327,7 @@ class PhysicsWorld:
         self._contacts = None
         self.arm.observe(t, dt, np.zeros(len(self._arm_act)))
         self.gripper.observe(dt)
+        self._remember_camera()
 
     def _settle(self) -> float:
         """Let the generated shelves come to rest before time 0; returns how long it took."""
@@ -368,6 +372,24 @@ class PhysicsWorld:
                 self.base.true_pose, self.arm_qpos(), self.opening_m(), np.zeros(3)
             )
         return self._hand
+
+    def camera_pose_at(self, t_s: float) -> tuple[float, FloatArray]:
+        """The camera's true pose at (about) ``t_s``, not later than now: (time, pose)."""
+        if t_s >= self.now_s - 1e-9 or not self._cameras:
+            return self.now_s, self.hand()["camera"]
+        for when, pose in reversed(self._cameras):
+            if when <= t_s + 1e-9:
+                return when, pose
+        return self._cameras[0]
+
+    def _remember_camera(self) -> None:
+        """Keep the camera's recent poses while frames show the past (``latency_ms``)."""
+        latency = self.settings.latency_s
+        if latency <= 0.0:
+            return
+        self._cameras.append((self.now_s, self.hand()["camera"]))
+        while len(self._cameras) > 2 and self._cameras[1][0] < self.now_s - latency - 0.1:
+            self._cameras.popleft()
 
     def tips(self, hand: HandPoses) -> FloatArray:
         """The middle between the two fingertips, world frame."""
