@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +43,7 @@ def register(subparsers: Any) -> None:
 def handle(args: argparse.Namespace) -> int:
     from bookbot_bt.loader import TreeLoadError, available_trees, check_tree
     from bookbot_bt.loader.lint import RULES, lint_tree
+    from bookbot_bt.loader.yamlpos import Position
     from bookbot_bt.registry import load_registry
 
     unknown = [rule for rule in args.ignore if rule not in RULES]
@@ -66,7 +68,8 @@ def handle(args: argparse.Namespace) -> int:
             continue
         findings = lint_tree(tree, registry, given_keys=args.key, ignore=args.ignore)
         for finding in findings:
-            print(finding, file=sys.stderr)
+            shown = Position(_shown(Path(finding.pos.file)), finding.pos.line, finding.pos.column)
+            print(replace(finding, pos=shown), file=sys.stderr)
         warned += bool(findings)
         count = f", {len(findings)} warning{'s' if len(findings) != 1 else ''}" if findings else ""
         print(f"ok  {tree.name}  ({_shown(tree.path)}){count}")

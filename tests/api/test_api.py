@@ -33,6 +33,12 @@ def test_the_documented_example_runs() -> None:
     exec(compile(block, str(DOC), "exec"), {})
 
 
+def test_the_module_docstring_example_runs(capsys: pytest.CaptureFixture[str]) -> None:
+    (block,) = re.findall(r"```python\n(.*?)```", api.__doc__ or "", flags=re.S)
+    exec(compile(block, api.__file__, "exec"), {})
+    assert capsys.readouterr().out == "Status.SUCCESS 6\n"
+
+
 def test_a_tree_from_a_name_a_path_and_a_mapping(tmp_path: Path) -> None:
     assert api.load("demo").name == "demo"
     path = tmp_path / "mine.yaml"
