@@ -34,7 +34,7 @@ from bookbot_bt.errors import BookbotError
 from bookbot_bt.halting import HaltHooks
 from bookbot_bt.loader import LoadedTree, load_document, load_tree
 from bookbot_bt.registry import Registry
-from bookbot_bt.ticktime import TickStats, TickTimer
+from bookbot_bt.ticktime import NodeTimer, TickStats, TickTimer
 
 Status = py_trees.common.Status
 
@@ -116,6 +116,8 @@ class Executive:
         self.bt = py_trees.trees.BehaviourTree(tree.root)
         self.hooks = HaltHooks()
         self.timer = TickTimer()
+        self.node_timer = NodeTimer()
+        self.bt.visitors.append(self.node_timer)
         self.ticks = 0
         self._set_up = False
         self._closed = False
@@ -150,10 +152,11 @@ class Executive:
         if self.drivers is not None:
             self.drivers.step(self.clock.now())
         start = time.perf_counter()
+        self.node_timer.heaviest = ""
         if not self.halting:  # once the hooks are done, a tick after the end starts afresh
             self.bt.tick()
         self.hooks.tick()
-        self.timer.add(time.perf_counter() - start)
+        self.timer.add(time.perf_counter() - start, self.node_timer.heaviest)
         self.ticks += 1
         return self.status
 

@@ -175,4 +175,16 @@ def run(args: argparse.Namespace) -> int:
             f"  p99: median {statistics.median(p99s):.3f} ms, worst {max(p99s):.3f} ms"
             "   (target < 10 ms)"
         )
+        slowest = sorted(
+            (
+                (float(s["ms"]), str(s["node"]), entry["seed"])
+                for entry in fetch
+                for s in entry["slowest"]
+            ),
+            reverse=True,
+        )[:5]
+        print(
+            "  slowest ticks: "
+            + "; ".join(f"{ms:.0f} ms in {node} (seed {seed})" for ms, node, seed in slowest)
+        )
     return 0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 import signal
 import textwrap
+import time
 from pathlib import Path
 from typing import Any
 
@@ -162,3 +163,24 @@ def test_run_tree_is_built_on_the_api(tmp_path: Path) -> None:
     assert result.tick_stats.count == result.ticks == 21
     assert set(result.as_json()["tick_ms"]) >= {"p50_ms", "p90_ms", "p99_ms", "max_ms"}
     assert {sig: signal.getsignal(sig) for sig in handlers} == handlers
+
+
+class Heavy(Skill):
+    spec = SkillSpec(name="heavy", description="Work 30 ms inside the tick.", uses_drivers=False)
+
+    def update(self) -> py_trees.common.Status:
+        time.sleep(0.03)
+        return py_trees.common.Status.SUCCESS
+
+
+def test_tick_stats_name_the_node_that_took_the_time() -> None:
+    registry = load_registry().with_skills(Heavy)
+    tree = {"tree": "slow", "root": {"sequence": [{"wait": {"seconds": 0.5}}, {"heavy": {}}]}}
+    clock = SimClock()
+    with api.build(tree, registry=registry, clock=clock) as ex:
+        while ex.tick() == Status.RUNNING:
+            clock.advance(0.1)
+        stats = ex.tick_stats()
+    assert stats.count == 6 and stats.max_ms >= 30 > stats.p50_ms
+    assert stats.slowest[0][1] == "Heavy" and stats.slowest[0][0] == stats.max_ms
+    assert stats.as_json()["slowest"][0]["node"] == "Heavy"  # type: ignore[index]
