@@ -1,4 +1,5 @@
-"""How a run shows itself: a live tree on a terminal, one line per change elsewhere.
+"""How a run shows itself: a live tree on a terminal (terminal.py), one line per change
+elsewhere.
 
 Also the dumps of `bookbot show`: text trees and Graphviz through py_trees' display module.
 """
@@ -7,7 +8,6 @@ from __future__ import annotations
 
 import shutil
 import sys
-import time
 from collections.abc import Mapping
 from pathlib import Path
 from typing import IO, Any
@@ -22,31 +22,6 @@ STATUS_COLOURS = {
     "RUNNING": "lightskyblue",
     "INVALID": "white",
 }
-
-
-class LiveView:
-    """Redraws the tree with statuses and feedback in place, at most ``max_hz`` a second."""
-
-    def __init__(self, root: py_trees.behaviour.Behaviour, stream: IO[str], max_hz: float = 10.0):
-        self.root = root
-        self.stream = stream
-        self.period_s = 1.0 / max_hz
-        self._last_draw = 0.0
-        self._lines = 0
-
-    def update(self, header: str, force: bool = False) -> None:
-        now = time.monotonic()
-        if not force and now - self._last_draw < self.period_s:
-            return
-        self._last_draw = now
-        width = shutil.get_terminal_size((100, 40)).columns
-        text = py_trees.display.unicode_tree(self.root, show_status=True)
-        lines = [header[:width]] + [line[:width] for line in text.rstrip("\n").splitlines()]
-        if self._lines:
-            self.stream.write(f"\x1b[{self._lines}F\x1b[J")
-        self.stream.write("\n".join(lines) + "\n")
-        self.stream.flush()
-        self._lines = len(lines)
 
 
 class ChangeLog:

@@ -30,7 +30,7 @@ from bookbot_bt.clock import Clock, SimClock, WallClock
 from bookbot_bt.config import RobotConfig, load_config
 from bookbot_bt.errors import BookbotError
 from bookbot_bt.loader import LoadedTree, load_tree
-from bookbot_bt.observe import Observer
+from bookbot_bt.observe import Observer, open_sinks
 
 LOGGER = logging.getLogger("bookbot.runner")
 
@@ -61,6 +61,9 @@ class RunOptions:
     max_ticks: int | None = None
     drivers: Any = None  # a ready DriverSet to use instead of building one from the config
     clock: Clock | None = None  # with ``drivers``: the clock they were built with
+    record_force: bool = False  # record even onto a file the run reads or a non-recording
+    foxglove_port: int | None = None  # serve the run live to Foxglove on this port (0: any)
+    foxglove_host: str = "127.0.0.1"
 
 
 @dataclass(frozen=True)
@@ -156,10 +159,16 @@ def run_tree(
     needs_drivers = any(node.behaviour.spec.uses_drivers for node in _skill_nodes(tree))
     needs_robot = any(node.behaviour.spec.uses_robot for node in _skill_nodes(tree))
     clock: Clock = options.clock or (SimClock() if config.simulated else WallClock())
+    sinks = open_sinks(tree, config, options)  # a refused --record stops here, nothing moved
     drivers = options.drivers
-    if drivers is None and needs_drivers:
-        drivers = _build_drivers(config, clock)
-    return _Run(tree, config, clock, drivers, needs_robot, options).execute()
+    try:
+        if drivers is None and needs_drivers:
+            drivers = _build_drivers(config, clock)
+    except BaseException:
+        for sink in sinks:
+            sink.close()
+        raise
+    return _Run(tree, config, clock, drivers, needs_robot, options, sinks).execute()
 
 
 def _skill_nodes(tree: LoadedTree) -> list[Any]:
@@ -181,6 +190,7 @@ class _Run:
         drivers: Any,
         needs_robot: bool,
         options: RunOptions,
+        sinks: list[Any] | None = None,
     ) -> None:
         self.tree = tree
         self.config = config
@@ -189,11 +199,20 @@ class _Run:
         self.needs_robot = needs_robot
         self.options = options
         self.stream = options.stream or sys.stdout
+        self.sinks = sinks
 
     def execute(self) -> RunResult:
         stop = _Stop()
         py_trees.blackboard.Blackboard.clear()
-        observer = Observer(self.tree, self.options, self.stream, seed=self.config.sim.get("seed"))
+        observer = Observer(
+            self.tree,
+            self.options,
+            self.stream,
+            seed=self.config.sim.get("seed"),
+            sinks=self.sinks,
+            config=self.config,
+        )
+        self.drivers = observer.tap(self.drivers)
         bt = py_trees.trees.BehaviourTree(self.tree.root)
         wall_start = time.monotonic()
         ticks, status, exit_code, reason = 0, py_trees.common.Status.INVALID, EXIT_FAILURE, ""

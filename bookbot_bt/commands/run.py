@@ -9,6 +9,8 @@ import signal
 import sys
 from typing import Any
 
+LOG_LEVELS = ("debug", "info", "warning", "error", "critical")
+
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
@@ -28,23 +30,51 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--config", metavar="robot.yaml", help="robot configuration")
     parser.add_argument("--rate", type=float, default=20.0, metavar="HZ", help="tick rate")
     parser.add_argument("--timeout", type=float, metavar="S", help="run time limit (clock s)")
-    parser.add_argument("--record", metavar="FILE", help="write a JSON-lines recording")
+    parser.add_argument(
+        "--record",
+        metavar="FILE",
+        help="write a recording: MCAP for a name ending in .mcap, else JSON lines "
+        "(docs/recordings.md); never onto a file the run reads or a non-recording",
+    )
+    parser.add_argument(
+        "--force", action="store_true", help="let --record overwrite whatever FILE is"
+    )
+    parser.add_argument(
+        "--foxglove",
+        nargs="?",
+        type=int,
+        const=8765,
+        default=None,
+        metavar="PORT",
+        help="serve the run live to Foxglove on ws://127.0.0.1:PORT (default 8765)",
+    )
     parser.add_argument("--seed", type=int, help="the simulation's seed")
     parser.add_argument(
         "--realtime", action="store_true", help="pace the simulated clock to the wall clock"
     )
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     parser.add_argument(
-        "--quiet", action="store_true", help="no live view or change lines, only the summary"
+        "--quiet",
+        action="store_true",
+        help="no live view, change lines or log messages below errors; only the summary",
+    )
+    parser.add_argument(
+        "--log-level",
+        choices=LOG_LEVELS,
+        type=str.lower,
+        default=None,
+        help="the least serious log messages shown (default info; with --quiet, error)",
     )
     parser.set_defaults(handler=handle)
 
 
 def handle(args: argparse.Namespace) -> int:
     from bookbot_bt.loader import parse_cli_params
+    from bookbot_bt.recording.streams import GuardedStream
     from bookbot_bt.runner import RunOptions, run_tree
 
-    logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s", stream=sys.stderr)
+    level = args.log_level or ("error" if args.quiet else "info")
+    logging.basicConfig(level=level.upper(), format="%(name)s: %(message)s", stream=sys.stderr)
     params = parse_cli_params(args.tree, args.param)
     display = "quiet" if args.quiet or args.json else "auto"
     options = RunOptions(
@@ -55,14 +85,15 @@ def handle(args: argparse.Namespace) -> int:
         record=args.record,
         realtime=args.realtime,
         display=display,
+        record_force=args.force,
+        foxglove_port=args.foxglove,
     )
     # Once the run has begun, a late signal must not kill the command before the summary
     # and its exit status: the runner's own handlers obey the first one and note the rest.
     for signum in (signal.SIGINT, signal.SIGTERM):
         signal.signal(signum, signal.SIG_IGN)
     result = run_tree(args.tree, params, options)
-    if args.json:
-        print(json.dumps(result.as_json()))
-    else:
-        print(result.summary())
+    out = GuardedStream(sys.stdout)  # a closed or full stdout loses the line, not the status
+    out.write((json.dumps(result.as_json()) if args.json else result.summary()) + "\n")
+    out.flush()
     return result.exit_code

@@ -47,7 +47,9 @@ def test_trees_are_found_in_bookbot_trees_first(bookbot: Bookbot, tmp_path: Path
     mine = tmp_path / "mine"
     mine.mkdir()
     write(mine / "hello.yaml", "tree: hello\nroot: {log: {message: from BOOKBOT_TREES}}\n")
-    result = bookbot("run", "hello", "--quiet", env={"BOOKBOT_TREES": str(mine)})
+    result = bookbot(
+        "run", "hello", "--quiet", "--log-level", "info", env={"BOOKBOT_TREES": str(mine)}
+    )
     assert result.returncode == 0, result.stderr
     assert "hello: SUCCESS in 1 ticks" in result.stdout
     assert "from BOOKBOT_TREES" in result.stderr

@@ -91,11 +91,11 @@ def test_change_lines_when_not_on_a_terminal(tmp_path: Path) -> None:
     stream = io.StringIO()
     run_tree(path, options=RunOptions(stream=stream, rate_hz=10))
     lines = stream.getvalue().splitlines()
-    assert lines == [
-        "[    0.00 s tick     1] Sequence: INVALID -> RUNNING",
+    assert lines == [  # in the order they happened: a child decides before its sequence
         "[    0.00 s tick     1] Wait: INVALID -> RUNNING  (0.10 s left)",
-        "[    0.10 s tick     2] Sequence: RUNNING -> SUCCESS",
+        "[    0.00 s tick     1] Sequence: INVALID -> RUNNING",
         "[    0.10 s tick     2] Wait: RUNNING -> SUCCESS  (waited)",
+        "[    0.10 s tick     2] Sequence: RUNNING -> SUCCESS",
     ]
 
 
@@ -119,7 +119,7 @@ def test_recording_round_trip(tmp_path: Path) -> None:
     recording = read_recording(record)
     header = recording.header
     assert header["tree"] == "rec" and header["parameters"] == {"n": 5} and header["seed"] == 7
-    assert header["version"] == 1 and len(header["sha256"]) == 64
+    assert header["version"] == 2 and len(header["sha256"]) == 64
     assert "py_trees" in header["versions"]
     assert [n["kind"] for n in recording.nodes] == ["sequence", "set", "set", "wait"]
     first = recording.ticks[0]
