@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import logging
-import signal
 import sys
 from typing import Any
 
@@ -69,12 +68,28 @@ def register(subparsers: Any) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
+    from bookbot_bt.interrupt import EXIT_INTERRUPTED, Interrupt, Interrupted
+
+    # From here to the summary a signal is noted, never lost: start-up checks it between
+    # its steps (tree, config, each device), the runner at every tick; a late one cannot
+    # kill the command before the summary and its exit status.
+    interrupt = Interrupt()
+    with interrupt.installed():
+        try:
+            return _run(args, interrupt)
+        except Interrupted as error:
+            print(f"bookbot: {error}; the devices opened were stopped", file=sys.stderr)
+            return EXIT_INTERRUPTED
+
+
+def _run(args: argparse.Namespace, interrupt: Any) -> int:
     from bookbot_bt.loader import parse_cli_params
     from bookbot_bt.recording.streams import GuardedStream
     from bookbot_bt.runner import RunOptions, run_tree
 
     level = args.log_level or ("error" if args.quiet else "info")
     logging.basicConfig(level=level.upper(), format="%(name)s: %(message)s", stream=sys.stderr)
+    interrupt.check("starting")
     params = parse_cli_params(args.tree, args.param)
     display = "quiet" if args.quiet or args.json else "auto"
     options = RunOptions(
@@ -85,13 +100,10 @@ def handle(args: argparse.Namespace) -> int:
         record=args.record,
         realtime=args.realtime,
         display=display,
+        interrupt=interrupt,
         record_force=args.force,
         foxglove_port=args.foxglove,
     )
-    # Once the run has begun, a late signal must not kill the command before the summary
-    # and its exit status: the runner's own handlers obey the first one and note the rest.
-    for signum in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(signum, signal.SIG_IGN)
     result = run_tree(args.tree, params, options)
     out = GuardedStream(sys.stdout)  # a closed or full stdout loses the line, not the status
     out.write((json.dumps(result.as_json()) if args.json else result.summary()) + "\n")

@@ -7,7 +7,7 @@ import logging
 from collections.abc import Callable
 from typing import Any
 
-from drivers.interfaces import Camera, DriverSet, Frame, GoalStatus
+from bookbot_bt.drivers.interfaces import Camera, DriverSet, Frame, GoalStatus
 
 LOGGER = logging.getLogger("bookbot.recording")
 
