@@ -50,6 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Run, check and inspect the behaviour trees of the book-fetching robot.",
     )
     parser.add_argument("--version", action="version", version=f"bookbot {__version__}")
+    _add_completion(parser)
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMAND_MODULES:
         try:
@@ -60,6 +61,15 @@ def build_parser() -> argparse.ArgumentParser:
             continue
         module.register(subparsers)
     return parser
+
+
+def _add_completion(parser: argparse.ArgumentParser) -> None:
+    """`bookbot --print-completion bash|zsh`: a completion script for the shell (shtab)."""
+    try:
+        import shtab
+    except ImportError:  # pragma: no cover - a dependency; completion is a convenience
+        return
+    shtab.add_argument_to(parser, ["--print-completion"], help="print a bash/zsh completion script")
 
 
 def _interrupted(signum: int, _frame: object) -> None:

@@ -40,7 +40,11 @@ def tree_rows(root: py_trees.behaviour.Behaviour) -> list[tuple[int, Any, bool]]
 
 
 def fold(rows: list[tuple[int, Any, bool]], budget: int) -> list[tuple[int, Any] | int]:
-    """At most ``budget`` lines: kept rows, then the shallowest; an int is N hidden rows."""
+    """At most ``budget`` lines: kept rows, then the shallowest; an int is N hidden rows.
+
+    When the kept rows alone do not fit, the root and the deepest lines (the running
+    node's end of its path) are shown.
+    """
     budget = max(budget, 1)
     shown = [keep for _, _, keep in rows]
     by_depth = sorted((depth, i) for i, (depth, _, keep) in enumerate(rows) if not keep)
@@ -51,9 +55,13 @@ def fold(rows: list[tuple[int, Any, bool]], budget: int) -> list[tuple[int, Any]
         if len(candidate) > budget:
             break
         lines = candidate
-    if len(lines) > budget:
+    if len(lines) <= budget:
+        return lines
+    if budget < 3:
         return [*lines[: budget - 1], _hidden(lines[budget - 1 :])]
-    return lines
+    # Even the root and the running path do not fit: the root, then the deepest lines.
+    tail = lines[len(lines) - (budget - 2) :]
+    return [lines[0], _hidden(lines[1 : len(lines) - len(tail)]), *tail]
 
 
 def _hidden(lines: list[tuple[int, Any] | int]) -> int:

@@ -10,7 +10,15 @@ FORMATS = ("ascii", "unicode", "dot", "svg", "png")
 
 
 def register(subparsers: Any) -> None:
-    parser = subparsers.add_parser("show", help="draw a tree (text, dot, svg, png)")
+    parser = subparsers.add_parser(
+        "show",
+        help="draw a tree (text, dot, svg, png)",
+        description="Draw a tree without any robot: as text (unicode or ascii, the default "
+        "unicode) on stdout, or as Graphviz (dot on stdout; svg and png to -o FILE or "
+        "NAME.FORMAT, which need Graphviz's `dot`). --blackboard adds the keys each skill "
+        "reads and writes. Exit status: 0 drawn, 1 Graphviz missing, 2 a tree that does not "
+        "load.",
+    )
     parser.add_argument("tree", metavar="NAME", help="tree name or path")
     parser.add_argument("--format", choices=FORMATS, default="unicode")
     parser.add_argument("-o", "--output", metavar="FILE", help="write here (svg/png: required)")

@@ -12,6 +12,11 @@ def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "validate",
         help="check trees (every tree when none is named); exit 0 or 2",
+        description="Check trees without touching any hardware: the YAML, every node kind, "
+        "skill parameter and setting, subtree and blackboard key, with FILE:LINE:COLUMN for "
+        "each problem. Names are looked up in BOOKBOT_TREES, then trees/; a path is read as "
+        "it is. With no tree named, every tree found is checked. Exit status: 0 all load, "
+        "2 any does not.",
     )
     parser.add_argument("trees", nargs="*", metavar="NAME|PATH")
     parser.set_defaults(handler=handle)

@@ -118,28 +118,18 @@ class ChannelSink:
 
     def readings(self, clock_s: float, drivers: Any) -> None:
         """The joints, the base pose and the gripper, read through the drivers' interfaces."""
-        self._read(
-            "arm",
-            lambda: self._publish(
-                JOINTS_TOPIC,
-                joints_message(clock_s, drivers.arm.joint_names(), drivers.arm.joint_positions()),
-                clock_s,
-            ),
-        )
+        self._read("arm", lambda: self._publish_joints(clock_s, drivers.arm))
         self._read("base", lambda: self._publish_base(clock_s, drivers.base.odometry()))
-        self._read(
-            "gripper",
-            lambda: self._publish(
-                GRIPPER_TOPIC,
-                json_message(
-                    {
-                        "width_m": float(drivers.gripper.width()),
-                        "holding": bool(drivers.gripper.holding()),
-                    }
-                ),
-                clock_s,
-            ),
-        )
+        self._read("gripper", lambda: self._publish_gripper(clock_s, drivers.gripper))
+
+    def _publish_joints(self, clock_s: float, arm: Any) -> None:
+        names = arm.joint_names  # a property of `Arm`
+        data = joints_message(clock_s, tuple(names), tuple(arm.joint_positions()))
+        self._publish(JOINTS_TOPIC, data, clock_s)
+
+    def _publish_gripper(self, clock_s: float, gripper: Any) -> None:
+        state = {"width_m": float(gripper.width()), "holding": bool(gripper.holding())}
+        self._publish(GRIPPER_TOPIC, json_message(state), clock_s)
 
     def _publish_base(self, clock_s: float, pose: Any) -> None:
         self._publish(BASE_TOPIC, base_message(clock_s, pose.x, pose.y, pose.yaw), clock_s)
