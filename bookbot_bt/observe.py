@@ -51,7 +51,13 @@ def open_sinks(tree: LoadedTree, config: Any, options: RunOptions) -> list[Sink]
         if options.record:
             in_use = [("the tree file", tree.file.path)]
             in_use += [("a file the tree includes", path) for path in tree.file.includes]
-            for role, name in (("the config file", "source"), ("the sensor file", "sensor_path")):
+            files = (
+                ("the config file", "source"),
+                ("the sensor file", "sensor_path"),
+                ("the robot description", "robot_description_path"),
+                ("the library map", "library_path"),
+            )
+            for role, name in files:
                 value = getattr(config, name, None)
                 if value and str(value) != "<default>":
                     in_use.append((role, Path(value)))

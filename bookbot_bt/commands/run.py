@@ -41,7 +41,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--foxglove",
         nargs="?",
-        type=int,
+        type=_port,
         const=8765,
         default=None,
         metavar="PORT",
@@ -65,6 +65,17 @@ def register(subparsers: Any) -> None:
         help="the least serious log messages shown (default info; with --quiet, error)",
     )
     parser.set_defaults(handler=handle)
+
+
+def _port(text: str) -> int:
+    """A TCP port, 0 (any free one) to 65535."""
+    try:
+        port = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a port number, got {text!r}") from None
+    if not 0 <= port <= 65535:
+        raise argparse.ArgumentTypeError(f"a port is 0 to 65535, got {port}")
+    return port
 
 
 def handle(args: argparse.Namespace) -> int:

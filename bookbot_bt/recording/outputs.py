@@ -37,7 +37,7 @@ def check_record_target(
     resolved = target.resolve()
     if not force:
         for role, used in in_use:
-            if resolved == Path(used).resolve():
+            if resolved == Path(used).resolve() or _same_file(target, Path(used)):
                 raise RecordingError(
                     f"--record {target}: that is {role} of this run; recording there would "
                     f"destroy it (use another name, or --force)"
@@ -52,6 +52,14 @@ def check_record_target(
             f"(use another name, or --force)"
         )
     return target
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """Whether two existing paths are one file (a hard link, a symbolic link)."""
+    try:
+        return a.exists() and b.exists() and a.samefile(b)
+    except OSError:
+        return False
 
 
 def is_recording(path: Path) -> bool:

@@ -143,16 +143,25 @@ class ChannelSink:
                 LOGGER.warning("recording: cannot read the %s: %s", device, error)
 
     def frame(self, frame: Any) -> None:
-        """A camera frame; a laser-off frame after a laser-on one also gets an overlay."""
-        stamp_s = float(frame.stamp_s)
-        self._publish(CAMERA_TOPIC, raw_image_message(stamp_s, frame.image), stamp_s)
+        """A camera frame; a laser-off frame after a laser-on one also gets an overlay.
+
+        Both are encoded in the worker thread, off the tick, in the order they came.
+        """
+        if self._worker is None:
+            self._worker = concurrent.futures.ThreadPoolExecutor(1, "bookbot-images")
+        self._worker.submit(self._image, frame)
         if frame.laser_on:
             self._laser = frame
         elif self._laser is not None and self.sensor_path is not None:
             laser, self._laser = self._laser, None
-            if self._worker is None:
-                self._worker = concurrent.futures.ThreadPoolExecutor(1, "bookbot-overlay")
             self._worker.submit(self._overlay, laser, frame)
+
+    def _image(self, frame: Any) -> None:
+        try:
+            stamp_s = float(frame.stamp_s)
+            self._publish(CAMERA_TOPIC, raw_image_message(stamp_s, frame.image), stamp_s)
+        except Exception as error:  # a picture for people: never fatal
+            LOGGER.warning("recording: a camera frame was not recorded: %s", error)
 
     def _overlay(self, laser: Any, scene: Any) -> None:
         try:

@@ -103,3 +103,23 @@ def test_the_server_listens_on_loopback_only(tmp_path: Path) -> None:
             pass
     finally:
         backend.close()
+
+
+def test_a_port_in_use_or_out_of_range_is_refused(tmp_path: Path) -> None:
+    tree = tmp_path / "quick.yaml"
+    tree.write_text("tree: quick\nroot: {success: {}}\n")
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        for value in (str(port), "70000", "http"):
+            result = subprocess.run(
+                [*bookbot_command(), "run", str(tree), "--quiet", "--foxglove", value],
+                capture_output=True,
+                text=True,
+                timeout=60,
+                check=False,
+            )
+            assert result.returncode == 2, result.stderr
+            assert "Traceback" not in result.stderr
+            assert "--foxglove" in result.stderr
