@@ -11,21 +11,12 @@ from typing import Any
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "validate",
-<<<<<<< HEAD
-        help="check trees (every tree when none is named); exit 0 or 2",
-        description="Check trees without touching any hardware: the YAML, every node kind, "
-        "skill parameter and setting, subtree and blackboard key, with FILE:LINE:COLUMN for "
-        "each problem. Names are looked up in BOOKBOT_TREES, then trees/; a path is read as "
-        "it is. With no tree named, every tree found is checked. Exit status: 0 all load, "
-        "2 any does not.",
-=======
         help="check and lint trees (every tree when none is named); exit 0 or 2",
         description="Load each tree as `bookbot run` would (every problem reported as "
         "FILE:LINE:COLUMN, exit 2), then lint it: warnings of trees that load but will not "
         "do what they seem to say, each with a rule id and a one-line fix. Rules: "
         "reactive-running, unwritten-key, unreachable, timeout-too-short, retry-forever "
         "(docs/trees.md). Exit 0 when every tree loads (and, with --strict, has no warning).",
->>>>>>> main
     )
     parser.add_argument("trees", nargs="*", metavar="NAME|PATH")
     parser.add_argument(

@@ -142,7 +142,7 @@ def test_log_level_and_quiet(tmp_path: Path) -> None:
 def test_help_and_shell_completion(tmp_path: Path) -> None:
     for command, words in (
         ("show", "Draw a tree without any robot"),
-        ("validate", "Check trees without touching any hardware"),
+        ("validate", "Load each tree as `bookbot run` would"),
         ("replay", "Read a run's recording"),
     ):
         result = bookbot(tmp_path, command, "--help")
