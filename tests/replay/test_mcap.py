@@ -57,7 +57,9 @@ def test_a_cut_mcap_keeps_its_complete_part(tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-def test_a_scan_records_readings_frames_and_overlays(tmp_path: Path) -> None:
+def test_a_scan_records_readings_frames_and_overlays(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     record = tmp_path / "scan.mcap"
     frames: list[Frame] = []
     capture = TappedCamera.capture
@@ -67,7 +69,7 @@ def test_a_scan_records_readings_frames_and_overlays(tmp_path: Path) -> None:
         frames.append(frame)
         return frame
 
-    pytest.MonkeyPatch().setattr(TappedCamera, "capture", keep)
+    monkeypatch.setattr(TappedCamera, "capture", keep)
     options = RunOptions(display="quiet", stream=io.StringIO(), record=record, timeout_s=13.0)
     run_tree("scan_shelf", options=options)
     found = messages(record)
