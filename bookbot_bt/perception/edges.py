@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 
 from bookbot_bt.perception.boundaries import BOUNDARY_GAP_M, Face, fit_face
 from bookbot_bt.perception.inclination import EdgeFit, fit_edge_slopes, paper_edge_slopes
+from bookbot_bt.perception.rounding import fit_rounding
 from bookbot_bt.perception.sensor import SensorModel
 
 FloatArray = NDArray[np.float64]
@@ -47,6 +48,8 @@ class Edges:
         anchors_left, anchors_right: rectified (col, row) of the edges at the stripe (n, 2).
         lines: per face, the rectified lines (col0, slope, row0) of its two edges.
         support_left, support_right: rows supporting each edge line ("fit" only).
+        slope: each face's image slope d col / d row (rectified), from both edges.
+        radius_left, radius_right: the edges' estimated rounding radii (m).
     """
 
     y_left: FloatArray
@@ -57,6 +60,11 @@ class Edges:
     lines: tuple[tuple[Line, Line], ...]
     support_left: NDArray[np.int64]
     support_right: NDArray[np.int64]
+    slope: FloatArray
+    radius_left: FloatArray
+    radius_right: FloatArray
+    image_left: FloatArray | None = None
+    image_right: FloatArray | None = None
 
 
 def plane_z(sensor: SensorModel, x: FloatArray, y: FloatArray) -> FloatArray:
@@ -146,22 +154,59 @@ def combine_slopes(fits: EdgeFit, n: int, slopes: FloatArray | None = None) -> F
     return out
 
 
+def _offsets(
+    points: FloatArray,
+    faces: list[Face],
+    lean: FloatArray,
+    edge_radius_m: float | None,
+    d_l: FloatArray,
+    d_r: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """How far beyond each face's end points its true edges lie (m, outward), and the
+    edges' radii: estimated from the arcs (:mod:`rounding`), or from a given radius."""
+    if edge_radius_m is not None:
+        stretch = 1.0 / np.maximum(np.cos(lean), 0.3)
+        radius = np.full(len(faces), edge_radius_m)
+        return (
+            arc_correction(d_l, edge_radius_m) * stretch,
+            arc_correction(d_r, edge_radius_m) * stretch,
+            radius,
+            radius.copy(),
+        )
+    left, right = fit_rounding(points, faces, lean)
+    return left.offset_m, right.offset_m, left.radius_m, right.radius_m
+
+
 def fit_edges(
     points: FloatArray,
     faces: list[Face],
     sensor: SensorModel,
     grad: NDArray[np.float32],
-    edge_radius_m: float,
+    edge_radius_m: float | None = None,
+    *,
+    fixed_left: FloatArray | None = None,
+    fixed_right: FloatArray | None = None,
+    rough: bool = False,
 ) -> Edges:
-    """Corrected edges and edge-line leans of the faces (method "fit")."""
+    """Corrected edges and edge-line leans of the faces (method "fit").
+
+    ``fixed_left`` / ``fixed_right`` (NaN where free) give edges already measured (a
+    seam seen in the image): those ends take that y and get no rounding correction.
+    ``rough`` skips the second rounding fit (with the leans): enough for the lines'
+    slopes and support, which the seams and the joining of broken stripes use.
+    """
     n = len(faces)
     y_l, y_r, x_l, x_r = _ends(points, faces)
     d_l = x_l - np.array([f.depth_at(y) for f, y in zip(faces, y_l, strict=True)])
     d_r = x_r - np.array([f.depth_at(y) for f, y in zip(faces, y_r, strict=True)])
-    corr_l = arc_correction(d_l, edge_radius_m)
-    corr_r = arc_correction(d_r, edge_radius_m)
-    a_l = anchors(sensor, faces, y_l + corr_l)
-    a_r = anchors(sensor, faces, y_r - corr_r)
+    fix_l = np.full(n, np.nan) if fixed_left is None else np.asarray(fixed_left, np.float64)
+    fix_r = np.full(n, np.nan) if fixed_right is None else np.asarray(fixed_right, np.float64)
+    upright = np.zeros(n)
+    off_l, off_r, _, _ = _offsets(points, faces, upright, edge_radius_m, d_l, d_r)
+    first_l = np.where(np.isnan(fix_l), y_l + off_l, fix_l)
+    first_r = np.where(np.isnan(fix_r), y_r - off_r, fix_r)
+    a_l = anchors(sensor, faces, first_l)
+    a_r = anchors(sensor, faces, first_r)
     fits = fit_edge_slopes(
         grad,
         np.concatenate([a_l[:, 0], a_r[:, 0]]),
@@ -171,12 +216,16 @@ def fit_edges(
     rows = np.concatenate([a_l[:, 1], a_r[:, 1]])
     tilt = frame_tilt(sensor, fits, rows, n)
     points_3d = np.vstack(
-        [edge_points(faces, sensor, y_l + corr_l), edge_points(faces, sensor, y_r - corr_r)]
+        [edge_points(faces, sensor, first_l), edge_points(faces, sensor, first_r)]
     )
     lean = np.arctan(combine_slopes(fits, n, tan_leans(sensor, fits.slope, points_3d, tilt)))
-    stretch = 1.0 / np.maximum(np.cos(lean), 0.3)
-    y_left = y_l + corr_l * stretch
-    y_right = y_r - corr_r * stretch
+    img = sensor.triangulate(np.column_stack([fits.col0, rows]))[:, 1]
+    if rough:
+        rad_l, rad_r = np.zeros(n), np.zeros(n)
+    else:
+        off_l, off_r, rad_l, rad_r = _offsets(points, faces, lean, edge_radius_m, d_l, d_r)
+    y_left = np.where(np.isnan(fix_l), y_l + off_l, fix_l)
+    y_right = np.where(np.isnan(fix_r), y_r - off_r, fix_r)
     for i in range(n - 1):  # corrected neighbours must not overlap
         if y_right[i] < y_left[i + 1]:
             y_right[i] = y_left[i + 1] = 0.5 * (y_right[i] + y_left[i + 1])
@@ -196,6 +245,11 @@ def fit_edges(
         lines,
         fits.inliers[:n],
         fits.inliers[n:],
+        combine_slopes(fits, n),
+        rad_l,
+        rad_r,
+        img[:n],
+        img[n:],
     )
 
 
@@ -245,4 +299,6 @@ def paper_edges(
         for i in range(n)
     )
     none = np.zeros(n, np.int64)
-    return Edges(y_l, y_r, lean, a_l, a_r, lines, none, none.copy())
+    slope = np.tan(lean) * sensor.fx / sensor.fy
+    zero = np.zeros(n)
+    return Edges(y_l, y_r, lean, a_l, a_r, lines, none, none.copy(), slope, zero, zero.copy())

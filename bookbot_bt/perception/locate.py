@@ -21,13 +21,20 @@ from numpy.typing import NDArray
 from bookbot_bt.perception.boundaries import Face, spine_faces, split_surfaces
 from bookbot_bt.perception.edges import fit_edges, join_unsupported, paper_edges, plane_z
 from bookbot_bt.perception.frames_check import check_frame
+from bookbot_bt.perception.fuse import resolve
+from bookbot_bt.perception.inclination import HALF_ROWS, SKIP_ROWS
 from bookbot_bt.perception.pose import BookPose
+from bookbot_bt.perception.seams import find_seams
 from bookbot_bt.perception.sensor import SensorModel
 from bookbot_bt.perception.stripe import Stripe, extract_stripe
 
 FloatArray = NDArray[np.float64]
 METHODS = ("fit", "paper")
 BORDER_PX = 4
+STRIPE_BORDER_PX = 12
+#: Rows undistorted above and below the spines' stripe: the seams' lines and the edge
+#: fits read no further.
+BAND_ROWS = 96
 
 
 @dataclass(frozen=True)
@@ -60,7 +67,7 @@ def analyse(
     *,
     method: str = "fit",
     estimator: str = "cog",
-    edge_radius_m: float = 0.003,
+    edge_radius_m: float | None = None,
     undistort_frames: bool = False,
 ) -> Perception:
     """The whole pipeline, keeping its intermediate results (see :func:`locate_books`)."""
@@ -68,13 +75,13 @@ def analyse(
         raise ValueError(f"unknown method {method!r} (expected one of {METHODS})")
     laser = check_frame(laser_image, sensor, "laser_image")
     plain = None if scene_image is None else check_frame(scene_image, sensor, "scene_image")
-    rect_scene = sensor.undistort(plain if plain is not None else laser)
+    edge_frame = plain if plain is not None else laser
     if undistort_frames:
         rect_laser = sensor.undistort(laser)
         stripe = extract_stripe(
             rect_laser,
             sensor.threshold,
-            rect_scene if plain is not None else None,
+            sensor.undistort(plain) if plain is not None else None,
             estimator=estimator,
         )
         pixels = np.column_stack([stripe.cols, stripe.rows])
@@ -93,32 +100,60 @@ def analyse(
     if not faces:
         return empty
 
-    grad: NDArray[np.float32] = np.asarray(cv2.Sobel(rect_scene, cv2.CV_32F, 1, 0, ksize=3))
+    # only the rows around the spines' stripe are undistorted (and differentiated)
+    face_rows = np.concatenate([pixels[f.start : f.stop, 1] for f in faces])
+    row0 = max(int(face_rows.min()) - BAND_ROWS, 0)
+    row1 = min(int(face_rows.max()) + BAND_ROWS + 1, sensor.height)
+    band = sensor.undistort_rows(edge_frame, row0, row1)
+    grad: NDArray[np.float32] = np.zeros((sensor.height, sensor.width), np.float32)
+    grad[row0:row1] = cv2.Sobel(band, cv2.CV_32F, 1, 0, ksize=3)
     if method == "fit":
-        edges = fit_edges(points, faces, sensor, grad, edge_radius_m)
+        edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True)
         joined = join_unsupported(points, faces, edges)
         if len(joined) < len(faces):
             faces = joined
-            edges = fit_edges(points, faces, sensor, grad, edge_radius_m)
+            edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True)
+        seam_band = band.astype(np.float32)
+        seam_band[~sensor.rectified_valid()[row0:row1]] = np.nan
+        seams = find_seams(seam_band, row0, points, pixels, faces, edges.slope, sensor.fx)
+        faces, ends = resolve(points, faces, seams)
+        edges = fit_edges(
+            points,
+            faces,
+            sensor,
+            grad,
+            edge_radius_m,
+            fixed_left=ends.fixed_left,
+            fixed_right=ends.fixed_right,
+        )
     else:
         edges = paper_edges(points, faces, sensor, grad)
+        ends = resolve(points, faces, [])[1]
     n = len(faces)
     y_left, y_right, lean = edges.y_left, edges.y_right, edges.lean
     a_l, a_r = edges.anchors_left, edges.anchors_right
     # cut by the border: the stripe reaches it, or an edge lies within BORDER_PX of it
-    first_col, last_col = BORDER_PX, sensor.width - 1 - BORDER_PX
+    # (the stripe often fades in the frame's corners: within STRIPE_BORDER_PX of the
+    # border, more of the book may lie beyond its end)
     starts = np.array([f.start for f in faces])
     stops = np.array([f.stop for f in faces]) - 1
-    edge_cols = np.concatenate(
+    edge_cols = sensor.distort_pixels(np.vstack([a_l, a_r]))[:, 0]
+    stripe_ends = np.concatenate([stripe_cols[starts], stripe_cols[stops]])
+    near = np.concatenate(
         [
-            sensor.distort_pixels(np.vstack([a_l, a_r]))[:, 0],
-            stripe_cols[starts],
-            stripe_cols[stops],
+            (edge_cols < BORDER_PX) | (edge_cols > sensor.width - 1 - BORDER_PX),
+            (stripe_ends < STRIPE_BORDER_PX) | (stripe_ends > sensor.width - 1 - STRIPE_BORDER_PX),
         ]
-    )
-    near = (edge_cols < first_col) | (edge_cols > last_col) | ~np.isfinite(edge_cols)
+    ) | ~np.isfinite(np.concatenate([edge_cols, stripe_ends]))
     cut_l = near[:n] | near[2 * n : 3 * n]
     cut_r = near[n : 2 * n] | near[3 * n :]
+    rows_total = 2 * (HALF_ROWS - SKIP_ROWS)
+    support_l = np.clip(edges.support_left / rows_total, 0.0, 1.0)
+    support_r = np.clip(edges.support_right / rows_total, 0.0, 1.0)
+    gap_l = np.array([k == "gap" for k in ends.kind_left])
+    gap_r = np.array([k == "gap" for k in ends.kind_right])
+    conf_l = np.where(gap_l, support_l if method == "fit" else 1.0, ends.confidence_left)
+    conf_r = np.where(gap_r, support_r if method == "fit" else 1.0, ends.confidence_right)
     books = []
     for i, face in enumerate(faces):
         y_mid = 0.5 * (y_left[i] + y_right[i])
@@ -139,6 +174,12 @@ def analyse(
                 col_left=float(a_l[i, 0]),
                 col_right=float(a_r[i, 0]),
                 row=float(mid_px[1]),
+                kind_left="border" if cut_l[i] else ends.kind_left[i],
+                kind_right="border" if cut_r[i] else ends.kind_right[i],
+                confidence_left=float(conf_l[i]),
+                confidence_right=float(conf_r[i]),
+                radius_left_m=float(edges.radius_left[i]),
+                radius_right_m=float(edges.radius_right[i]),
             )
         )
     return Perception(tuple(books), stripe, pixels, points, tuple(faces), edges.lines)
@@ -151,7 +192,7 @@ def locate_books(
     *,
     method: str = "fit",
     estimator: str = "cog",
-    edge_radius_m: float = 0.003,
+    edge_radius_m: float | None = None,
     undistort_frames: bool = False,
 ) -> list[BookPose]:
     """The books whose spines the laser stripe crosses, left to right (SENSOR.md).
@@ -163,7 +204,8 @@ def locate_books(
         method: "fit" (rounded-edge correction, edge line fits) or "paper" (the paper's
             boundaries and rotated-rectangle inclination).
         estimator: the stripe-centre estimator (see :mod:`bookbot_bt.perception.stripe`).
-        edge_radius_m: the nominal radius of the spines' rounded edges.
+        edge_radius_m: None (default) estimates each edge's rounding from the stripe;
+            a radius (m) assumes it for every edge instead.
         undistort_frames: undistort the frames before finding the stripe instead of
             undistorting the stripe's points (slower; compared in the benchmark).
 

@@ -177,6 +177,29 @@ class SensorModel:
         out: NDArray[Any] = cv2.remap(image, self._maps[0], self._maps[1], cv2.INTER_LINEAR)
         return out
 
+    def undistort_rows(self, image: NDArray[Any], row0: int, row1: int) -> NDArray[Any]:
+        """Rows ``row0:row1`` of the rectified image only (the same maps, a band of them)."""
+        row0, row1 = max(int(row0), 0), min(int(row1), self.height)
+        if row1 <= row0:
+            return np.zeros((0, self.width), dtype=image.dtype)
+        out: NDArray[Any] = cv2.remap(
+            image, self._maps[0][row0:row1], self._maps[1][row0:row1], cv2.INTER_LINEAR
+        )
+        return out
+
+    def rectified_valid(self) -> NDArray[np.bool_]:
+        """Which rectified pixels come from inside the distorted frame (the rest of the
+        rectified image is fill), at least one pixel in; read-only, built once."""
+
+        def build() -> NDArray[np.bool_]:
+            ones = np.full((self.height, self.width), 255, np.uint8)
+            inside = cv2.erode(ones, np.ones((3, 3), np.uint8), borderValue=0)
+            mask: NDArray[np.bool_] = np.asarray(self.undistort(inside) == 255)
+            mask.setflags(write=False)
+            return mask
+
+        return self.cached("rectified_valid", build)
+
     def undistort_pixels(self, pixels: Any) -> FloatArray:
         """Rectified (col, row) of distorted pixels; shape (N, 2)."""
         pts = np.asarray(pixels, dtype=np.float64).reshape(-1, 1, 2)

@@ -22,7 +22,7 @@ def test_the_arc_correction_puts_the_edge_at_the_arcs_end() -> None:
 def _edges(support: int, n: int = 2) -> Edges:
     z = np.zeros(n)
     s = np.full(n, support, np.int64)
-    return Edges(z, z, z, np.zeros((n, 2)), np.zeros((n, 2)), (), s, s.copy())
+    return Edges(z, z, z, np.zeros((n, 2)), np.zeros((n, 2)), (), s, s.copy(), z, z, z)
 
 
 def test_faces_with_no_image_edge_between_them_are_one_spine() -> None:

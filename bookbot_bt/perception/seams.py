@@ -1,0 +1,202 @@
+"""Seams between flush neighbours: straight, spine-long lines in the laser-off frame.
+
+Two books standing spine to spine at one depth may show the stripe no gap and no groove
+(square spines, a tight row); the camera still sees the seam, a dark straight line along
+the books (the crack between the covers, their edges' shading), or a change of cover.
+Per spine face, the rectified laser-off image is sampled along lines through every stripe
+column at the face's own lean (the image slope of its outer edges: books touching along
+their length are parallel), over ``HALF_ROWS`` rows above and below the stripe (the rows
+next to it left out). The samples are averaged in ``SEGMENTS`` stretches of rows: a profile
+across the face per stretch, the paper's differentiation filter and Hough transform
+reduced to the one direction that matters.
+
+A seam candidate is a column where a dark line (the profile's valley: the mean of its
+neighbours ``WIDTH_PX`` away minus itself) stands out of the face's noise in most
+stretches, or where the cover changes (a step) in all of them: a title, a printed rule or
+a panel spans part of the height, a seam all of it. The stripe adds its own evidence:
+a dent in depth (a groove of any depth, down to the noise) or a break at that column.
+Accepted seams split the face; the seam's column at the stripe gives both books' edges.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+from numpy.typing import NDArray
+
+from bookbot_bt.perception.boundaries import Face
+
+FloatArray = NDArray[np.float64]
+
+HALF_ROWS = 90
+SKIP_ROWS = 8
+ROW_STEP = 2
+SEGMENTS = 4
+WIDTH_PX = 2
+#: No seam closer than this to a face's end or to another seam (the thinnest book is
+#: 6 mm), m.
+MIN_SPACING_M = 0.0045
+#: A stretch supports a line when its response is this many noise sigmas.
+LINE_SIGMAS = 3.5
+STEP_SIGMAS = 5.0
+DENT_SIGMAS = 3.0
+
+
+@dataclass(frozen=True)
+class Seam:
+    """A seam inside face ``face``: its rectified column at the stripe and its y (m);
+    the stripe's index where the right book starts; evidence and confidence in [0, 1]."""
+
+    face: int
+    col: float
+    y_m: float
+    split: int
+    line_z: float
+    dent_z: float
+    confidence: float
+
+
+def _profiles(
+    rect: NDArray[np.float32], row0: int, cols: FloatArray, rows: FloatArray, slope: float
+) -> FloatArray:
+    """Mean grey level along lines of ``slope`` through (cols, rows), per stretch of rows;
+    (SEGMENTS, len(cols)); NaN where a stretch is off the image."""
+    offsets = np.concatenate(
+        [
+            np.arange(-HALF_ROWS, -SKIP_ROWS + 1, ROW_STEP),
+            np.arange(SKIP_ROWS, HALF_ROWS + 1, ROW_STEP),
+        ]
+    ).astype(np.float32)
+    mapx = (cols[None, :] + slope * offsets[:, None]).astype(np.float32)
+    mapy = (rows[None, :] + offsets[:, None] - row0).astype(np.float32)
+    values = cv2.remap(
+        rect, mapx, mapy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=-1.0
+    )
+    values = np.where(values < 0, np.nan, values)
+    groups = np.array_split(np.arange(len(offsets)), SEGMENTS)
+    out = np.full((SEGMENTS, len(cols)), np.nan)
+    for k, g in enumerate(groups):
+        part = values[g]
+        count = np.isfinite(part).sum(axis=0)
+        total = np.nansum(part, axis=0)
+        out[k] = np.where(count >= len(g) // 2, total / np.maximum(count, 1), np.nan)
+    return out
+
+
+def row_median(values: FloatArray) -> FloatArray:
+    """Per row, the median of the finite values (NaN where none)."""
+    finite = np.isfinite(values)
+    count = finite.sum(axis=1)
+    ordered = np.sort(np.where(finite, values, np.inf), axis=1)
+    lo = np.take_along_axis(ordered, np.maximum((count - 1) // 2, 0)[:, None], axis=1)[:, 0]
+    hi = np.take_along_axis(ordered, np.maximum(count // 2, 0)[:, None], axis=1)[:, 0]
+    out: FloatArray = np.where(count > 0, 0.5 * (lo + hi), np.nan)
+    return out
+
+
+def _robust_sigma(values: FloatArray, floor: float) -> FloatArray:
+    """Per row, 1.4826 times the median absolute deviation (NaN ignored), at least floor."""
+    mad = row_median(np.abs(values - row_median(values)[:, None]))
+    out: FloatArray = np.maximum(1.4826 * np.nan_to_num(mad, nan=floor), floor)
+    return out
+
+
+def _dents(points: FloatArray, face: Face, y_seam: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Per candidate y: the stripe's dent (m, how far its points within 1.2 mm lie behind
+    the face's line beyond those 2 to 5 mm away) in noise sigmas, and whether the stripe
+    breaks there (no point within 0.8 mm)."""
+    y = points[face.start : face.stop, 1]
+    resid = points[face.start : face.stop, 0] - (face.x0_m + face.slope * (y - face.y_mid_m))
+    sigma = max(1.4826 * float(np.median(np.abs(resid - np.median(resid)))), 2e-5)
+    dz = np.zeros(len(y_seam))
+    gap = np.zeros(len(y_seam), bool)
+    for k, ys in enumerate(y_seam):
+        d = np.abs(y - ys)
+        near = d < 0.0012
+        ring = (d > 0.002) & (d < 0.005)
+        if not near.any():
+            gap[k] = True
+            continue
+        base = float(np.median(resid[ring])) if ring.any() else 0.0
+        dz[k] = (float(resid[near].max()) - base) / sigma
+        gap[k] = not (d < 0.0008).any()
+    return dz, gap
+
+
+def find_seams(
+    rect: NDArray[np.float32],
+    row0: int,
+    points: FloatArray,
+    pixels: FloatArray,
+    faces: list[Face],
+    slopes: FloatArray,
+    fx: float,
+) -> list[Seam]:
+    """The seams inside the faces, given the rectified laser-off band ``rect`` (its first
+    row is image row ``row0``), the stripe's points and rectified pixels (sorted along y),
+    and each face's image slope d col / d row."""
+    out: list[Seam] = []
+    for i, face in enumerate(faces):
+        pc = pixels[face.start : face.stop, 0]
+        pr = pixels[face.start : face.stop, 1]
+        py = points[face.start : face.stop, 1]
+        if len(pc) < 8:
+            continue
+        order = np.argsort(pc)
+        pc, pr, py = pc[order], pr[order], py[order]
+        depth = float(np.median(points[face.start : face.stop, 0]))
+        margin_px = MIN_SPACING_M * fx / depth
+        c0, c1 = pc[0] + margin_px, pc[-1] - margin_px
+        if c1 - c0 < 1:
+            continue
+        cols = np.arange(math.floor(c0) - WIDTH_PX, math.ceil(c1) + WIDTH_PX + 1, dtype=np.float64)
+        rows = np.interp(cols, pc, pr)
+        prof = _profiles(rect, row0, cols, rows, float(slopes[i]))
+        w = WIDTH_PX
+        valley = 0.5 * (prof[:, : -2 * w] + prof[:, 2 * w :]) - prof[:, w:-w]
+        step = prof[:, 2 * w :] - prof[:, : -2 * w]
+        centre = cols[w:-w]
+        z_v = valley / _robust_sigma(valley, 0.4)[:, None]
+        z_s = step / _robust_sigma(step, 0.6)[:, None]
+        on = np.isfinite(prof[:, w:-w]).sum(axis=0)
+        lines = (z_v >= LINE_SIGMAS).sum(axis=0)
+        score = np.nansum(np.clip(z_v, -2.0, 8.0), axis=0)
+        zmin = np.min(np.where(np.isfinite(z_v), z_v, np.inf), axis=0)
+        zmed = np.median(np.where(np.isfinite(z_v), z_v, -np.inf), axis=0)
+        steps = ((z_s >= STEP_SIGMAS).sum(axis=0) == on) | ((z_s <= -STEP_SIGMAS).sum(axis=0) == on)
+        step_score = np.min(np.where(np.isfinite(z_s), np.abs(z_s), np.inf), axis=0)
+        step_score = np.where(np.isfinite(step_score), step_score, 0.0)
+        y_c = np.interp(centre, pc, py)
+        dent_z = np.zeros(len(centre))
+        broken = np.zeros(len(centre), bool)
+        maybe = np.nonzero((on >= 3) & ((lines >= on - 1) | steps))[0]
+        if len(maybe):
+            dent_z[maybe], broken[maybe] = _dents(points, face, y_c[maybe])
+        # a seam spans every stretch; a title, a rule or a panel only some of them
+        strong = (on >= 3) & (lines == on)
+        backed = (on >= 3) & (lines >= on - 1) & (zmed >= 2 * LINE_SIGMAS)
+        backed &= (dent_z >= DENT_SIGMAS + 1) | broken
+        stepped = (on >= 3) & steps & ((dent_z >= DENT_SIGMAS) | (step_score >= 2 * STEP_SIGMAS))
+        evidence = np.where(strong | backed | stepped, score + step_score + 2.0 * dent_z, 0.0)
+        chosen: list[int] = []
+        for k in np.argsort(-evidence):
+            if evidence[k] <= 0:
+                break
+            if any(abs(y_c[k] - y_c[j]) < MIN_SPACING_M for j in chosen):
+                continue
+            chosen.append(int(k))
+        for k in sorted(chosen, key=lambda j: centre[j]):
+            col = float(centre[k])
+            if 0 < k < len(centre) - 1:  # sub-pixel: the response's parabola vertex
+                a, b, c = score[k - 1], score[k], score[k + 1]
+                den = a - 2 * b + c
+                if den < 0:
+                    col += float(np.clip(0.5 * (a - c) / den, -0.5, 0.5))
+            y_seam = float(np.interp(col, pc, py))
+            split = face.start + int(np.searchsorted(-points[face.start : face.stop, 1], -y_seam))
+            confidence = float(1.0 - math.exp(-evidence[k] / 20.0))
+            out.append(Seam(i, col, y_seam, split, float(zmin[k]), float(zmed[k]), confidence))
+    return out
