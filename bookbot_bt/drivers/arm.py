@@ -9,7 +9,8 @@ runs the cycle at that rate instead, so a trajectory streams smoothly however sl
 tree ticks. A goal is DONE when every joint is within ``goal_tolerance_rad`` of it, FAILED
 when that has not happened ``settle_timeout_s`` after its planned duration. Bus errors and
 hardware faults raise (`DriverTimeout`, `ChecksumError`, `HardwareFault`) after the arm
-tried to stop.
+tried to stop. A stop holds a present position read at that moment, or switches torque off
+on a servo that cannot be read (`drivers.dynamixel.stop`); it never writes a stale goal.
 """
 
 from __future__ import annotations
@@ -27,23 +28,14 @@ from bookbot_bt.drivers.dynamixel import control_table as ct
 from bookbot_bt.drivers.dynamixel.bus import DynamixelBus
 from bookbot_bt.drivers.dynamixel.health import raise_on_alert
 from bookbot_bt.drivers.dynamixel.packet import le
+from bookbot_bt.drivers.dynamixel.stop import stop_servos
 from bookbot_bt.drivers.errors import DriverError, LimitError
 from bookbot_bt.drivers.interfaces import IDLE, Arm, FloatArray, GoalStatus, JointTrajectory
-from bookbot_bt.drivers.joints import JointSpec, joints_from_params
-from bookbot_bt.drivers.params import Params
+from bookbot_bt.drivers.joints import JointSpec
+from bookbot_bt.drivers.settings import ARM_KEYS as ARM_KEYS  # re-exported (docs test)
+from bookbot_bt.drivers.settings import read_arm_settings
 from bookbot_bt.drivers.streaming import Streamer
 
-ARM_KEYS = (
-    "baudrate",
-    "timeout_s",
-    "retries",
-    "joints",
-    "max_velocity_radps",
-    "goal_tolerance_rad",
-    "settle_timeout_s",
-    "poll_period_s",
-    "stream_hz",
-)
 #: Present velocity (128, 4 bytes) and present position (132, 4 bytes) in one read.
 FEEDBACK = (ct.PRESENT_VELOCITY.address, 8)
 
@@ -75,6 +67,7 @@ class DynamixelArm(Arm):
         self._velocities = np.zeros(len(self.joints))
         self._last_update_s = -np.inf
         self.cycles = 0
+        self._limp: set[int] = set()  # servos a failed stop left without torque
         self._lock = threading.RLock()
         bus.attach()
         self._start()
@@ -90,17 +83,15 @@ class DynamixelArm(Arm):
         clock: Clock | None = None,
     ) -> DynamixelArm:
         """An arm from its ``devices.arm`` section (docs/drivers.md)."""
-        checked = Params(params, prefix="devices.arm", source=source)
-        checked.reject_unknown(ARM_KEYS)
-        velocity = checked.number("max_velocity_radps", 1.0, positive=True)
+        settings = read_arm_settings(params, source=source)
         return cls(
             bus,
-            joints_from_params(checked, default_velocity_radps=velocity),
+            settings.joints,
             clock=clock,
-            goal_tolerance_rad=checked.number("goal_tolerance_rad", 0.01, positive=True),
-            settle_timeout_s=checked.number("settle_timeout_s", 1.0, positive=True),
-            poll_period_s=checked.number("poll_period_s", 0.0, min_value=0.0),
-            stream_hz=checked.number("stream_hz", 0.0, min_value=0.0, max_value=1000.0),
+            goal_tolerance_rad=settings.goal_tolerance_rad,
+            settle_timeout_s=settings.settle_timeout_s,
+            poll_period_s=settings.poll_period_s,
+            stream_hz=settings.stream_hz,
         )
 
     def _start(self) -> None:
@@ -127,6 +118,7 @@ class DynamixelArm(Arm):
         self._check_goal(goal)
         with self._guard():
             self._poll(force=True)
+            self._rearm()
             speeds = self._motion.start_move(self._positions, goal, self.clock.now(), duration_s)
             profile = {
                 j.servo_id: le(j.profile_velocity(s), 4)
@@ -141,6 +133,8 @@ class DynamixelArm(Arm):
             self._check_goal(row)
         self._motion.check_speeds(reordered)
         with self._guard():
+            self._poll(force=True)
+            self._rearm()
             self.bus.sync_write(ct.PROFILE_VELOCITY.address, {i: le(0, 4) for i in self.ids})
             self._motion.start_follow(reordered, self.clock.now())
             self._write_goal(reordered.positions[0])
@@ -167,13 +161,29 @@ class DynamixelArm(Arm):
         return out
 
     def stop(self) -> None:
-        """Cancel the goal and hold where the joints are now."""
+        """Cancel the goal and hold each joint where it is now (docs/drivers.md, Stop policy).
+
+        The hold is the present position read now (with retries), never one read before;
+        a joint whose servo cannot be read has its torque switched off instead.
+
+        Raises:
+            DriverError: some joints could not be read and were left without torque (the
+                message names them), or the port is gone.
+        """
         with self._lock:
             self._motion.cancel()
-            try:
-                self._read_feedback(check_alerts=False)
-            finally:  # hold the last known positions even when the read failed
-                self._write_goal(self._positions)
+            outcome = stop_servos(self.bus, self.ids)
+            for index, joint in enumerate(self.joints):
+                ticks = outcome.held_ticks.get(joint.servo_id)
+                if ticks is not None:
+                    self._positions[index] = joint.to_rad(ticks)
+                    self._velocities[index] = 0.0
+            self._limp |= set(outcome.limp)  # torque stays off until the next goal
+            if outcome.limp:
+                names = ", ".join(self._names[i] for i in outcome.limp)
+                raise DriverError(
+                    f"{names} did not answer; torque switched off to stop them", device="arm"
+                )
 
     def close(self) -> None:
         if self._streamer is not None:
@@ -210,6 +220,19 @@ class DynamixelArm(Arm):
             ticks = int.from_bytes(raw[4:], "little", signed=True)
             self._positions[index] = joint.to_rad(ticks)
             self._velocities[index] = joint.velocity_radps(velocity)
+
+    def _rearm(self) -> None:
+        """Torque back on for servos a failed stop left limp, holding where they are now."""
+        if not self._limp:
+            return
+        hold = {
+            j.servo_id: le(j.to_ticks(float(q)), 4)
+            for j, q in zip(self.joints, self._positions, strict=True)
+            if j.servo_id in self._limp
+        }
+        self.bus.sync_write(ct.GOAL_POSITION.address, hold)
+        self.bus.sync_write(ct.TORQUE_ENABLE.address, {i: b"\x01" for i in hold})
+        self._limp = set()
 
     def _write_goal(self, positions: Sequence[float] | FloatArray) -> None:
         goal = {

@@ -20,29 +20,13 @@ from bookbot_bt.drivers.dynamixel import control_table as ct
 from bookbot_bt.drivers.dynamixel.bus import DynamixelBus
 from bookbot_bt.drivers.dynamixel.health import raise_on_alert
 from bookbot_bt.drivers.dynamixel.packet import le
+from bookbot_bt.drivers.dynamixel.stop import read_present_ticks
 from bookbot_bt.drivers.errors import DriverError, LimitError
 from bookbot_bt.drivers.gripper_geometry import FingerGeometry
 from bookbot_bt.drivers.interfaces import DONE, IDLE, RUNNING, GoalStatus, Gripper, failed
-from bookbot_bt.drivers.params import Params
+from bookbot_bt.drivers.settings import GRIPPER_KEYS as GRIPPER_KEYS  # re-exported (docs test)
+from bookbot_bt.drivers.settings import read_gripper_settings
 
-GRIPPER_KEYS = (
-    "baudrate",
-    "timeout_s",
-    "retries",
-    "id",
-    "direction",
-    "closed_ticks",
-    "pinion_radius_m",
-    "min_width_m",
-    "max_width_m",
-    "torque_constant_nm_per_a",
-    "max_current_ma",
-    "max_force_n",
-    "contact_fraction",
-    "width_tolerance_m",
-    "motion_timeout_s",
-    "poll_period_s",
-)
 #: Present current (126, 2), present velocity (128, 4), present position (132, 4).
 FEEDBACK = (ct.PRESENT_CURRENT.address, 10)
 
@@ -83,6 +67,7 @@ class DynamixelGripper(Gripper):
         self._velocity_raw = 0
         self._width_m = 0.0
         self._last_read_s = float("-inf")
+        self._limp = False  # a failed stop switched torque off
         bus.attach()
         self._start()
 
@@ -96,31 +81,18 @@ class DynamixelGripper(Gripper):
         clock: Clock | None = None,
     ) -> DynamixelGripper:
         """A gripper from its ``devices.gripper`` section (docs/drivers.md)."""
-        p = Params(params, prefix="devices.gripper", source=source)
-        p.reject_unknown(GRIPPER_KEYS)
-        geometry = FingerGeometry(
-            pinion_radius_m=p.number("pinion_radius_m", 0.012, positive=True),
-            min_width_m=p.number("min_width_m", 0.0, min_value=0.0),
-            max_width_m=p.number("max_width_m", 0.08, positive=True),
-            closed_ticks=p.integer("closed_ticks", 2048, min_value=0, max_value=4095),
-            direction=p.direction("direction"),
-            torque_constant_nm_per_a=p.number("torque_constant_nm_per_a", 1.8, positive=True),
-        )
-        if geometry.max_width_m <= geometry.min_width_m:
-            raise p.error("max_width_m", f"must be > min_width_m ({geometry.min_width_m})")
-        if not 0 <= geometry.ticks(geometry.max_width_m) <= 4095:
-            raise p.error("max_width_m", "the fully open fingers lie outside one servo turn")
+        settings = read_gripper_settings(params, source=source)
         return cls(
             bus,
-            p.integer("id", min_value=0, max_value=252),
-            geometry,
+            settings.servo_id,
+            settings.geometry,
             clock=clock,
-            max_current_ma=p.number("max_current_ma", 1000.0, positive=True),
-            max_force_n=p.number("max_force_n", 40.0, positive=True),
-            contact_fraction=p.number("contact_fraction", 0.8, positive=True, max_value=1.0),
-            width_tolerance_m=p.number("width_tolerance_m", 0.001, positive=True),
-            motion_timeout_s=p.number("motion_timeout_s", 3.0, positive=True),
-            poll_period_s=p.number("poll_period_s", 0.0, min_value=0.0),
+            max_current_ma=settings.max_current_ma,
+            max_force_n=settings.max_force_n,
+            contact_fraction=settings.contact_fraction,
+            width_tolerance_m=settings.width_tolerance_m,
+            motion_timeout_s=settings.motion_timeout_s,
+            poll_period_s=settings.poll_period_s,
         )
 
     def _start(self) -> None:
@@ -192,14 +164,32 @@ class DynamixelGripper(Gripper):
         return self._goal == "grasp" and self._in_contact()
 
     def stop(self) -> None:
-        """Cancel the goal and hold the fingers where they are (keeping the squeeze)."""
+        """Cancel the goal and hold the fingers where they are now (docs/drivers.md).
+
+        The hold is the present position read now (with retries), never an older one. When
+        the servo cannot be read, fingers squeezing a book (a grasp in contact) keep their
+        current-bounded squeeze, since letting go would drop it; otherwise torque goes off.
+
+        Raises:
+            DriverError: the servo could not be read (the message says what was done).
+        """
+        squeezing = self._goal == "grasp" and self._in_contact()
         self._goal = None
         self._result = None
-        try:
-            self._read(check_alerts=False)
-        finally:
-            ticks = self.geometry.ticks(self._width_m)
-            self.bus.write(self.servo_id, ct.GOAL_POSITION.address, le(ticks, 4))
+        present = read_present_ticks(self.bus, [self.servo_id])
+        ticks = present.get(self.servo_id)
+        if ticks is not None:
+            self._width_m = self.geometry.width_m(ticks)
+            self.bus.sync_write(ct.GOAL_POSITION.address, {self.servo_id: le(ticks, 4)})
+            return
+        if squeezing:
+            raise DriverError(
+                "did not answer; the fingers keep squeezing the book at the grasp's current",
+                device="gripper",
+            )
+        self.bus.sync_write(ct.TORQUE_ENABLE.address, {self.servo_id: b"\x00"})
+        self._limp = True
+        raise DriverError("did not answer; torque switched off to stop it", device="gripper")
 
     def close(self) -> None:
         self.bus.detach()
@@ -212,6 +202,12 @@ class DynamixelGripper(Gripper):
         return apart and squeezing and abs(self._velocity_raw) <= 2
 
     def _send_goal(self, kind: str, width_m: float, bound_ma: float) -> None:
+        if self._limp:  # torque back on, holding where the fingers are now
+            self._read(check_alerts=False)
+            hold = le(self.geometry.ticks(self._width_m), 4)
+            self.bus.write(self.servo_id, ct.GOAL_POSITION.address, hold)
+            self.bus.write(self.servo_id, ct.TORQUE_ENABLE.address, b"\x01")
+            self._limp = False
         self._goal, self._goal_width_m, self._bound_ma = kind, width_m, bound_ma
         self._result = None
         self._deadline_s = self.clock.now() + self.motion_timeout_s
