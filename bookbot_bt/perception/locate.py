@@ -24,7 +24,7 @@ from bookbot_bt.perception.frames_check import check_frame
 from bookbot_bt.perception.fuse import resolve
 from bookbot_bt.perception.inclination import HALF_ROWS, SKIP_ROWS
 from bookbot_bt.perception.pose import BookPose
-from bookbot_bt.perception.seams import find_seams
+from bookbot_bt.perception.seams import ROWS_DOWN, find_seams
 from bookbot_bt.perception.sensor import SensorModel
 from bookbot_bt.perception.stripe import Stripe, extract_stripe
 
@@ -103,7 +103,7 @@ def analyse(
     # only the rows around the spines' stripe are undistorted (and differentiated)
     face_rows = np.concatenate([pixels[f.start : f.stop, 1] for f in faces])
     row0 = max(int(face_rows.min()) - BAND_ROWS, 0)
-    row1 = min(int(face_rows.max()) + BAND_ROWS + 1, sensor.height)
+    row1 = min(int(face_rows.max()) + max(BAND_ROWS, ROWS_DOWN + 2) + 1, sensor.height)
     band = sensor.undistort_rows(edge_frame, row0, row1)
     grad: NDArray[np.float32] = np.zeros((sensor.height, sensor.width), np.float32)
     grad[row0:row1] = cv2.Sobel(band, cv2.CV_32F, 1, 0, ksize=3)

@@ -5,8 +5,8 @@ Two books standing spine to spine at one depth may show the stripe no gap and no
 the books (the crack between the covers, their edges' shading), or a change of cover.
 Per spine face, the rectified laser-off image is sampled along lines through every stripe
 column at the face's own lean (the image slope of its outer edges: books touching along
-their length are parallel), over ``HALF_ROWS`` rows above and below the stripe (the rows
-next to it left out). The samples are averaged in ``SEGMENTS`` stretches of rows: a profile
+their length are parallel), over ``ROWS_UP`` rows above and ``ROWS_DOWN`` below the
+stripe (the rows next to it left out). The samples are averaged in ``SEGMENTS`` stretches of rows: a profile
 across the face per stretch, the paper's differentiation filter and Hough transform
 reduced to the one direction that matters.
 
@@ -31,10 +31,13 @@ from bookbot_bt.perception.boundaries import Face
 
 FloatArray = NDArray[np.float64]
 
-HALF_ROWS = 90
+#: Rows sampled above and below the stripe: a book's lower part (below the laser line,
+#: which runs about 90 mm above the board) carries no title on most spines.
+ROWS_UP = 60
+ROWS_DOWN = 150
 SKIP_ROWS = 8
 ROW_STEP = 2
-SEGMENTS = 4
+SEGMENTS = 6
 WIDTH_PX = 2
 #: No seam closer than this to a face's end or to another seam (the thinnest book is
 #: 6 mm), m.
@@ -66,8 +69,8 @@ def _profiles(
     (SEGMENTS, len(cols)); NaN where a stretch is off the image."""
     offsets = np.concatenate(
         [
-            np.arange(-HALF_ROWS, -SKIP_ROWS + 1, ROW_STEP),
-            np.arange(SKIP_ROWS, HALF_ROWS + 1, ROW_STEP),
+            np.arange(-ROWS_UP, -SKIP_ROWS + 1, ROW_STEP),
+            np.arange(SKIP_ROWS, ROWS_DOWN + 1, ROW_STEP),
         ]
     ).astype(np.float32)
     mapx = (cols[None, :] + slope * offsets[:, None]).astype(np.float32)
@@ -172,14 +175,14 @@ def find_seams(
         y_c = np.interp(centre, pc, py)
         dent_z = np.zeros(len(centre))
         broken = np.zeros(len(centre), bool)
-        maybe = np.nonzero((on >= 3) & ((lines >= on - 1) | steps))[0]
+        maybe = np.nonzero((on >= 4) & ((lines >= on - 1) | steps))[0]
         if len(maybe):
             dent_z[maybe], broken[maybe] = _dents(points, face, y_c[maybe])
         # a seam spans every stretch; a title, a rule or a panel only some of them
-        strong = (on >= 3) & (lines == on)
-        backed = (on >= 3) & (lines >= on - 1) & (zmed >= 2 * LINE_SIGMAS)
-        backed &= (dent_z >= DENT_SIGMAS + 1) | broken
-        stepped = (on >= 3) & steps & ((dent_z >= DENT_SIGMAS) | (step_score >= 2 * STEP_SIGMAS))
+        strong = (on >= 4) & (lines == on)
+        backed = (on >= 4) & (lines >= on - 1) & (zmed >= 2 * LINE_SIGMAS)
+        backed &= (dent_z >= DENT_SIGMAS + 2) | broken
+        stepped = (on >= 4) & steps & ((dent_z >= DENT_SIGMAS) | (step_score >= 2 * STEP_SIGMAS))
         evidence = np.where(strong | backed | stepped, score + step_score + 2.0 * dent_z, 0.0)
         chosen: list[int] = []
         for k in np.argsort(-evidence):
