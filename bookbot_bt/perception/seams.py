@@ -6,9 +6,9 @@ the books (the crack between the covers, their edges' shading), or a change of c
 Per spine face, the rectified laser-off image is sampled along lines through every stripe
 column at the face's own lean (the image slope of its outer edges: books touching along
 their length are parallel), over ``ROWS_UP`` rows above and ``ROWS_DOWN`` below the
-stripe (the rows next to it left out). The samples are averaged in ``SEGMENTS`` stretches of rows: a profile
-across the face per stretch, the paper's differentiation filter and Hough transform
-reduced to the one direction that matters.
+stripe (the rows next to it left out). The samples are averaged in ``SEGMENTS``
+stretches of rows: a profile across the face per stretch, the paper's differentiation
+filter and Hough transform reduced to the one direction that matters.
 
 A seam candidate is a column where a dark line (the profile's valley: the mean of its
 neighbours ``WIDTH_PX`` away minus itself) stands out of the face's noise in most
