@@ -129,12 +129,14 @@ def _errors(
 
 def _smallest_fit(err: FloatArray, noise2: FloatArray) -> NDArray[np.intp]:
     """Per row, a radius among those whose error is within the noise of the least one (a
-    short arc fits many): the best fitting, but no larger than the middle of that range."""
+    short arc fits many): the best fitting, but no larger than a third into that range
+    (chosen on shelves of three renderers: larger radii overshoot the edge)."""
     good = err <= 1.2 * err.min(axis=1, keepdims=True) + 4.0 * noise2
     first = np.argmax(good, axis=1)
     last = good.shape[1] - 1 - np.argmax(good[:, ::-1], axis=1)
     best = np.argmin(err, axis=1)
-    out: NDArray[np.intp] = np.minimum((first + last) // 2, np.maximum(best, first))
+    third = first + (last - first) // 3
+    out: NDArray[np.intp] = np.minimum(third, np.maximum(best, first))
     return out
 
 
