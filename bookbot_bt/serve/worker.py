@@ -202,6 +202,8 @@ class RobotWorker:
                 self.clock.advance(period_s)
             if not self.options.fast or not isinstance(self.clock, SimClock):
                 _sleep_until(deadline)
+            else:
+                time.sleep(0)  # let the web server's threads have the interpreter a moment
 
     def _obey(self, command: str, value: Any) -> bool:
         """Carry out one command; True when the worker must end."""
@@ -212,7 +214,7 @@ class RobotWorker:
             if active is not None and active.job is not None and active.job.request_id == value:
                 self._stop_active("cancelled by the reader", phase="cancelled")
         elif command == "halt":
-            self._stop_active(f"halted: {value}")
+            self._stop_active(value)
             self._publish_state(mode="halted", request_id=None, reason=value)
         elif command == "resume":
             with self._lock:
