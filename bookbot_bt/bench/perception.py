@@ -1,15 +1,18 @@
-"""`bookbot bench perception`: accuracy and speed of `locate_books` on rendered shelves.
+"""`bookbot bench perception`: accuracy and speed of `locate_books` on randomised shelves.
 
-For ``--scenes`` seeded random shelves (books A5 to A4, 12 to 50 mm thick, gaps of 0 to
-40 mm, leaning up to 25 degrees, rounded edges, titles, a ghost reflection in a third of
-the frames), seen from wavering scan poses, it scores both methods ("fit", the default,
-and "paper", with the laser-off frame; and "fit" on the laser frame alone) against the
-renderer's ground truth: recall, precision, boundary, lean and
-thickness errors (median, 95th percentile). It times `locate_books` per frame pair and
-the bare image passes it cannot avoid (undistorting both frames and one Sobel pass) in the
-same run, on one core (CPU time, OpenCV on one thread). It also measures the
-stripe-centre estimators on flat boards at known distances, on the distorted frame
-(points undistorted) and on undistorted frames.
+One row per variation factor (`bookbot_bt.perception.render.FACTORS`: spine profiles,
+seams, gaps, leans, fill, the board's ends, sizes, appearance, titles, exposure, stripe,
+ghosts, blur, lighting, noise, calibration error), each on ``--scenes`` shelves with that
+factor alone on, plus the nominal shelf (no factor) and the all-factors mix on
+``--mix-scenes`` shelves. Every row scores the default method against the renderer's
+ground truth: recall, precision, boundary, thickness and lean errors (median, 95th
+percentile). On the mix, the paper's method and the laser frame alone are scored too,
+and all three are timed per frame pair against the bare image passes they cannot avoid
+(undistorting both frames and one Sobel pass), in the same run, on one core (CPU time,
+OpenCV on one thread). Books whose stripe the frames do not show (black spines, burnt
+out white ones) are counted apart (``unlit``) and left out of recall. The shelves are
+drawn from ``np.random.default_rng([1000 + seed, row, i])``: seeds the tests never use.
+It also measures the stripe-centre estimators on flat boards at known distances.
 """
 
 from __future__ import annotations
@@ -20,11 +23,24 @@ import math
 import time
 from typing import Any
 
+BENCH_SEED_BASE = 1000
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--scenes", type=int, default=40, help="rendered shelves (default 40)")
+    parser.add_argument(
+        "--scenes", type=int, default=10, help="shelves per factor's row (default 10)"
+    )
+    parser.add_argument(
+        "--mix-scenes", type=int, default=40, help="shelves of the all-factors mix (default 40)"
+    )
     parser.add_argument("--seed", type=int, default=0, help="seed of the shelves (default 0)")
     parser.add_argument("--sensor", default=None, help="sensor file (default: the shipped one)")
+    parser.add_argument(
+        "--rows", default=None, help="comma-separated rows to run (default: every factor)"
+    )
+    parser.add_argument(
+        "--no-stripe-study", action="store_true", help="skip the stripe estimators' study"
+    )
 
 
 def _best_time(fn: Any, repeats: int = 3) -> float:
@@ -90,80 +106,124 @@ def _stripe_study(sensor: Any, seed: int) -> dict[str, Any]:
     return out
 
 
+METHODS = (("fit", "fit", True), ("paper", "paper", True), ("laser_only", "fit", False))
+MEASURES = (
+    ("recall", "{:.1%}", ">= 99%"),
+    ("precision", "{:.1%}", ">= 99%"),
+    ("boundary_median_mm", "{:.2f}", "<= 0.4"),
+    ("boundary_p95_mm", "{:.2f}", "<= 1.5"),
+    ("thickness_median_mm", "{:.2f}", "<= 0.8"),
+    ("thickness_p95_mm", "{:.2f}", "<= 2.5"),
+    ("lean_median_deg", "{:.2f}", "<= 0.5"),
+    ("lean_p95_deg", "{:.2f}", "<= 2"),
+)
+
+
+def _rows(args: argparse.Namespace) -> list[tuple[str, tuple[str, ...]]]:
+    from bookbot_bt.perception.render import FACTORS
+
+    rows = [("nominal", ()), *((name, (name,)) for name in FACTORS), ("all", tuple(FACTORS))]
+    if args.rows:
+        wanted = [r.strip() for r in args.rows.split(",") if r.strip()]
+        unknown = sorted(set(wanted) - {name for name, _ in rows})
+        if unknown:
+            raise SystemExit(f"bookbot bench perception: unknown row(s) {unknown}")
+        rows = [row for row in rows if row[0] in wanted]
+    return rows
+
+
 def run(args: argparse.Namespace) -> int:
     import cv2
     import numpy as np
 
     from bookbot_bt.config import DATA_DIR
     from bookbot_bt.perception import SensorModel, locate_books
-    from bookbot_bt.perception.evaluate import Score, bench_scene
-    from bookbot_bt.perception.render import ground_truth, render_pair
+    from bookbot_bt.perception.evaluate import Score, varied_frames
 
     cv2.setNumThreads(1)
     sensor = SensorModel.from_yaml(args.sensor or DATA_DIR / "sensor.yaml")
-    scores = {"fit": Score(), "paper": Score(), "laser_only": Score()}
-    times: dict[str, list[float]] = {m: [] for m in (*scores, "bare", "render")}
-    for i in range(max(args.scenes, 1)):
-        scene, T, options, rng = bench_scene(args.seed, i, sensor.width)
-        start = time.process_time()
-        laser, plain = render_pair(scene, T, sensor, rng, options)
-        times["render"].append(time.process_time() - start)
-        truths = ground_truth(scene, T, sensor)
-
-        def bare(laser: Any = laser, plain: Any = plain) -> None:
-            rect = sensor.undistort(plain)
-            sensor.undistort(laser)
-            cv2.Sobel(rect, cv2.CV_32F, 1, 0, ksize=3)
-
-        times["bare"].append(_best_time(bare))
-        for key, score in scores.items():
-            method = "fit" if key == "laser_only" else key
-            scene_image = None if key == "laser_only" else plain
-            score.add(locate_books(laser, sensor, scene_image, method=method), truths)
-            times[key].append(
-                _best_time(
-                    lambda m=method, a=laser, b=scene_image: locate_books(a, sensor, b, method=m)
-                )
+    report: dict[str, Any] = {"seed": args.seed, "rows": {}}
+    times: dict[str, list[float]] = {"bare": [], **{m: [] for m, _, _ in METHODS}}
+    for r, (name, factors) in enumerate(_rows(args)):
+        mix = name == "all"
+        count = max(args.mix_scenes if mix else args.scenes, 1)
+        scores = {m: Score() for m, _, _ in METHODS} if mix else {"fit": Score()}
+        for i in range(count):
+            laser, plain, truths, lit = varied_frames(
+                [BENCH_SEED_BASE + args.seed, r, i], factors, sensor
             )
-    bare_ms = float(np.median(times["bare"]) * 1e3)
-    report: dict[str, Any] = {
-        "scenes": args.scenes,
-        "seed": args.seed,
-        "bare_passes_ms": bare_ms,
-        "render_pair_ms": float(np.median(times["render"]) * 1e3),
-    }
-    for method, score in scores.items():
-        ms = float(np.median(times[method]) * 1e3)
-        report[method] = {**score.summary(), "ms_per_frame_pair": ms, "ratio_to_bare": ms / bare_ms}
-    report["stripe_estimators"] = _stripe_study(sensor, args.seed)
+            for key, method, with_plain in METHODS:
+                if key not in scores:
+                    continue
+                other = plain if with_plain else None
+                scores[key].add(locate_books(laser, sensor, other, method=method), truths, lit)
+                if mix:
+                    times[key].append(
+                        _best_time(
+                            lambda m=method, a=laser, b=other: locate_books(a, sensor, b, method=m)
+                        )
+                    )
+            if mix:
+
+                def bare(laser: Any = laser, plain: Any = plain) -> None:
+                    rect = sensor.undistort(plain)
+                    sensor.undistort(laser)
+                    cv2.Sobel(rect, cv2.CV_32F, 1, 0, ksize=3)
+
+                times["bare"].append(_best_time(bare))
+        report["rows"][name] = {
+            "factors": list(factors),
+            "scenes": count,
+            **{key: score.summary() for key, score in scores.items()},
+        }
+    if times["bare"]:
+        bare_ms = float(np.median(times["bare"]) * 1e3)
+        report["bare_passes_ms"] = bare_ms
+        for key, _, _ in METHODS:
+            ms = float(np.median(times[key]) * 1e3)
+            report["rows"]["all"][key].update(
+                {"ms_per_frame_pair": ms, "ratio_to_bare": ms / bare_ms}
+            )
+    if not args.no_stripe_study:
+        report["stripe_estimators"] = _stripe_study(sensor, args.seed)
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
-    print(f"perception on {args.scenes} rendered shelves (seed {args.seed}), one core")
-    print(f"  bare passes (undistort both frames + Sobel): {bare_ms:.2f} ms")
-    print(f"  render_pair: {report['render_pair_ms']:.1f} ms per frame pair")
-    rows = [
-        ("books fully in view", "books", "{:.0f}", None),
-        ("recall", "recall", "{:.1%}", ">= 98%"),
-        ("precision", "precision", "{:.1%}", ">= 98%"),
-        ("boundary error median (mm)", "boundary_median_mm", "{:.2f}", "<= 0.5"),
-        ("boundary error p95 (mm)", "boundary_p95_mm", "{:.2f}", "<= 1.5"),
-        ("lean error median (deg)", "lean_median_deg", "{:.2f}", "<= 0.5"),
-        ("lean error p95 (deg)", "lean_p95_deg", "{:.2f}", "<= 2"),
-        ("thickness error median (mm)", "thickness_median_mm", "{:.2f}", "<= 1"),
-        ("thickness error p95 (mm)", "thickness_p95_mm", "{:.2f}", None),
-        ("ms per frame pair", "ms_per_frame_pair", "{:.2f}", None),
-        ("ratio to the bare passes", "ratio_to_bare", "{:.2f}", "<= 4"),
-    ]
-    print(f"  {'measure':30} {'fit':>10} {'paper':>10} {'laser only':>11}   target")
-    for label, key, fmt, target in rows:
-        values = [fmt.format(report[m][key]) for m in scores]
-        print(f"  {label:30} {values[0]:>10} {values[1]:>10} {values[2]:>11}   {target or ''}")
-    print("  (fit and paper use the laser-off frame; laser only: method fit without it)")
-    print("  stripe estimators on flat boards: depth error median / p95 (mm), ms")
-    for name, figures in report["stripe_estimators"].items():
-        print(
-            f"    {name:22} {figures['depth_median_mm']:.3f} / {figures['depth_p95_mm']:.3f}"
-            f"   {figures['ms']:.2f} ms"
-        )
+    _print(report)
     return 0
+
+
+def _print(report: dict[str, Any]) -> None:
+    labels = ["recall", "prec.", "bnd med", "bnd p95", "thk med", "thk p95", "lean med", "p95"]
+    print(f"perception on randomised shelves (seed {report['seed']}), method fit (default)")
+    print(
+        f"  {'row':12} {'shelves':>7} {'books':>6} {'unlit':>5} "
+        + " ".join(f"{x:>8}" for x in labels)
+    )
+    for name, row in report["rows"].items():
+        fit = row["fit"]
+        values = " ".join(f"{fmt.format(fit[key]):>8}" for key, fmt, _ in MEASURES)
+        print(f"  {name:12} {row['scenes']:>7} {fit['books']:>6.0f} {fit['unlit']:>5.0f} {values}")
+    print("  (mm and deg; unlit: books whose stripe the frames do not show, left out of recall)")
+    print("  targets: " + ", ".join(f"{key} {target}" for key, _, target in MEASURES))
+    mix = report["rows"].get("all")
+    if mix and "paper" in mix:
+        print(
+            f"  the all-factors mix, three methods (bare passes {report['bare_passes_ms']:.2f} ms):"
+        )
+        print(f"    {'measure':22} {'fit':>10} {'paper':>10} {'laser only':>11}")
+        for key, fmt, _ in (
+            *MEASURES,
+            ("ms_per_frame_pair", "{:.2f}", ""),
+            ("ratio_to_bare", "{:.2f}", ""),
+        ):
+            cells = [fmt.format(mix[m][key]) for m, _, _ in METHODS]
+            print(f"    {key:22} {cells[0]:>10} {cells[1]:>10} {cells[2]:>11}")
+        print("    (fit and paper use the laser-off frame; laser only: method fit without it)")
+    if "stripe_estimators" in report:
+        print("  stripe estimators on flat boards: depth error median / p95 (mm), ms")
+        for name, figures in report["stripe_estimators"].items():
+            print(
+                f"    {name:22} {figures['depth_median_mm']:.3f} / {figures['depth_p95_mm']:.3f}"
+                f"   {figures['ms']:.2f} ms"
+            )

@@ -4,6 +4,10 @@ A true book that is fully in view is found when a non-partial located book cover
 than half of the narrower of the two; a located non-partial book that covers no fully
 visible true book is a phantom. Edges hidden from the camera by a protruding neighbour
 are left out of the boundary and thickness errors (SENSOR.md).
+
+A book the stripe does not measure (it is missing on a black spine or burnt out on a
+white one: :func:`stripe_seen` on the frames) may be skipped or flagged: it is left out of
+recall, and a located book over it is no phantom; its count is reported (``unlit``).
 """
 
 from __future__ import annotations
@@ -11,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -35,20 +40,33 @@ class Score:
     found: int = 0
     reported: int = 0
     phantoms: int = 0
+    unlit: int = 0
     boundary_m: list[float] = field(default_factory=list)
     lean_rad: list[float] = field(default_factory=list)
     thickness_m: list[float] = field(default_factory=list)
 
-    def add(self, books: Sequence[BookPose], truths: Sequence[BookTruth]) -> None:
-        """Score one frame's located books against its truth."""
-        whole = [t for t in truths if not t.partial]
+    def add(
+        self,
+        books: Sequence[BookPose],
+        truths: Sequence[BookTruth],
+        lit: Sequence[bool] | None = None,
+    ) -> None:
+        """Score one frame's located books against its truth; ``lit`` (per truth) says
+        which books the stripe measures (default: all)."""
+        seen = [True] * len(truths) if lit is None else list(lit)
+        dark = [t for t, ok in zip(truths, seen, strict=True) if not t.partial and not ok]
+        whole = [t for t, ok in zip(truths, seen, strict=True) if not t.partial and ok]
         mine = [b for b in books if not b.partial]
         self.truths += len(whole)
-        self.reported += len(mine)
+        self.unlit += len(dark)
         for book in mine:
-            if not any(
-                _overlap((book.y_left, book.y_right), (t.y_left, t.y_right)) > 0.5 for t in whole
+            span = (book.y_left, book.y_right)
+            if any(_overlap(span, (t.y_left, t.y_right)) > 0.5 for t in dark) and not any(
+                _overlap(span, (t.y_left, t.y_right)) > 0.5 for t in whole
             ):
+                continue  # over a book the stripe does not measure: not scored
+            self.reported += 1
+            if not any(_overlap(span, (t.y_left, t.y_right)) > 0.5 for t in whole):
                 self.phantoms += 1
         for truth in whole:
             span = (truth.y_left, truth.y_right)
@@ -82,6 +100,7 @@ class Score:
             "recall": self.recall,
             "precision": self.precision,
             "books": float(self.truths),
+            "unlit": float(self.unlit),
             "boundary_median_mm": q(self.boundary_m, 50, 1e3),
             "boundary_p95_mm": q(self.boundary_m, 95, 1e3),
             "lean_median_deg": q(self.lean_rad, 50, 180 / math.pi),
@@ -108,3 +127,45 @@ def bench_scene(
         ghost_cols=(c0, c0 + 120),
     )
     return scene, T, options, rng
+
+
+def stripe_seen(
+    truths: Sequence[BookTruth], laser: np.ndarray, plain: np.ndarray, *, min_diff: int = 20
+) -> list[bool]:
+    """Per true book: whether the frames show its stripe (method-independent): over the
+    middle half of its spine at the laser line, in at least half of the columns the laser
+    frame exceeds the laser-off frame by ``min_diff`` grey levels within 8 rows, and the
+    laser-off frame is below saturation (254)."""
+    h, w = laser.shape
+    out = []
+    diff = laser.astype(np.int16) - plain.astype(np.int16)
+    for t in truths:
+        c0, c1 = sorted((t.col_left, t.col_right))
+        cols = np.arange(int(c0 + 0.25 * (c1 - c0)), int(c1 - 0.25 * (c1 - c0)) + 1)
+        cols = cols[(cols >= 0) & (cols < w)]
+        r = round(t.row)
+        if len(cols) == 0 or not 8 <= r < h - 8:
+            out.append(False)
+            continue
+        window = slice(r - 8, r + 9)
+        lit = diff[window, cols].max(axis=0) >= min_diff
+        burnt = plain[window, cols].max(axis=0) >= 254
+        out.append(bool(np.mean(lit & ~burnt) >= 0.5))
+    return out
+
+
+def varied_frames(
+    seed: Sequence[int] | int, factors: Sequence[str], sensor: Any
+) -> tuple[np.ndarray, np.ndarray, list[BookTruth], list[bool]]:
+    """One randomised frame pair with ``factors`` (render.FACTORS) on, drawn from
+    ``np.random.default_rng(seed)``: laser and laser-off frames, the truth, and which
+    true books the stripe measures (:func:`stripe_seen`)."""
+    from bookbot_bt.perception.render import RenderVariation, varied_shelf, varied_view
+
+    rng = np.random.default_rng(seed)
+    variation = RenderVariation.sample(rng, factors)
+    scene = varied_shelf(rng, factors)
+    T = varied_view(rng, scene, factors)
+    laser, plain = variation.render(scene, T, sensor, rng)
+    truths = variation.ground_truth(scene, T, sensor)
+    return laser, plain, truths, stripe_seen(truths, laser, plain)

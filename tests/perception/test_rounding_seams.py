@@ -1,0 +1,106 @@
+"""The new boundary steps on small synthetic inputs with known answers: each edge's
+rounding from the stripe's arc, seams in the laser-off frame, grooves' bottoms."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from bookbot_bt.perception.boundaries import fit_face
+from bookbot_bt.perception.fuse import resolve
+from bookbot_bt.perception.rounding import fit_rounding
+from bookbot_bt.perception.seams import find_seams
+
+
+def _face_points(
+    radius_m: float, lean: float, rng: np.random.Generator, fade_deg: float = 60.0
+) -> tuple[np.ndarray, float, float]:
+    """Stripe points across a 30 mm spine whose edges are rounded with ``radius_m``, the
+    stripe fading at ``fade_deg`` on each arc; its true edges' y (left, right)."""
+    stretch = 1.0 / math.cos(lean)
+    left, width = 0.03, 0.03 * stretch
+    lost = radius_m * (1.0 - math.sin(math.radians(fade_deg))) * stretch
+    y = np.arange(left - lost, left - width + lost, -5e-4)
+    d_left = (left - y) / stretch
+    d_right = (y - (left - width)) / stretch
+    depth = np.zeros_like(y)
+    for d in (d_left, d_right):
+        k = np.clip(radius_m - d, 0.0, radius_m)
+        depth += radius_m - np.sqrt(np.maximum(radius_m**2 - k**2, 0.0))
+    x = 0.25 + depth + rng.normal(0.0, 3e-5, len(y))
+    return np.column_stack([x, y, np.zeros_like(y)]), left, left - width
+
+
+@pytest.mark.parametrize("radius_m", [0.0, 0.002, 0.004, 0.006])
+@pytest.mark.parametrize("lean", [0.0, 0.4])
+def test_the_rounding_of_both_edges_is_measured_from_the_arc(radius_m: float, lean: float) -> None:
+    rng = np.random.default_rng(4)
+    points, y_left, y_right = _face_points(radius_m, lean, rng)
+    face = fit_face(points, 0, len(points))
+    left, right = fit_rounding(points, [face], np.array([lean]))
+    assert abs(points[0, 1] + left.offset_m[0] - y_left) < 6e-4
+    assert abs(points[-1, 1] - right.offset_m[0] - y_right) < 6e-4
+    assert abs(left.radius_m[0] - radius_m) < 2.6e-3
+    if radius_m == 0.0:
+        assert not left.bent[0] and left.radius_m[0] == 0.0
+
+
+def _seam_image(col: float, slope: float, depth_grey: float) -> np.ndarray:
+    """A 440 x 512 float frame: two covers meeting along a dark line through (col, 240)
+    with d col / d row = slope, ``depth_grey`` darker than the covers, 1.5 px wide."""
+    rows, cols = np.mgrid[0:440, 0:512].astype(np.float64)
+    line = col + slope * (rows - 240.0)
+    image = np.where(cols < line, 110.0, 100.0)
+    image -= depth_grey * np.exp(-0.5 * ((cols - line) / 0.9) ** 2)
+    image += np.random.default_rng(0).normal(0, 1.0, image.shape)
+    return image.astype(np.float32)
+
+
+def _stripe(c0: float, c1: float) -> tuple[np.ndarray, np.ndarray]:
+    """Stripe pixels along row 240 and points on a flat face 0.25 m away (fx 490)."""
+    cols = np.arange(c0, c1, 1.0)
+    y = -(cols - 256.0) / 490.0 * 0.25
+    points = np.column_stack([np.full_like(y, 0.25), y, np.zeros_like(y)])
+    points[:, 0] += np.random.default_rng(1).normal(0, 2e-5, len(y))
+    return np.column_stack([cols, np.full_like(cols, 240.0)]), points
+
+
+@pytest.mark.parametrize("slope", [0.0, math.tan(math.radians(20.0))])
+def test_a_seam_of_known_contrast_and_angle_splits_a_face(slope: float) -> None:
+    pixels, points = _stripe(150.0, 330.0)
+    face = fit_face(points, 0, len(points))
+    image = _seam_image(241.3, slope, 12.0)
+    (seam,) = find_seams(image, 0, points, pixels, [face], np.array([slope]), 490.0)
+    assert abs(seam.col - 241.3) < 0.5
+    assert abs(seam.y_m - (-(241.3 - 256.0) / 490.0 * 0.25)) < 3e-4
+    assert 0.5 < seam.confidence <= 1.0
+    # at the wrong angle the line does not run along the samples: no seam
+    assert find_seams(image, 0, points, pixels, [face], np.array([slope + 0.4]), 490.0) == []
+
+
+def test_a_print_over_part_of_the_height_is_no_seam() -> None:
+    pixels, points = _stripe(150.0, 330.0)
+    face = fit_face(points, 0, len(points))
+    image = np.full((440, 512), 105.0, np.float32)
+    image[120:300, 240:242] = 60.0  # a rule over part of the spine (no title below it)
+    image += np.random.default_rng(2).normal(0, 1.0, image.shape).astype(np.float32)
+    assert find_seams(image, 0, points, pixels, [face], np.array([0.0]), 490.0) == []
+    image[300:440, 240:242] = 60.0  # the same line down to the board: a seam
+    assert len(find_seams(image, 0, points, pixels, [face], np.array([0.0]), 490.0)) == 1
+
+
+def test_touching_rounded_edges_meet_at_the_grooves_bottom() -> None:
+    y = np.arange(0.02, -0.02, -5e-4)
+    bottom = -0.00037
+    x = 0.25 + np.maximum(0.0, 0.003 - np.abs(y - bottom) * 1.0) ** 2 / 0.003 * 0.5
+    points = np.column_stack([x, y, np.zeros_like(y)])
+    k = int(np.argmax(x))
+    faces = [fit_face(points, 0, k), fit_face(points, k + 1, len(y))]
+    out, ends = resolve(points, faces, [])
+    assert len(out) == 2
+    assert ends.kind_right[0] == "groove" and ends.kind_left[1] == "groove"
+    assert abs(ends.fixed_right[0] - bottom) < 2e-4
+    assert ends.fixed_right[0] == ends.fixed_left[1]
+    assert 0.5 < ends.confidence_right[0] <= 1.0
