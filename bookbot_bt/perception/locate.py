@@ -32,6 +32,8 @@ FloatArray = NDArray[np.float64]
 METHODS = ("fit", "paper")
 BORDER_PX = 4
 STRIPE_BORDER_PX = 12
+#: A stripe column counts when the laser frame exceeds the cover by this many grey levels.
+MIN_CONTRAST = 20
 #: Rows undistorted above and below the spines' stripe: the seams' lines and the edge
 #: fits read no further.
 BAND_ROWS = 96
@@ -90,6 +92,11 @@ def analyse(
         pixels = sensor.undistort_pixels(np.column_stack([stripe.cols, stripe.rows]))
     points = sensor.triangulate(pixels)
     ok = np.isfinite(points[:, 0]) & (points[:, 0] > 0.03) & (points[:, 0] < 3.0)
+    # a stripe too faint against its cover, or on a burnt-out cover, is no measurement
+    usable = (stripe.contrast >= MIN_CONTRAST) & ~stripe.burnt
+    dropped_cols = stripe.cols[~usable]
+    dropped_burnt = stripe.burnt[~usable]
+    ok &= usable
     order = np.argsort(-points[ok, 1], kind="stable")
     points, pixels = points[ok][order], pixels[ok][order]
     stripe_cols = stripe.cols[ok][order]
@@ -154,6 +161,14 @@ def analyse(
     gap_r = np.array([k == "gap" for k in ends.kind_right])
     conf_l = np.where(gap_l, support_l if method == "fit" else 1.0, ends.confidence_left)
     conf_r = np.where(gap_r, support_r if method == "fit" else 1.0, ends.confidence_right)
+    flags = []
+    for i in range(n):
+        lo, hi = stripe_cols[starts[i]], stripe_cols[stops[i]]
+        near_face = (dropped_cols >= lo - 3) & (dropped_cols <= hi + 3)
+        if not near_face.any():
+            flags.append("ok")
+        else:
+            flags.append("saturated" if dropped_burnt[near_face].any() else "weak")
     books = []
     for i, face in enumerate(faces):
         y_mid = 0.5 * (y_left[i] + y_right[i])
@@ -180,6 +195,7 @@ def analyse(
                 confidence_right=float(conf_r[i]),
                 radius_left_m=float(edges.radius_left[i]),
                 radius_right_m=float(edges.radius_right[i]),
+                stripe=flags[i],
             )
         )
     return Perception(tuple(books), stripe, pixels, points, tuple(faces), edges.lines)

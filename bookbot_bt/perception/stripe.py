@@ -24,7 +24,7 @@ that share is strong (dark covers keep the laser frame alone below the threshold
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
@@ -37,6 +37,8 @@ HALF_WINDOW = 4
 #: keep the laser frame alone below the threshold).
 MIN_DIFF = 40
 MIN_RATIO = 0.8
+#: A cover at this grey level in the laser-off frame is burnt out: no stripe on it counts.
+BURNT_LEVEL = 250
 
 
 @dataclass(frozen=True)
@@ -47,11 +49,17 @@ class Stripe:
         cols: the image columns (px) with a stripe, increasing.
         rows: the stripe's centre row in each (sub-pixel, px).
         peak: the brightest laser-frame grey level there.
+        contrast: how far the laser frame exceeds the cover's own level there (the
+            laser-off frame, or the flanks beside the stripe), grey levels.
+        burnt: the cover itself is at full scale there (laser-off frame), so the stripe
+            cannot be told from it.
     """
 
     cols: NDArray[np.float64]
     rows: NDArray[np.float64]
     peak: NDArray[np.float64]
+    contrast: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    burnt: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, bool))
 
     def __len__(self) -> int:
         return len(self.cols)
@@ -91,6 +99,8 @@ def extract_stripe(
         ratio = diff / np.maximum(plain[idx, cols[None, :]].astype(np.float64), 8.0)
         found |= (diff.max(axis=0) >= MIN_DIFF) & (ratio.max(axis=0) >= MIN_RATIO)
         win_all = ratio
+        contrast = diff.max(axis=0)
+        burnt = plain[idx, cols[None, :]].max(axis=0) >= BURNT_LEVEL
     else:
         # no laser-off frame: the cover's level beside the stripe in the same column
         flank = np.arange(HALF_WINDOW + 2, HALF_WINDOW + 6)
@@ -102,6 +112,8 @@ def extract_stripe(
         ratio = diff / np.maximum(background[None, :], 8.0)
         found |= (diff.max(axis=0) >= MIN_DIFF) & (ratio.max(axis=0) >= MIN_RATIO)
         win_all = diff
+        contrast = diff.max(axis=0)
+        burnt = background >= BURNT_LEVEL
     if not found.any():
         empty = np.zeros(0)
         return Stripe(_read_only(empty), _read_only(empty.copy()), _read_only(empty.copy()))
@@ -128,8 +140,12 @@ def extract_stripe(
             shift = np.clip(shift, -1.0, 1.0)
         centre = k + shift
     rows = base + centre
+    burnt_found = np.asarray(burnt[found], bool)
+    burnt_found.setflags(write=False)
     return Stripe(
         _read_only(cols[found].astype(np.float64)),
         _read_only(rows.astype(np.float64)),
         _read_only(peak[found]),
+        _read_only(np.asarray(contrast[found], np.float64)),
+        burnt_found,
     )
