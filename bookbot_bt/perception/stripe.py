@@ -32,6 +32,10 @@ from numpy.typing import NDArray
 
 ESTIMATORS = ("cog", "gauss", "parabola", "peak")
 HALF_WINDOW = 4
+#: The flat top of a wide stripe: rows within PLATEAU_ROWS of the peak whose summed signal
+#: reaches PLATEAU_SHARE of it.
+PLATEAU_ROWS = 10
+PLATEAU_SHARE = 0.9
 #: With a laser-off frame, a column also has a stripe where laser minus laser-off reaches
 #: MIN_DIFF grey levels and MIN_RATIO times the laser-off level (dark covers and titles
 #: keep the laser frame alone below the threshold).
@@ -86,6 +90,15 @@ def extract_stripe(
     summed = cv2.boxFilter(signal, cv2.CV_32F, (1, 5), normalize=False)
     peak_rows = np.argmax(summed, axis=0)
     cols = np.arange(width)
+    # a wide or burnt-out stripe has a flat top: argmax finds its first row, so the
+    # window moves to the middle of the run of rows near the top
+    reach = np.arange(-PLATEAU_ROWS, PLATEAU_ROWS + 1)
+    near_rows = np.clip(peak_rows[None, :] + reach[:, None], 0, height - 1)
+    top = summed[peak_rows, cols]
+    flat = summed[near_rows, cols[None, :]] >= PLATEAU_SHARE * top[None, :]
+    up = np.cumprod(flat[PLATEAU_ROWS::-1], axis=0).sum(axis=0) - 1
+    down = np.cumprod(flat[PLATEAU_ROWS:], axis=0).sum(axis=0) - 1
+    peak_rows = np.clip(peak_rows + (down - up) // 2, 0, height - 1)
     lo = np.clip(peak_rows - HALF_WINDOW, 0, height - 2 * HALF_WINDOW - 1)
     offsets = np.arange(2 * HALF_WINDOW + 1)
     idx = lo[None, :] + offsets[:, None]  # (window, width)
