@@ -32,6 +32,9 @@ from bookbot_bt.perception.seams import Seam
 
 FloatArray = NDArray[np.float64]
 KINDS = ("gap", "groove", "seam", "border")
+#: The widest groove: the two faces' facing ends at most this far apart (touching edges
+#: of up to 6 mm radius leave about 2 mm between the stripe's last points), m.
+GROOVE_SPAN_M = 0.004
 
 
 @dataclass(frozen=True)
@@ -97,6 +100,8 @@ def resolve(points: FloatArray, faces: list[Face], seams: list[Seam]) -> tuple[l
         left, right = out[i], out[i + 1]
         if right.start - left.stop != 1 or kr[i] == "seam":
             continue
+        if points[left.stop - 1, 1] - points[right.start, 1] > GROOVE_SPAN_M:
+            continue  # not touching: something far is seen between them
         k = left.stop
         y_b, dent = _groove_bottom(points, k)
         behind = points[k, 0] - max(left.depth_at(points[k, 1]), right.depth_at(points[k, 1]))
