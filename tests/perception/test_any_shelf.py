@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -25,9 +23,7 @@ from bookbot_bt.perception.render import (
     scan_pose,
     translation,
 )
-
-sys.path.insert(0, str(Path(__file__).parent))
-import independent_renderer as independent  # noqa: E402
+from tests.perception import independent_renderer as independent
 
 #: Factors whose errors no method can remove from one frame pair: a wrong calibration
 #: moves every point (fx off by 1 % moves y by 1 %).
