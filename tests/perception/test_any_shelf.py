@@ -99,7 +99,7 @@ def test_a_black_spine_is_skipped_and_its_neighbours_kept(sensor: SensorModel) -
 
 
 def test_poses_carry_boundary_kinds_confidences_and_radii(sensor: SensorModel) -> None:
-    laser, plain, truths, _ = varied_frames([8, 0], ("seams",), sensor)
+    laser, plain, _, _ = varied_frames([8, 0], ("seams",), sensor)
     books = locate_books(laser, sensor, plain)
     assert books
     kinds = {b.kind_left for b in books} | {b.kind_right for b in books}
