@@ -187,6 +187,7 @@ def fit_edges(
     fixed_left: FloatArray | None = None,
     fixed_right: FloatArray | None = None,
     rough: bool = False,
+    lines_from: Edges | None = None,
 ) -> Edges:
     """Corrected edges and edge-line leans of the faces (method "fit").
 
@@ -194,7 +195,11 @@ def fit_edges(
     seam seen in the image): those ends take that y and get no rounding correction.
     ``rough`` skips the second rounding fit (with the leans): enough for the lines'
     slopes and support, which the seams and the joining of broken stripes use.
+    ``lines_from`` (edges of the same faces) reuses their lines and leans: only the edges'
+    places are fitted again.
     """
+    if lines_from is not None and len(lines_from.lean) == len(faces):
+        return _place(points, faces, sensor, edge_radius_m, lines_from, fixed_left, fixed_right)
     n = len(faces)
     y_l, y_r, x_l, x_r = _ends(points, faces)
     d_l = x_l - np.array([f.depth_at(y) for f, y in zip(faces, y_l, strict=True)])
@@ -250,6 +255,45 @@ def fit_edges(
         rad_r,
         img[:n],
         img[n:],
+    )
+
+
+def _place(
+    points: FloatArray,
+    faces: list[Face],
+    sensor: SensorModel,
+    edge_radius_m: float | None,
+    lines: Edges,
+    fixed_left: FloatArray | None,
+    fixed_right: FloatArray | None,
+) -> Edges:
+    """The edges of faces whose lines and leans are known (``lines``)."""
+    n = len(faces)
+    y_l, y_r, x_l, x_r = _ends(points, faces)
+    d_l = x_l - np.array([f.depth_at(y) for f, y in zip(faces, y_l, strict=True)])
+    d_r = x_r - np.array([f.depth_at(y) for f, y in zip(faces, y_r, strict=True)])
+    fix_l = np.full(n, np.nan) if fixed_left is None else np.asarray(fixed_left, np.float64)
+    fix_r = np.full(n, np.nan) if fixed_right is None else np.asarray(fixed_right, np.float64)
+    off_l, off_r, rad_l, rad_r = _offsets(points, faces, lines.lean, edge_radius_m, d_l, d_r)
+    y_left = np.where(np.isnan(fix_l), y_l + off_l, fix_l)
+    y_right = np.where(np.isnan(fix_r), y_r - off_r, fix_r)
+    for i in range(n - 1):  # corrected neighbours must not overlap
+        if y_right[i] < y_left[i + 1]:
+            y_right[i] = y_left[i + 1] = 0.5 * (y_right[i] + y_left[i + 1])
+    return Edges(
+        y_left,
+        y_right,
+        lines.lean,
+        anchors(sensor, faces, y_left),
+        anchors(sensor, faces, y_right),
+        lines.lines,
+        lines.support_left,
+        lines.support_right,
+        lines.slope,
+        rad_l,
+        rad_r,
+        lines.image_left,
+        lines.image_right,
     )
 
 

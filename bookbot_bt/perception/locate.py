@@ -123,6 +123,7 @@ def analyse(
         seam_band = band.astype(np.float32)
         seam_band[~sensor.rectified_valid()[row0:row1]] = np.nan
         seams = find_seams(seam_band, row0, points, pixels, faces, edges.slope, sensor.fx)
+        before = len(faces)
         faces, ends = resolve(points, faces, seams)
         edges = fit_edges(
             points,
@@ -132,6 +133,7 @@ def analyse(
             edge_radius_m,
             fixed_left=ends.fixed_left,
             fixed_right=ends.fixed_right,
+            lines_from=edges if len(faces) == before else None,
         )
     else:
         edges = paper_edges(points, faces, sensor, grad)
