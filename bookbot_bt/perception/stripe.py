@@ -24,7 +24,7 @@ that share is strong (dark covers keep the laser frame alone below the threshold
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
@@ -32,11 +32,17 @@ from numpy.typing import NDArray
 
 ESTIMATORS = ("cog", "gauss", "parabola", "peak")
 HALF_WINDOW = 4
+#: The flat top of a wide stripe: rows within PLATEAU_ROWS of the peak whose summed signal
+#: reaches PLATEAU_SHARE of it.
+PLATEAU_ROWS = 10
+PLATEAU_SHARE = 0.9
 #: With a laser-off frame, a column also has a stripe where laser minus laser-off reaches
 #: MIN_DIFF grey levels and MIN_RATIO times the laser-off level (dark covers and titles
 #: keep the laser frame alone below the threshold).
 MIN_DIFF = 40
 MIN_RATIO = 0.8
+#: A cover at this grey level in the laser-off frame is burnt out: no stripe on it counts.
+BURNT_LEVEL = 250
 
 
 @dataclass(frozen=True)
@@ -47,11 +53,17 @@ class Stripe:
         cols: the image columns (px) with a stripe, increasing.
         rows: the stripe's centre row in each (sub-pixel, px).
         peak: the brightest laser-frame grey level there.
+        contrast: how far the laser frame exceeds the cover's own level there (the
+            laser-off frame, or the flanks beside the stripe), grey levels.
+        burnt: the cover itself is at full scale there (laser-off frame), so the stripe
+            cannot be told from it.
     """
 
     cols: NDArray[np.float64]
     rows: NDArray[np.float64]
     peak: NDArray[np.float64]
+    contrast: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    burnt: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, bool))
 
     def __len__(self) -> int:
         return len(self.cols)
@@ -78,6 +90,15 @@ def extract_stripe(
     summed = cv2.boxFilter(signal, cv2.CV_32F, (1, 5), normalize=False)
     peak_rows = np.argmax(summed, axis=0)
     cols = np.arange(width)
+    # a wide or burnt-out stripe has a flat top: argmax finds its first row, so the
+    # window moves to the middle of the run of rows near the top
+    reach = np.arange(-PLATEAU_ROWS, PLATEAU_ROWS + 1)
+    near_rows = np.clip(peak_rows[None, :] + reach[:, None], 0, height - 1)
+    top = summed[peak_rows, cols]
+    flat = summed[near_rows, cols[None, :]] >= PLATEAU_SHARE * top[None, :]
+    up = np.cumprod(flat[PLATEAU_ROWS::-1], axis=0).sum(axis=0) - 1
+    down = np.cumprod(flat[PLATEAU_ROWS:], axis=0).sum(axis=0) - 1
+    peak_rows = np.clip(peak_rows + (down - up) // 2, 0, height - 1)
     lo = np.clip(peak_rows - HALF_WINDOW, 0, height - 2 * HALF_WINDOW - 1)
     offsets = np.arange(2 * HALF_WINDOW + 1)
     idx = lo[None, :] + offsets[:, None]  # (window, width)
@@ -91,6 +112,8 @@ def extract_stripe(
         ratio = diff / np.maximum(plain[idx, cols[None, :]].astype(np.float64), 8.0)
         found |= (diff.max(axis=0) >= MIN_DIFF) & (ratio.max(axis=0) >= MIN_RATIO)
         win_all = ratio
+        contrast = diff.max(axis=0)
+        burnt = plain[idx, cols[None, :]].max(axis=0) >= BURNT_LEVEL
     else:
         # no laser-off frame: the cover's level beside the stripe in the same column
         flank = np.arange(HALF_WINDOW + 2, HALF_WINDOW + 6)
@@ -102,6 +125,8 @@ def extract_stripe(
         ratio = diff / np.maximum(background[None, :], 8.0)
         found |= (diff.max(axis=0) >= MIN_DIFF) & (ratio.max(axis=0) >= MIN_RATIO)
         win_all = diff
+        contrast = diff.max(axis=0)
+        burnt = background >= BURNT_LEVEL
     if not found.any():
         empty = np.zeros(0)
         return Stripe(_read_only(empty), _read_only(empty.copy()), _read_only(empty.copy()))
@@ -128,8 +153,12 @@ def extract_stripe(
             shift = np.clip(shift, -1.0, 1.0)
         centre = k + shift
     rows = base + centre
+    burnt_found = np.asarray(burnt[found], bool)
+    burnt_found.setflags(write=False)
     return Stripe(
         _read_only(cols[found].astype(np.float64)),
         _read_only(rows.astype(np.float64)),
         _read_only(peak[found]),
+        _read_only(np.asarray(contrast[found], np.float64)),
+        burnt_found,
     )
