@@ -20,6 +20,9 @@ from bookbot_bt.bench.suite import Suite
 SPINE_HEIGHT_M = 0.11
 #: "Thin": stacks of two books are injected on books up to this thick, m.
 THIN_M = 0.025
+#: A neighbour taken instead must fit the fingers opened for the target: at most this
+#: thicker than it, m.
+FITS_M = 0.004
 
 
 @dataclass(frozen=True)
@@ -102,6 +105,10 @@ def _candidates(
             continue
         neighbours = [books[j] for j in (i - 1, i + 1) if 0 <= j < len(books)]
         if fault in ("stack", "neighbour") and not neighbours:
+            continue
+        if fault == "neighbour" and not any(
+            n.thickness_m <= book.thickness_m + FITS_M for n in neighbours
+        ):
             continue
         if fault == "stack" and not (
             book.thickness_m <= THIN_M and any(n.thickness_m <= THIN_M for n in neighbours)
