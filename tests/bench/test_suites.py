@@ -67,3 +67,36 @@ def test_an_unknown_suite_lists_the_shipped_ones() -> None:
         load_suite("nosuch")
     with pytest.raises(ConfigError):
         parse_suite(["not", "a", "mapping"])
+
+
+def test_the_bench_refuses_a_bad_suite_with_exit_status_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import argparse
+
+    from bookbot_bt.bench import fetch_book
+
+    parser = argparse.ArgumentParser()
+    fetch_book.add_arguments(parser)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("suite: bad\ntargets: {boards: [-1]}\n")
+    for suite in ("nosuch", str(bad)):
+        args = parser.parse_args(["--suite", suite, "--trials", "1"])
+        args.json = False
+        assert fetch_book.run(args) == 2
+    assert "targets.boards" in capsys.readouterr().err
+    args = parser.parse_args(["--trials", "0"])
+    args.json = False
+    assert fetch_book.run(args) == 2
+
+
+def test_every_suite_and_mode_gets_clean_and_fault_trials_on_shared_seeds() -> None:
+    from bookbot_bt.bench.fetch_book import work_of
+
+    paper = load_suite("paper")
+    work = work_of([paper], 8, 100, [True, False], None)
+    clean = [(seed, verify) for _, seed, verify, fault, _ in work if not fault]
+    faulty = [(seed, fault) for _, seed, verify, fault, _ in work if fault and verify]
+    assert sorted(s for s, v in clean if v) == sorted(s for s, v in clean if not v)
+    assert [s for s, _ in faulty] == [108, 109]  # their own seeds, after the clean ones
+    assert [f for _, f in faulty] == ["stack", "neighbour"]
