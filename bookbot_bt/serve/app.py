@@ -8,10 +8,10 @@ the live streams.
 
 from __future__ import annotations
 
-from pathlib import Path
+from pathlib import Path as FilePath
 from typing import Annotated, Any
 
-from fastapi import FastAPI, Query, Request, Response
+from fastapi import FastAPI, Path, Query, Request, Response
 from fastapi.responses import FileResponse, JSONResponse, StreamingResponse
 from fastapi.staticfiles import StaticFiles
 
@@ -22,7 +22,10 @@ from bookbot_bt.serve.limits import BodyLimit
 from bookbot_bt.serve.render import map_json, request_json
 from bookbot_bt.serve.service import Service, ServiceError
 
-STATIC = Path(__file__).with_name("static")
+STATIC = FilePath(__file__).with_name("static")
+
+#: An id in a path: a positive SQLite integer (anything else is 422).
+Id = Annotated[int, Path(ge=1, le=2**63 - 1)]
 
 #: Longest search text (characters) and the page size limits of the catalogue.
 MAX_QUERY_CHARS = 200
@@ -90,7 +93,7 @@ def create_app(service: Service, operator_token: str) -> Any:
         return {"items": items}
 
     @app.get("/api/requests/{request_id}")
-    def one_request(request_id: int, request: Request) -> dict[str, Any]:
+    def one_request(request_id: Id, request: Request) -> dict[str, Any]:
         found = store.request(request_id)
         if found is None:
             raise ServiceError(404, f"no request {request_id}")
@@ -100,7 +103,7 @@ def create_app(service: Service, operator_token: str) -> Any:
         )
 
     @app.delete("/api/requests/{request_id}")
-    def cancel(request_id: int, request: Request) -> dict[str, Any]:
+    def cancel(request_id: Id, request: Request) -> dict[str, Any]:
         if auth.is_operator(operator_token, request):
             done = service.cancel(request_id, None, operator=True)
             return request_json(done, None, operator=True)
@@ -131,7 +134,7 @@ def create_app(service: Service, operator_token: str) -> Any:
         return service.view_json(view)
 
     @app.get("/api/views/{view_id}.png")
-    def view_image(view_id: int) -> Response:
+    def view_image(view_id: Id) -> Response:
         view = service.view(view_id)
         if view is None:
             raise ServiceError(404, f"no view {view_id} (views kept: {service.kept_views()})")

@@ -52,8 +52,8 @@ def open_service(
 ) -> tuple[Service, str, Any]:
     """A started service over a started robot worker, its operator token and its app.
 
-    On the simulation the catalogue of the simulated library is written to the store
-    (entries of the same ids are updated); a real library imports its own
+    On the simulation the catalogue of the simulated library replaces the store's (the
+    seed may have changed since the last start); a real library imports its own
     (`bookbot catalogue import`). ``robot_process`` runs the robot worker in a process of
     its own (`ProcessLink`), else in a thread of this one.
 
@@ -79,7 +79,7 @@ def open_service(
         raise
     entries = worker.catalogue()
     if entries:
-        store.replace_catalogue(entries)
+        store.replace_catalogue(entries, prune=True)  # the simulated library, as it is now
     service = Service(store, worker, library, options)
     service.start()
     return service, token, create_app(service, token)

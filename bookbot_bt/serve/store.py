@@ -147,13 +147,16 @@ class Store:
         return [int(row["id"]) for row in rows]
 
     # --- the catalogue ----------------------------------------------------------------
-    def replace_catalogue(self, entries: Iterable[CatalogueEntry]) -> int:
-        """Put ``entries`` in the catalogue (an entry with a known id is updated)."""
+    def replace_catalogue(self, entries: Iterable[CatalogueEntry], *, prune: bool = False) -> int:
+        """Put ``entries`` in the catalogue (an entry with a known id is updated); with
+        ``prune`` the entries not among them are removed (requests keep their copy)."""
         rows = [
             (e.id, e.title, e.author, e.call_number, e.shelf, e.board, e.position_m)
             for e in entries
         ]
         with self._transaction() as db:
+            if prune:
+                db.execute("DELETE FROM catalogue")
             db.executemany(
                 "INSERT INTO catalogue (id, title, author, call_number, shelf, board, position_m)"
                 " VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT (id) DO UPDATE SET"

@@ -162,6 +162,9 @@ def test_refusals_422_malformed_bodies(api: Api) -> None:
         answer = client.post("/api/requests", content=body, headers=headers)
         assert answer.status_code == 422, body
     assert client.get("/api/requests/abc").status_code == 422
+    assert client.get(f"/api/requests/{2**64}").status_code == 422
+    assert client.delete("/api/requests/0", headers={"X-CSRF-Token": csrf}).status_code == 422
+    assert client.get("/api/views/-1.png").status_code in (404, 422)
     assert client.post("/api/session", content=b'{"name": 3}').status_code == 422
 
 

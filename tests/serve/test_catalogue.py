@@ -121,3 +121,17 @@ def test_catalogue_import_and_export_commands(
     assert main(["catalogue", "export"]) == 0
     simulated = parse_csv(capsys.readouterr().out)
     assert len(simulated) > 100
+
+
+def test_a_new_simulated_catalogue_replaces_the_old_one(tmp_path: Path) -> None:
+    store = Store(tmp_path / "serve.db")
+    try:
+        store.replace_catalogue(sim_catalogue(load_config(None)))
+        fresh = sim_catalogue(load_config(None).with_sim(seed=3))
+        store.replace_catalogue(fresh, prune=True)
+        total, entries = store.search("", 10**6, 0)
+        assert total == len(fresh) and entries == sorted(
+            fresh, key=lambda e: (e.shelf, e.board, -e.position_m, e.id)
+        )
+    finally:
+        store.close()
