@@ -28,7 +28,7 @@ from typing import Any
 
 import py_trees
 
-from bookbot_bt.clock import Clock, SimClock, WallClock
+from bookbot_bt.clock import Clock, WallClock
 from bookbot_bt.config import RobotConfig, load_config
 from bookbot_bt.errors import BookbotError
 from bookbot_bt.halting import HaltHooks
@@ -275,8 +275,8 @@ def build(
         params: the tree's parameter values.
         registry: the skills to build from (default: every installed skill).
         clock: the run's clock; required with ``drivers`` (the one they were built with).
-            Default: a `SimClock` under a simulated config (the caller advances it), else a
-            `WallClock`.
+            Default: a `WallClock`, time that passes by itself (a simulated robot then
+            moves in real time); hand in a `SimClock` and advance it to run faster.
         drivers: a ready `DriverSet`; default: built from ``config`` when a skill needs
             devices, and then closed by `Executive.close`.
         robot: the kinematic model; default: loaded from ``config`` when a skill needs it.
@@ -287,7 +287,7 @@ def build(
     if drivers is not None and clock is None:
         raise BookbotError("api.build: pass the clock the drivers were built with (clock=...)")
     config = config or load_config(None)
-    clock = clock or (SimClock() if config.simulated else WallClock())
+    clock = clock or WallClock()
     specs = [node.behaviour.spec for node in tree.skills() if hasattr(node.behaviour, "spec")]
     if robot is None and any(spec.uses_robot for spec in specs):
         from bookbot_bt.kinematics import Robot

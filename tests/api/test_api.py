@@ -184,3 +184,14 @@ def test_tick_stats_name_the_node_that_took_the_time() -> None:
     assert stats.count == 6 and stats.max_ms >= 30 > stats.p50_ms
     assert stats.slowest[0][1] == "Heavy" and stats.slowest[0][0] == stats.max_ms
     assert stats.as_json()["slowest"][0]["node"] == "Heavy"  # type: ignore[index]
+
+
+def test_without_a_clock_time_passes_by_itself() -> None:
+    from bookbot_bt.clock import WallClock
+
+    with api.build({"tree": "w", "root": {"wait": {"seconds": 0.05}}}) as ex:
+        assert isinstance(ex.clock, WallClock)
+        deadline = time.monotonic() + 30
+        while ex.tick() == Status.RUNNING and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert ex.status == Status.SUCCESS
