@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import signal
 import sys
 import threading
@@ -49,6 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Run, check and inspect the behaviour trees of the book-fetching robot.",
     )
     parser.add_argument("--version", action="version", version=f"bookbot {__version__}")
+    _add_completion(parser)
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMAND_MODULES:
         try:
@@ -61,12 +63,22 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _add_completion(parser: argparse.ArgumentParser) -> None:
+    """`bookbot --print-completion bash|zsh`: a completion script for the shell (shtab)."""
+    try:
+        import shtab
+    except ImportError:  # pragma: no cover - a dependency; completion is a convenience
+        return
+    shtab.add_argument_to(parser, ["--print-completion"], help="print a bash/zsh completion script")
+
+
 def _interrupted(signum: int, _frame: object) -> None:
     raise KeyboardInterrupt(signal.Signals(signum).name)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `bookbot` console script; returns the exit status."""
+    _closed_streams_to_devnull()
     if threading.current_thread() is threading.main_thread():
         # Until a command installs its own handling (`run` notes signals and stops the
         # robot safely), SIGTERM ends the command as SIGINT does: exit 130, no traceback.
@@ -101,6 +113,13 @@ def _main(argv: Sequence[str] | None) -> int:
     except BrokenPipeError:
         return EXIT_OK
     return status
+
+
+def _closed_streams_to_devnull() -> None:
+    """A closed stdout or stderr (`>&-`) reads as None; libraries need a file there."""
+    for name in ("stdout", "stderr"):
+        if getattr(sys, name) is None:
+            setattr(sys, name, open(os.devnull, "w"))  # noqa: SIM115  (kept for the process)
 
 
 if __name__ == "__main__":  # pragma: no cover
