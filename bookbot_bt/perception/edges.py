@@ -22,8 +22,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bookbot_bt.perception.boundaries import BOUNDARY_GAP_M, Face, fit_face
-from bookbot_bt.perception.inclination import EdgeFit, fit_edge_slopes, paper_edge_slopes
-from bookbot_bt.perception.rounding import fit_rounding
+from bookbot_bt.perception.fit_cache import FitCache
+from bookbot_bt.perception.inclination import EdgeFit, paper_edge_slopes
 from bookbot_bt.perception.sensor import SensorModel
 
 FloatArray = NDArray[np.float64]
@@ -161,6 +161,7 @@ def _offsets(
     edge_radius_m: float | None,
     d_l: FloatArray,
     d_r: FloatArray,
+    cache: FitCache,
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """How far beyond each face's end points its true edges lie (m, outward), and the
     edges' radii: estimated from the arcs (:mod:`rounding`), or from a given radius."""
@@ -173,7 +174,7 @@ def _offsets(
             radius,
             radius.copy(),
         )
-    left, right = fit_rounding(points, faces, lean)
+    left, right = cache.rounding(points, faces, lean)
     return left.offset_m, right.offset_m, left.radius_m, right.radius_m
 
 
@@ -188,6 +189,7 @@ def fit_edges(
     fixed_right: FloatArray | None = None,
     rough: bool = False,
     lines_from: Edges | None = None,
+    cache: FitCache | None = None,
 ) -> Edges:
     """Corrected edges and edge-line leans of the faces (method "fit").
 
@@ -196,10 +198,14 @@ def fit_edges(
     ``rough`` skips the second rounding fit (with the leans): enough for the lines'
     slopes and support, which the seams and the joining of broken stripes use.
     ``lines_from`` (edges of the same faces) reuses their lines and leans: only the edges'
-    places are fitted again.
+    places are fitted again. ``cache`` (one per frame pair) reuses the edge-line and
+    rounding fits of earlier calls on the same frame pair.
     """
+    cache = FitCache() if cache is None else cache
     if lines_from is not None and len(lines_from.lean) == len(faces):
-        return _place(points, faces, sensor, edge_radius_m, lines_from, fixed_left, fixed_right)
+        return _place(
+            points, faces, sensor, edge_radius_m, lines_from, fixed_left, fixed_right, cache
+        )
     n = len(faces)
     y_l, y_r, x_l, x_r = _ends(points, faces)
     d_l = x_l - np.array([f.depth_at(y) for f, y in zip(faces, y_l, strict=True)])
@@ -207,12 +213,12 @@ def fit_edges(
     fix_l = np.full(n, np.nan) if fixed_left is None else np.asarray(fixed_left, np.float64)
     fix_r = np.full(n, np.nan) if fixed_right is None else np.asarray(fixed_right, np.float64)
     upright = np.zeros(n)
-    off_l, off_r, _, _ = _offsets(points, faces, upright, edge_radius_m, d_l, d_r)
+    off_l, off_r, _, _ = _offsets(points, faces, upright, edge_radius_m, d_l, d_r, cache)
     first_l = np.where(np.isnan(fix_l), y_l + off_l, fix_l)
     first_r = np.where(np.isnan(fix_r), y_r - off_r, fix_r)
     a_l = anchors(sensor, faces, first_l)
     a_r = anchors(sensor, faces, first_r)
-    fits = fit_edge_slopes(
+    fits = cache.edge_slopes(
         grad,
         np.concatenate([a_l[:, 0], a_r[:, 0]]),
         np.concatenate([a_l[:, 1], a_r[:, 1]]),
@@ -228,7 +234,7 @@ def fit_edges(
     if rough:
         rad_l, rad_r = np.zeros(n), np.zeros(n)
     else:
-        off_l, off_r, rad_l, rad_r = _offsets(points, faces, lean, edge_radius_m, d_l, d_r)
+        off_l, off_r, rad_l, rad_r = _offsets(points, faces, lean, edge_radius_m, d_l, d_r, cache)
     y_left = np.where(np.isnan(fix_l), y_l + off_l, fix_l)
     y_right = np.where(np.isnan(fix_r), y_r - off_r, fix_r)
     for i in range(n - 1):  # corrected neighbours must not overlap
@@ -266,6 +272,7 @@ def _place(
     lines: Edges,
     fixed_left: FloatArray | None,
     fixed_right: FloatArray | None,
+    cache: FitCache,
 ) -> Edges:
     """The edges of faces whose lines and leans are known (``lines``)."""
     n = len(faces)
@@ -274,7 +281,7 @@ def _place(
     d_r = x_r - np.array([f.depth_at(y) for f, y in zip(faces, y_r, strict=True)])
     fix_l = np.full(n, np.nan) if fixed_left is None else np.asarray(fixed_left, np.float64)
     fix_r = np.full(n, np.nan) if fixed_right is None else np.asarray(fixed_right, np.float64)
-    off_l, off_r, rad_l, rad_r = _offsets(points, faces, lines.lean, edge_radius_m, d_l, d_r)
+    off_l, off_r, rad_l, rad_r = _offsets(points, faces, lines.lean, edge_radius_m, d_l, d_r, cache)
     y_left = np.where(np.isnan(fix_l), y_l + off_l, fix_l)
     y_right = np.where(np.isnan(fix_r), y_r - off_r, fix_r)
     for i in range(n - 1):  # corrected neighbours must not overlap

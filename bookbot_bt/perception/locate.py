@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 
 from bookbot_bt.perception.boundaries import Face, spine_faces, split_surfaces
 from bookbot_bt.perception.edges import fit_edges, join_unsupported, paper_edges, plane_z
+from bookbot_bt.perception.fit_cache import FitCache
 from bookbot_bt.perception.frames_check import check_frame
 from bookbot_bt.perception.fuse import resolve
 from bookbot_bt.perception.inclination import HALF_ROWS, SKIP_ROWS
@@ -115,11 +116,12 @@ def analyse(
     grad: NDArray[np.float32] = np.zeros((sensor.height, sensor.width), np.float32)
     grad[row0:row1] = cv2.Sobel(band, cv2.CV_32F, 1, 0, ksize=3)
     if method == "fit":
-        edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True)
+        cache = FitCache()  # this frame pair's edge-line and rounding fits, reused
+        edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True, cache=cache)
         joined = join_unsupported(points, faces, edges)
         if len(joined) < len(faces):
             faces = joined
-            edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True)
+            edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True, cache=cache)
         seam_band = band.astype(np.float32)
         seam_band[~sensor.rectified_valid()[row0:row1]] = np.nan
         seams = find_seams(seam_band, row0, points, pixels, faces, edges.slope, sensor.fx)
@@ -134,6 +136,7 @@ def analyse(
             fixed_left=ends.fixed_left,
             fixed_right=ends.fixed_right,
             lines_from=edges if len(faces) == before else None,
+            cache=cache,
         )
     else:
         edges = paper_edges(points, faces, sensor, grad)
