@@ -174,15 +174,14 @@ def analyse(
             flags.append("ok")
         else:
             flags.append("saturated" if dropped_burnt[near_face].any() else "weak")
+    y_mids = 0.5 * (y_left + y_right)
+    x_mids = np.array([face.depth_at(float(y)) for face, y in zip(faces, y_mids, strict=True)])
+    mid_rows = sensor.to_rectified(
+        np.column_stack([x_mids, y_mids, plane_z(sensor, x_mids, y_mids)])
+    )[:, 1]
     books = []
-    for i, face in enumerate(faces):
-        y_mid = 0.5 * (y_left[i] + y_right[i])
-        x_mid = face.depth_at(y_mid)
-        mid_px = sensor.to_rectified(
-            np.array(
-                [[x_mid, y_mid, float(plane_z(sensor, np.array([x_mid]), np.array([y_mid]))[0])]]
-            )
-        )[0]
+    for i in range(n):
+        x_mid = float(x_mids[i])
         books.append(
             BookPose(
                 y_left=float(y_left[i]),
@@ -193,7 +192,7 @@ def analyse(
                 partial=bool(cut_l[i] or cut_r[i]),
                 col_left=float(a_l[i, 0]),
                 col_right=float(a_r[i, 0]),
-                row=float(mid_px[1]),
+                row=float(mid_rows[i]),
                 kind_left="border" if cut_l[i] else ends.kind_left[i],
                 kind_right="border" if cut_r[i] else ends.kind_right[i],
                 confidence_left=float(conf_l[i]),

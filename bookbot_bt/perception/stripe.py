@@ -41,6 +41,11 @@ PLATEAU_SHARE = 0.9
 #: keep the laser frame alone below the threshold).
 MIN_DIFF = 40
 MIN_RATIO = 0.8
+#: The stripe's track: a column's peak within TRACK_ROWS rows of where the stripe is
+#: strongest over TRACK_COLS columns wins when it is at least TRACK_SHARE of its own peak.
+TRACK_COLS = 9
+TRACK_ROWS = 3
+TRACK_SHARE = 0.5
 #: A cover at this grey level in the laser-off frame is burnt out: no stripe on it counts.
 BURNT_LEVEL = 250
 
@@ -74,6 +79,27 @@ def _read_only(array: NDArray[np.float64]) -> NDArray[np.float64]:
     return array
 
 
+def _strongest_track(
+    signal: NDArray[np.uint8], summed: NDArray[np.float32], cols: NDArray[np.intp]
+) -> NDArray[np.intp]:
+    """Per column, the row of the strongest stripe: the column's own peak, unless a
+    comparable peak (at least TRACK_SHARE of it) lies where the stripe is strongest over
+    the TRACK_COLS neighbouring columns. The stripe is a continuous curve across columns
+    and a second reflection (a ghost) is weaker along it, though in single columns noise
+    and saturation can make the two equal; at a depth step, the neighbours' row holds no
+    comparable peak of the column's own and its own peak stays."""
+    height = summed.shape[0]
+    own = np.argmax(summed, axis=0)
+    wide = cv2.boxFilter(signal, cv2.CV_32F, (TRACK_COLS, 5), normalize=False)
+    centre = np.argmax(wide, axis=0)
+    reach = np.arange(-TRACK_ROWS, TRACK_ROWS + 1)
+    near = np.clip(centre[None, :] + reach[:, None], 0, height - 1)
+    local = near[np.argmax(summed[near, cols[None, :]], axis=0), cols]
+    keep = summed[local, cols] >= TRACK_SHARE * summed[own, cols]
+    out: NDArray[np.intp] = np.where(keep, local, own)
+    return out
+
+
 def extract_stripe(
     laser: NDArray[np.uint8],
     threshold: int,
@@ -88,8 +114,8 @@ def extract_stripe(
     signal = cv2.subtract(laser, plain) if plain is not None else laser
     height, width = signal.shape
     summed = cv2.boxFilter(signal, cv2.CV_32F, (1, 5), normalize=False)
-    peak_rows = np.argmax(summed, axis=0)
     cols = np.arange(width)
+    peak_rows = _strongest_track(signal, summed, cols)
     # a wide or burnt-out stripe has a flat top: argmax finds its first row, so the
     # window moves to the middle of the run of rows near the top
     reach = np.arange(-PLATEAU_ROWS, PLATEAU_ROWS + 1)

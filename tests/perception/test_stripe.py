@@ -84,3 +84,40 @@ def test_stripe_arrays_are_read_only() -> None:
     stripe = extract_stripe(laser, 200, plain)
     with pytest.raises(ValueError):
         stripe.rows[0] = 0.0
+
+
+def _two_stripes(
+    true_rows: NDArray[np.float64], ghost_amp: NDArray[np.float64], seed: int = 3
+) -> tuple[NDArray[np.uint8], NDArray[np.uint8]]:
+    """A stripe at ``true_rows`` (amplitude 120) and a ghost 20 rows above it."""
+    rng = np.random.default_rng(seed)
+    rows = np.arange(H)[:, None]
+    plain = np.full((H, W), 60.0)
+    stripe = 120.0 * np.exp(-0.5 * ((rows - true_rows[None, :]) / 1.5) ** 2)
+    ghost = ghost_amp[None, :] * np.exp(-0.5 * ((rows - true_rows[None, :] + 20) / 1.5) ** 2)
+    laser = plain + stripe + ghost + rng.normal(0, 1.5, (H, W))
+    return (
+        np.clip(laser + 0.5, 0, 255).astype(np.uint8),
+        np.clip(plain + rng.normal(0, 1.5, (H, W)) + 0.5, 0, 255).astype(np.uint8),
+    )
+
+
+def test_a_ghost_as_strong_as_the_stripe_in_single_columns_loses_along_the_track() -> None:
+    cols = np.arange(W)
+    true_rows = np.full(W, 200.0)
+    # every other column the ghost outshines the stripe; along the track it is weaker
+    ghost_amp = np.where(cols % 2 == 0, 130.0, 80.0)
+    laser, plain = _two_stripes(true_rows, ghost_amp)
+    stripe = extract_stripe(laser, 255, plain)
+    assert len(stripe) == W
+    assert np.abs(stripe.rows - 200.0).max() < 0.5
+
+
+def test_the_track_keeps_each_columns_own_row_at_a_depth_step() -> None:
+    cols = np.arange(W)
+    true_rows = np.where(cols < W // 2, 200.0, 230.0)
+    laser, plain = _two_stripes(true_rows, np.zeros(W))
+    stripe = extract_stripe(laser, 255, plain)
+    assert len(stripe) == W
+    expected = true_rows[stripe.cols.astype(int)]
+    assert np.abs(stripe.rows - expected).max() < 0.5
