@@ -5,8 +5,8 @@ physics world (MuJoCo, `bookbot_bt.drivers.sim.physics`), each built from the sa
 the same books, the same catalogue entry, the same base noise and wavering. The report
 gives each world's figures (`bookbot_bt.bench.report`), the disagreement table (the trials
 whose outcome differs, with the cause each world gave), and the physics world's speed:
-simulated seconds per wall second and the wall time of a whole fetch, world building
-included, against the geometric world's in the same run.
+simulated seconds per wall second and the wall and CPU time of a whole fetch, world
+building included, against the geometric world's in the same run.
 """
 
 from __future__ import annotations
@@ -28,10 +28,12 @@ WORLDS = ("geometric", "physics")
 
 @dataclass(frozen=True)
 class Timed:
-    """A trial's record and its whole wall time (world building and settling included)."""
+    """A trial's record and its whole wall and CPU time (world building included); the CPU
+    time is the trial's process alone, so it does not grow with the machine's load."""
 
     record: TrialRecord
     total_wall_s: float
+    total_cpu_s: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -59,9 +61,9 @@ class Disagreement:
 def timed_trial(item: tuple[Suite, int, bool, str, str]) -> Timed:
     """One trial on one world, timed as a whole (picklable for a process pool)."""
     suite, seed, verify, fault, world = item
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     record = run_trial(suite, seed, verify=verify, fault=fault, world=world)
-    return Timed(record, time.perf_counter() - start)
+    return Timed(record, time.perf_counter() - start, time.process_time() - cpu)
 
 
 def work_both(
@@ -108,11 +110,14 @@ def speed(timed: Sequence[Timed]) -> dict[str, Any]:
             continue
         rates = [t.record.clock_s / t.record.wall_s for t in mine if t.record.wall_s > 0]
         walls = [t.total_wall_s for t in mine]
+        cpus = [t.total_cpu_s for t in mine]
         out[world] = {
             "trials": len(mine),
             "median_sim_s_per_wall_s": round(statistics.median(rates), 2) if rates else None,
             "median_trial_wall_s": round(statistics.median(walls), 2),
             "max_trial_wall_s": round(max(walls), 2),
+            "median_trial_cpu_s": round(statistics.median(cpus), 2),
+            "max_trial_cpu_s": round(max(cpus), 2),
             "median_clock_s": round(statistics.median(t.record.clock_s for t in mine), 2),
         }
     if set(out) == set(WORLDS):
@@ -186,7 +191,8 @@ def render_comparison(figures: Mapping[str, Any]) -> str:
             lines.append(
                 f"  {world:<9}  {s['median_sim_s_per_wall_s']} sim s per wall s,"
                 f" trial wall {s['median_trial_wall_s']:.1f} s median,"
-                f" {s['max_trial_wall_s']:.1f} s max, clock {s['median_clock_s']:.1f} s"
+                f" {s['max_trial_wall_s']:.1f} s max; CPU {s['median_trial_cpu_s']:.1f} s median,"
+                f" {s['max_trial_cpu_s']:.1f} s max; clock {s['median_clock_s']:.1f} s"
             )
     ratio = figures["speed"].get("physics_over_geometric_wall")
     if ratio is not None:
