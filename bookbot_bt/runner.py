@@ -33,7 +33,7 @@ from bookbot_bt.clock import Clock, SimClock, WallClock
 from bookbot_bt.config import RobotConfig, load_config
 from bookbot_bt.errors import BookbotError
 from bookbot_bt.loader import LoadedTree, load_tree
-from bookbot_bt.observe import Observer
+from bookbot_bt.observe import Observer, open_sinks
 from bookbot_bt.ticktime import TickStats
 
 LOGGER = logging.getLogger("bookbot.runner")
@@ -70,6 +70,9 @@ class RunOptions:
     #: A `bookbot_bt.interrupt.Interrupt` installed before the run, so that a signal during
     #: start-up (tree, config, devices) is obeyed too; None: signals count from the loop.
     interrupt: Any = None
+    record_force: bool = False  # record even onto a file the run reads or a non-recording
+    foxglove_port: int | None = None  # serve the run live to Foxglove on this port (0: any)
+    foxglove_host: str = "127.0.0.1"
 
 
 @dataclass(frozen=True)
@@ -172,10 +175,16 @@ def run_tree(
     needs_drivers = any(node.behaviour.spec.uses_drivers for node in _skill_nodes(tree))
     needs_robot = any(node.behaviour.spec.uses_robot for node in _skill_nodes(tree))
     clock: Clock = options.clock or (SimClock() if config.simulated else WallClock())
+    sinks = open_sinks(tree, config, options)  # a refused --record stops here, nothing moved
     drivers = options.drivers
-    if drivers is None and needs_drivers:
-        drivers = _build_drivers(config, clock, interrupt)
-    return _Run(tree, config, clock, drivers, needs_robot, options).execute()
+    try:
+        if drivers is None and needs_drivers:
+            drivers = _build_drivers(config, clock, interrupt)
+    except BaseException:
+        for sink in sinks:
+            sink.close()
+        raise
+    return _Run(tree, config, clock, drivers, needs_robot, options, sinks).execute()
 
 
 def _skill_nodes(tree: LoadedTree) -> list[Any]:
@@ -197,6 +206,7 @@ class _Run:
         drivers: Any,
         needs_robot: bool,
         options: RunOptions,
+        sinks: list[Any] | None = None,
     ) -> None:
         self.tree = tree
         self.config = config
@@ -205,14 +215,23 @@ class _Run:
         self.needs_robot = needs_robot
         self.options = options
         self.stream = options.stream or sys.stdout
+        self.sinks = sinks
         self.ticks = 0  # ticks done so far, for a run that ends in an exception
 
     def execute(self) -> RunResult:
         stop = self.options.interrupt or _Stop()  # a signal before the loop is obeyed at once
+        observer = Observer(
+            self.tree,
+            self.options,
+            self.stream,
+            seed=self.config.sim.get("seed"),
+            sinks=self.sinks,
+            config=self.config,
+        )
+        self.drivers = observer.tap(self.drivers)  # camera frames to MCAP/Foxglove too
         executive = Executive(
             self.tree, clock=self.clock, drivers=self.drivers, config=self.config, owns_drivers=True
         )
-        observer = Observer(self.tree, self.options, self.stream, seed=self.config.sim.get("seed"))
         wall_start = time.monotonic()
         ticks, status, exit_code, reason = 0, py_trees.common.Status.INVALID, EXIT_FAILURE, ""
         handle = self.options.handle_signals
