@@ -25,6 +25,7 @@ that share is strong (dark covers keep the laser frame alone below the threshold
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import cv2
 import numpy as np
@@ -80,7 +81,7 @@ def _read_only(array: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def _strongest_track(
-    signal: NDArray[np.uint8], summed: NDArray[np.float32], cols: NDArray[np.intp]
+    signal: NDArray[Any], summed: NDArray[Any], cols: NDArray[np.intp]
 ) -> NDArray[np.intp]:
     """Per column, the row of the strongest stripe: the column's own peak, unless a
     comparable peak (at least TRACK_SHARE of it) lies where the stripe is strongest over
