@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from functools import partial
+
 from skills.spec import Param, SkillSpec
-from skills.support.arm import EXECUTED_KEY, PLAN_KEY, ArmSkill
+from skills.support.arm import EXECUTED_KEY, PLAN_KEY, WORK_WRITES, ArmSkill
 from skills.support.books import ShelfBook
 from skills.support.context import shelf_place
 from skills.support.planner import ShelfPlace
 from skills.support.steps import SkillFailed, Steps
+from skills.support.work import PLAN_CHARGE_S, offload
 
 
 class AlignHand(ArmSkill):
@@ -39,6 +42,7 @@ class AlignHand(ArmSkill):
         writes={
             PLAN_KEY: "the extraction plan (skills.support.planner.ArmPlan)",
             EXECUTED_KEY: "the plan's phases run so far",
+            **WORK_WRITES,
         },
         uses_robot=True,
     )
@@ -53,13 +57,19 @@ class AlignHand(ArmSkill):
         book = self.read("/target/book")
         if not isinstance(book, ShelfBook):
             raise SkillFailed("no target book on the blackboard (locate_spine first)")
-        plan = self.planner().extraction(
+        plan = yield from offload(
+            self,
+            "planning",
+            PLAN_CHARGE_S,
+            partial(
+                self.planner().extraction,
+                margin_m=float(self.params["margin_m"]),
+                shelf=self.shelf(),
+            ),
             book.pose,
             book.view.T_world_camera,
             self.base_pose(),
             self.q_arm(),
-            margin_m=float(self.params["margin_m"]),
-            shelf=self.shelf(),
         )
         self.write(PLAN_KEY, plan)
         self.write(EXECUTED_KEY, [])

@@ -17,13 +17,15 @@ class LocateSpine(Skill):
     """Choose the target book: by index from the left, by shelf position, or by column.
 
     ``by: index`` counts the books seen whole, from the left (0 = leftmost). ``by:
-    position`` takes the book whose spine spans shelf y ``position_m`` (or the nearest
-    within ``tolerance_m``). ``by: column`` takes the book under image column
-    ``column_px`` of a view (what a remote user clicks). On a retry (``follow``), when an
-    earlier attempt chose a target, the book that overlaps it most is taken again, since
-    a failed attempt may have pushed books and shifted their count; and whatever is taken
-    on a retry must measure the first choice's thickness, so a neighbour that moved into
-    the target's place is never taken for it.
+    position`` takes a catalogue entry: the position may be off by up to ``tolerance_m``
+    (0.15 m, as a library's catalogue is), so among the books within that of
+    ``position_m`` it takes the one of the catalogue's ``thickness_m`` (the best match,
+    then the nearest), or the nearest when no thickness is given. ``by: column`` takes
+    the book under image column ``column_px`` of a view (what a remote user clicks). On
+    a retry (``follow``), when an earlier attempt chose a target, the book that overlaps
+    it most is taken again, since a failed attempt may have pushed books and shifted
+    their count; and whatever is taken on a retry must measure the first choice's
+    thickness, so a neighbour that moved into the target's place is never taken for it.
     """
 
     spec = SkillSpec(
@@ -44,7 +46,28 @@ class LocateSpine(Skill):
                 int, -1, low=-1, high=15, description="view of the column (-1 = the middle one)"
             ),
             "tolerance_m": Param(
-                float, 0.01, unit="m", low=0.0, high=0.1, description="slack for by: position"
+                float,
+                0.15,
+                unit="m",
+                low=0.0,
+                high=1.0,
+                description="by: position: how far off the catalogue's position may be",
+            ),
+            "thickness_m": Param(
+                float,
+                0.0,
+                unit="m",
+                low=0.0,
+                high=0.1,
+                description="the catalogue's thickness of the book (0 = unknown)",
+            ),
+            "thickness_slack_m": Param(
+                float,
+                0.004,
+                unit="m",
+                low=0.0,
+                high=0.03,
+                description="a book matches thickness_m within this (plus 8 % of it)",
             ),
             "max_thickness_m": Param(
                 float,
@@ -120,13 +143,38 @@ class LocateSpine(Skill):
                 return f"book {index} asked, {len(books)} books seen whole"
             return books[index]
         if by == "position":
-            y = float(self.params["position_m"])
-            nearest = min(books, key=lambda book: _distance_m(book, y))
-            slack = _distance_m(nearest, y)
-            if slack > float(self.params["tolerance_m"]):
-                return f"no book at shelf y {y * 1e3:+.0f} mm (nearest {slack * 1e3:.0f} mm off)"
-            return nearest
+            return self._by_position(books)
         return self._by_column(books)
+
+    def _by_position(self, books: Sequence[ShelfBook]) -> ShelfBook | str:
+        """The catalogue's book: within ``tolerance_m`` of ``position_m``, of the
+        catalogue's thickness when it gives one (the best match; the nearest among
+        equals), else the nearest."""
+        y = float(self.params["position_m"])
+        window = float(self.params["tolerance_m"])
+        near = [book for book in books if _distance_m(book, y) <= window]
+        if not near:
+            nearest = min(_distance_m(book, y) for book in books)
+            return f"no book within {window * 1e3:.0f} mm of shelf y {y * 1e3:+.0f} mm" + (
+                f" (nearest {nearest * 1e3:.0f} mm off)"
+            )
+        expected = float(self.params["thickness_m"])
+        if expected <= 0.0:
+            return min(near, key=lambda book: _distance_m(book, y))
+        slack = float(self.params["thickness_slack_m"]) + 0.08 * expected
+        matching = [book for book in near if abs(book.thickness_m - expected) <= slack]
+        if not matching:
+            seen = ", ".join(f"{book.thickness_m * 1e3:.0f}" for book in near)
+            return (
+                f"no book {expected * 1e3:.0f} mm thick within {window * 1e3:.0f} mm of shelf y"
+                f" {y * 1e3:+.0f} mm (seen there: {seen} mm)"
+            )
+        return min(
+            matching,
+            key=lambda book: (
+                abs(book.thickness_m - expected) / slack + _distance_m(book, y) / max(window, 1e-3)
+            ),
+        )
 
     def _by_column(self, books: Sequence[ShelfBook]) -> ShelfBook | str:
         views = tuple(self.read("/shelf/views", ()) or ())

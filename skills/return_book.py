@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from functools import partial
+
 from skills.spec import Param, SkillSpec
-from skills.support.arm import EXECUTED_KEY, PLAN_KEY, ArmSkill
+from skills.support.arm import EXECUTED_KEY, PLAN_KEY, WORK_WRITES, ArmSkill
 from skills.support.books import ShelfBook, View, whole
 from skills.support.context import shelf_place
 from skills.support.gaps import gap_at, slot_pose
 from skills.support.steps import SkillFailed, Steps
+from skills.support.work import PLAN_CHARGE_S, offload
 
 
 class ReturnBook(ArmSkill):
@@ -42,6 +45,7 @@ class ReturnBook(ArmSkill):
             EXECUTED_KEY: "the plan's phases run so far",
             "/target/book": "cleared (None) once the book is back",
             "/target/first": "cleared (None) once the book is back",
+            **WORK_WRITES,
         },
         uses_robot=True,
     )
@@ -71,13 +75,19 @@ class ReturnBook(ArmSkill):
         view = min(views, key=lambda v: abs(v.y_m - y_m))
         slot = slot_pose(view, y_m, width_m, target.spine_x_m)
         shelf, board = self.read("/shelf/id"), self.read("/shelf/board")
-        plan = self.planner().insertion(
+        plan = yield from offload(
+            self,
+            "planning",
+            PLAN_CHARGE_S,
+            partial(
+                self.planner().insertion,
+                margin_m=margin_m,
+                shelf=shelf_place(self.config, str(shelf), int(board)),
+            ),
             slot,
             view.T_world_camera,
             self.base_pose(),
             self.q_arm(),
-            margin_m=margin_m,
-            shelf=shelf_place(self.config, str(shelf), int(board)),
         )
         self.write(PLAN_KEY, plan)
         self.write(EXECUTED_KEY, [])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from skills.spec import Param, SkillSpec
+from skills.support.arm import WORK_WRITES
 from skills.support.books import ShelfBook, View, merge, whole
 from skills.support.scan import ScanningSkill
 from skills.support.steps import SkillFailed, Steps
@@ -16,6 +17,9 @@ class ScanShelf(ScanningSkill):
     since a boundary between touching books missed from one distance is often seen from
     another. The books are merged into one list in the board's shelf frame, left to
     right; a book seen in two views is one book, and a split beats a missed boundary.
+    With ``around`` the views are centred on ``position_m`` (a catalogue's) instead, and the
+    base first drives along the aisle to stand in front of it when it is farther than
+    ``reach_m`` (so a target the catalogue places anywhere on the board is in view).
     FAILURE when no book is found at all, or when a device, the planner or perception
     fails.
     """
@@ -53,6 +57,25 @@ class ScanShelf(ScanningSkill):
                 float, 0.05, unit="s", low=0.0, high=1.0, description="wait after a laser switch"
             ),
             "attempt": Param(bool, False, description="this scan starts a fetch attempt: count it"),
+            "around": Param(
+                bool, False, description="centre the views on position_m instead of the base"
+            ),
+            "position_m": Param(
+                float,
+                0.0,
+                unit="m",
+                low=-2.0,
+                high=2.0,
+                description="with around: the shelf y to look at (a catalogue's position)",
+            ),
+            "reach_m": Param(
+                float,
+                0.06,
+                unit="m",
+                low=0.0,
+                high=1.0,
+                description="with around: move the base first when it stands farther off",
+            ),
         },
         reads={"/nav/shelf": "the shelf the base stands at"},
         writes={
@@ -61,6 +84,7 @@ class ScanShelf(ScanningSkill):
             "/shelf/books": "the merged books, left to right (skills.support.books.ShelfBook)",
             "/shelf/views": "the views taken (skills.support.books.View)",
             "/fetch/attempts": "fetch attempts started in this run (scans with attempt: true)",
+            **WORK_WRITES,
         },
         uses_robot=True,
     )
@@ -74,7 +98,12 @@ class ScanShelf(ScanningSkill):
         board = int(self.params["board"])
         count = int(self.params["views"])
         spacing = float(self.params["spacing_m"])
-        centre = self.base_shelf_y_m(shelf) + float(self.params["offset_m"])
+        around = float(self.params["position_m"])
+        if bool(self.params["around"]):
+            yield from self.stand_before(shelf, around, float(self.params["reach_m"]))
+            centre = around + float(self.params["offset_m"])
+        else:
+            centre = self.base_shelf_y_m(shelf) + float(self.params["offset_m"])
         # Left to right, as books are listed.
         aims = [centre + spacing * (0.5 * (count - 1) - i) for i in range(count)]
         books: tuple[ShelfBook, ...] = ()

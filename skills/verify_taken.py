@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from skills.spec import Param, SkillSpec
+from skills.support.arm import WORK_WRITES
 from skills.support.books import ShelfBook, same_book
 from skills.support.scan import ScanningSkill
 from skills.support.steps import SkillFailed, Steps
@@ -49,6 +50,7 @@ class VerifyTaken(ScanningSkill):
             "/fetch/verified_s": "clock time the book was verified",
             "/fetch/verify": "what the check found (a one-line report)",
             "/result/summary": "the run's result line: which book, attempts, pick time",
+            **WORK_WRITES,
         },
         uses_robot=True,
     )

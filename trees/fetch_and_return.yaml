@@ -9,5 +9,5 @@ root:
   sequence:
     name: Fetch and return
     children:
-      - subtree: {tree: fetch_book, with: {shelf: $shelf, board: $board, book: $book, y_m: $y_m}}
+      - subtree: {tree: fetch_book, with: {shelf: $shelf, board: $board, book: $book, position_m: $y_m, y_m: $y_m}}
       - subtree: {tree: return_book, with: {shelf: $shelf, board: $board, y_m: $y_m}}

@@ -7,12 +7,14 @@ parameters:
   board: {type: int, default: 1, low: 0, description: board of the shelf (0 = lowest)}
   by: {type: str, default: index, choices: [index, position, column], description: how the book is chosen}
   book: {type: int, default: 2, low: 0, description: book index from the left (among those in view)}
-  position_m: {type: float, default: 0.0, unit: m, description: shelf y of the book (by position)}
-  column_px: {type: float, default: 256.0, description: image column of the book (by column)}
+  position_m: {type: float, default: 0.0, unit: m, description: "shelf y of the book: the catalogue's (by position), or where the views are (by index, column)"}
+  window_m: {type: float, default: 0.15, unit: m, low: 0.0, description: how far off the catalogue's position may be}
+  thickness_m: {type: float, default: 0.0, unit: m, low: 0.0, description: "the catalogue's thickness of the book (0 = unknown)"}
+  column_px: {type: float, default: 256.0, description: image column of the book in the middle view (by column)}
   stand_m: {type: float, default: 0.85, unit: m, low: 0.3, description: base centre to the shelf's front edge}
-  y_m: {type: float, default: 0.0, unit: m, description: where to stand along the shelf (shelf y)}
-  views: {type: int, default: 1, low: 1, description: views per scan along the shelf}
-  spacing_m: {type: float, default: 0.18, unit: m, low: 0.01, description: distance between the views}
+  y_m: {type: float, default: 0.0, unit: m, description: "where the base stands first (shelf y); the scan moves it to position_m when farther than 6 cm"}
+  views: {type: int, default: 3, low: 1, description: views per scan along the shelf}
+  spacing_m: {type: float, default: 0.12, unit: m, low: 0.01, description: distance between the views}
   closer_m: {type: float, default: 0.19, unit: m, low: 0.0, description: second look from this distance (0 = none)}
   attempts: {type: int, default: 3, low: 1, description: attempts before giving up}
   margin_m: {type: float, default: 0.004, unit: m, low: 0.0, description: opening beyond the thickness}
@@ -34,12 +36,14 @@ root:
                     name: One attempt
                     children:
                       - scan_shelf: {name: Scan, board: $board, views: $views, spacing_m: $spacing_m,
-                                     closer_m: $closer_m, attempt: true}
+                                     closer_m: $closer_m, around: true, position_m: $position_m, attempt: true}
                       - locate_spine:
                           name: Locate spine
                           by: $by
                           book: $book
                           position_m: $position_m
+                          tolerance_m: $window_m
+                          thickness_m: $thickness_m
                           column_px: $column_px
                       - align_hand: {name: Align hand, margin_m: $margin_m}
                       - open_gripper: {name: Open gripper, margin_m: $margin_m}

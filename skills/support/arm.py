@@ -11,11 +11,20 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
+import py_trees
 
 from drivers.interfaces import FloatArray, JointTrajectory, Pose2D
 from skills.support.planner import ArmPlan, Planner, planner_for
 from skills.support.steps import SkillFailed, Steps, StepSkill
 from skills.support.trajectories import reverse_from, start_from
+from skills.support.work import CHARGED_KEY, LAST_KEY, TOTAL_KEY, cancel_jobs
+
+#: The keys every skill that offloads work writes (skills.support.work); specs add them.
+WORK_WRITES = {
+    LAST_KEY: "the last offloaded job's cost (skills.support.work.WorkReport)",
+    TOTAL_KEY: "wall time of all offloaded perception and planning so far (s)",
+    CHARGED_KEY: "clock time charged for that work under the simulation (s)",
+}
 
 #: Blackboard key of the phases run so far, oldest first (names of the current plan).
 EXECUTED_KEY = "/plan/executed"
@@ -36,6 +45,10 @@ class ArmSkill(StepSkill):
         if self._planner is None:
             self._planner = planner_for(self.robot)
         return self._planner
+
+    def terminate(self, new_status: py_trees.common.Status) -> None:
+        cancel_jobs(self)
+        super().terminate(new_status)
 
     def base_pose(self) -> Pose2D:
         pose: Pose2D = self.drivers.base.odometry()

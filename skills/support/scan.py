@@ -17,7 +17,18 @@ from drivers.interfaces import FloatArray, Frame
 from skills.support.arm import ArmSkill
 from skills.support.books import ShelfBook, View, to_shelf
 from skills.support.context import library_map, sensor_model
-from skills.support.steps import SkillFailed
+from skills.support.steps import SkillFailed, Steps
+from skills.support.work import offload
+
+#: Clock time a look's perception (one frame pair) is charged under the simulation (s):
+#: the order of its measured cost on one core (docs/skills.md, Long work off the tick).
+PERCEPTION_CHARGE_S = 0.15
+
+#: Speed of the base's short moves along the aisle (m/s).
+BASE_SPEED_MPS = 0.2
+
+#: Clock time planning a scan pose is charged (s).
+SCAN_POSE_CHARGE_S = 0.05
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -34,6 +45,13 @@ def locate(
     # Looked up by name: perception's package may not export it yet while it is written.
     perception = importlib.import_module("bookbot_bt.perception")
     return list(perception.locate_books(laser_image, sensor, scene_image=scene_image))
+
+
+def shelf_books(laser: Frame, scene: Frame, view: View, sensor: Any) -> tuple[ShelfBook, ...]:
+    """The books of a frame pair in the shelf frame (the work a look hands to the worker)."""
+    poses = locate(laser.image, scene.image, sensor)
+    normal = tuple(float(v) for v in sensor.laser_normal)
+    return tuple(to_shelf(pose, view, normal, float(sensor.laser_offset_m)) for pose in poses)
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,6 +77,22 @@ class ScanningSkill(ArmSkill):
         base = self.base_pose()
         return float(library_map(self.config).shelf(shelf).to_shelf(base.x, base.y)[1])
 
+    def stand_before(self, shelf: str, y_m: float, reach_m: float) -> Steps:
+        """Drive the base along the aisle to stand in front of shelf y ``y_m`` (same
+        distance from the shelf) unless it already stands within ``reach_m`` of it."""
+        library = library_map(self.config)
+        base = self.base_pose()
+        x_m, y_now = library.shelf(shelf).to_shelf(base.x, base.y)
+        if abs(y_now - y_m) <= reach_m:
+            return
+        goal = library.stand_pose(shelf, y_m=y_m, distance_m=-x_m)
+        mover = self.drivers.base
+        yield from self.await_goal(
+            mover,
+            lambda: mover.move_to(goal, speed_mps=BASE_SPEED_MPS, tolerance_m=0.005),
+            f"moving along the shelf to y {y_m * 1e3:+.0f} mm",
+        )
+
     def capture(self, laser_on: bool, settle_s: float) -> Generator[None, None, Frame]:
         """Switch the laser, wait ``settle_s``, and take a frame exposed after the switch."""
         self.drivers.laser.set(laser_on)
@@ -79,7 +113,17 @@ class ScanningSkill(ArmSkill):
         """Move the camera in front of shelf y ``y_m`` and find the books there."""
         T_world_shelf = self.shelf_transform(shelf, board)
         planner = self.planner()
-        q = planner.scan_pose(T_world_shelf, y_m, distance_m, self.base_pose(), self.q_arm())
+        q = yield from offload(
+            self,
+            "planning",
+            SCAN_POSE_CHARGE_S,
+            planner.scan_pose,
+            T_world_shelf,
+            y_m,
+            distance_m,
+            self.base_pose(),
+            self.q_arm(),
+        )
         yield from self.move_arm(q, f"scan pose at y {y_m * 1e3:+.0f} mm")
         try:
             laser = yield from self.capture(True, settle_s)
@@ -91,9 +135,9 @@ class ScanningSkill(ArmSkill):
         T_shelf_camera = np.linalg.inv(T_world_shelf) @ T_world_camera
         view = View(T_world_camera, T_shelf_camera, base, q_now, y_m, laser.stamp_s)
         sensor = sensor_model(self.config)
-        poses = locate(laser.image, scene.image, sensor)
-        normal = tuple(float(v) for v in sensor.laser_normal)
-        books = tuple(to_shelf(pose, view, normal, float(sensor.laser_offset_m)) for pose in poses)
+        books = yield from offload(
+            self, "perception", PERCEPTION_CHARGE_S, shelf_books, laser, scene, view, sensor
+        )
         return Shot(view, books, laser, scene)
 
     def on_preempted(self) -> None:

@@ -185,3 +185,47 @@ def test_retry_without_overlap_falls_back_but_refuses_another_thickness(
     status, node = locate(rig, by="index", book=0, thickness_tolerance_m=0.001)
     assert status == Status.SUCCESS  # book 0 is 40 mm, like the first target
     assert blackboard("/target/first") is first
+
+
+# -- a catalogue entry: an approximate position, maybe a thickness ----------------------
+
+
+def test_by_catalogue_takes_the_book_of_its_thickness_within_the_window(
+    rig: Rig, shelf: tuple[ShelfBook, ...]
+) -> None:
+    # Books 40, 43 and 46 mm wide repeat; the catalogue says 46 mm, 120 mm off the truth.
+    wanted = next(b for b in shelf if not b.partial and round(b.thickness_m * 1e3) == 46)
+    given = wanted.y_center_m + 0.12
+    status, _ = locate(rig, by="position", position_m=given, thickness_m=0.046)
+    assert status == Status.SUCCESS
+    assert blackboard("/target/book") is wanted
+    # Without the thickness the nearest book to the (wrong) position is taken instead.
+    put("/target/first", None)
+    status, _ = locate(rig, by="position", position_m=given, follow=False)
+    assert status == Status.SUCCESS and blackboard("/target/book") is not wanted
+
+
+def test_by_catalogue_fails_when_no_book_there_has_its_thickness(
+    rig: Rig, shelf: tuple[ShelfBook, ...]
+) -> None:
+    status, node = locate(rig, by="position", position_m=0.0, thickness_m=0.020)
+    assert status == Status.FAILURE
+    assert "20 mm thick" in node.feedback_message and "seen there" in node.feedback_message
+
+
+def test_a_scan_around_a_catalogue_position_moves_the_base_there_first(rig: Rig) -> None:
+    statuses = scanned(rig, views=1, around=True, position_m=0.2)
+    assert statuses[-1] == Status.SUCCESS
+    moves = [arg for cmd, arg in rig.base.script.commands if cmd == "follow_path"]
+    assert len(moves) == 1
+    # A1 faces +y; its shelf y +0.2 is world x 1.3; the base keeps its distance (y 0.65).
+    goal = moves[0][-1]
+    assert goal.x == pytest.approx(1.3) and goal.y == pytest.approx(0.65)
+    centres = [b.y_center_m for b in books() if not b.partial]
+    assert min(centres) > 0.05  # the view looked around +0.2, not where the base stood
+
+
+def test_a_scan_around_where_the_base_stands_does_not_move_it(rig: Rig) -> None:
+    statuses = scanned(rig, views=1, around=True, position_m=0.03)
+    assert statuses[-1] == Status.SUCCESS
+    assert [cmd for cmd, _ in rig.base.script.commands] == []
