@@ -12,18 +12,21 @@ parameters:
   thickness_m: {type: float, default: 0.0, unit: m, low: 0.0, description: "the catalogue's thickness of the book (0 = unknown)"}
   column_px: {type: float, default: 256.0, description: image column of the book in the middle view (by column)}
   stand_m: {type: float, default: 0.85, unit: m, low: 0.3, description: base centre to the shelf's front edge}
-  y_m: {type: float, default: 0.0, unit: m, description: "where the base stands first (shelf y); the scan moves it to position_m when farther than 6 cm"}
-  views: {type: int, default: 3, low: 1, description: views per scan along the shelf}
+  views: {type: int, default: 1, low: 1, description: views per scan along the shelf}
   spacing_m: {type: float, default: 0.12, unit: m, low: 0.01, description: distance between the views}
-  closer_m: {type: float, default: 0.19, unit: m, low: 0.0, description: second look from this distance (0 = none)}
+  scan_distance_m: {type: float, default: 0.32, unit: m, low: 0.15, description: "camera to spines when scanning (0.32 m sees +-0.17 m: the catalogue's window)"}
+  closer_m: {type: float, default: 0.0, unit: m, low: 0.0, description: second look from this distance (0 = none)}
   attempts: {type: int, default: 3, low: 1, description: attempts before giving up}
-  margin_m: {type: float, default: 0.004, unit: m, low: 0.0, description: opening beyond the thickness}
+  verify: {type: bool, default: true, description: check what was taken (false = the paper's sequence unchecked)}
+  margin_m: {type: float, default: 0.010, unit: m, low: 0.0, description: opening beyond the thickness (within the gripper's 70 mm)}
   speed_mps: {type: float, default: 0.3, unit: m/s, low: 0.01, high: 0.3, description: driving speed}
 root:
   sequence:
     name: Fetch book
     children:
-      - navigate: {name: Drive to shelf, shelf: $shelf, y_m: $y_m, distance_m: $stand_m, speed_mps: $speed_mps}
+      - navigate: {name: Drive to shelf, shelf: $shelf, y_m: $position_m, distance_m: $stand_m, speed_mps: $speed_mps}
+      - set: {name: No fall yet, key: /fetch/abort, value: false}
+      - set: {name: Usual opening, key: /fetch/widen_m, value: 0.0}
       - retry:
           name: Up to N attempts
           attempts: $attempts
@@ -35,8 +38,17 @@ root:
                 - sequence:
                     name: One attempt
                     children:
-                      - scan_shelf: {name: Scan, board: $board, views: $views, spacing_m: $spacing_m,
-                                     closer_m: $closer_m, around: true, position_m: $position_m, attempt: true}
+                      - check: {name: No book fell, key: /fetch/abort, equals: false}
+                      - scan_shelf:
+                          name: Scan
+                          board: $board
+                          around: true
+                          position_m: $position_m
+                          distance_m: $scan_distance_m
+                          views: $views
+                          spacing_m: $spacing_m
+                          closer_m: $closer_m
+                          attempt: true
                       - locate_spine:
                           name: Locate spine
                           by: $by
@@ -45,6 +57,7 @@ root:
                           tolerance_m: $window_m
                           thickness_m: $thickness_m
                           column_px: $column_px
+                      - close_look: {name: Look again}
                       - align_hand: {name: Align hand, margin_m: $margin_m}
                       - open_gripper: {name: Open gripper, margin_m: $margin_m}
                       - swing_down: {name: Swing down}
@@ -52,11 +65,6 @@ root:
                       - extract: {name: Extract}
                       - timeout:
                           seconds: 20
-                          child: {verify_taken: {name: Verify taken}}
-                - sequence:
-                    name: Recover
-                    children:
-                      - release: {name: Release}
-                      - back_off: {name: Back off}
-                      - failure: {name: Attempt failed}
+                          child: {verify_taken: {name: Verify taken, check: $verify}}
+                - subtree: {tree: recover_attempt}
       - subtree: {tree: carry_to_desk, with: {speed_mps: $speed_mps}}

@@ -68,4 +68,5 @@ def test_three_failed_attempts_fail_the_tree_with_the_hand_clear(rig: Rig) -> No
     assert blackboard("/fetch/verified_s") is None
     assert blackboard("/plan/executed") == []  # every attempt was backed out of
     assert rig.gripper.script.commands[-1][0] == "open_to"
-    assert np.allclose(rig.arm.q[1], 0.19)  # at the last (nearer) scan pose, not in the shelf
+    assert np.allclose(rig.arm.q[1], 0.25)  # at the last look (close_look), not in the shelf
+    assert blackboard("/fetch/cause") == "wrong_width"  # two books held, each time

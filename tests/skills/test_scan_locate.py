@@ -6,11 +6,11 @@ import itertools
 
 import pytest
 
-from drivers.interfaces import RUNNING, failed
-from skills.locate_spine import LocateSpine
-from skills.navigate import Navigate
-from skills.scan_shelf import ScanShelf
-from skills.support.books import ShelfBook
+from bookbot_bt.drivers.interfaces import RUNNING, failed
+from bookbot_bt.skills.locate_spine import LocateSpine
+from bookbot_bt.skills.navigate import Navigate
+from bookbot_bt.skills.scan_shelf import ScanShelf
+from bookbot_bt.skills.support.books import ShelfBook
 from tests.skills.rig import Rig, Status, blackboard, put, shelf_of
 
 # Ten books from shelf y +250 mm to -250 mm, 40 to 50 mm wide, with gaps.
@@ -217,7 +217,7 @@ def test_a_scan_around_a_catalogue_position_moves_the_base_there_first(rig: Rig)
     statuses = scanned(rig, views=1, around=True, position_m=0.2)
     assert statuses[-1] == Status.SUCCESS
     moves = [arg for cmd, arg in rig.base.script.commands if cmd == "follow_path"]
-    assert len(moves) == 1
+    assert len(moves) == 1 and isinstance(moves[0], list)
     # A1 faces +y; its shelf y +0.2 is world x 1.3; the base keeps its distance (y 0.65).
     goal = moves[0][-1]
     assert goal.x == pytest.approx(1.3) and goal.y == pytest.approx(0.65)

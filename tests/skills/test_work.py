@@ -11,10 +11,10 @@ import py_trees
 import pytest
 
 from bookbot_bt.clock import SimClock, WallClock
-from skills.spec import SkillSpec
-from skills.support.arm import WORK_WRITES, ArmSkill
-from skills.support.steps import Steps
-from skills.support.work import Cancelled, WorkReport, offload
+from bookbot_bt.skills.spec import SkillSpec
+from bookbot_bt.skills.support.arm import WORK_WRITES, ArmSkill
+from bookbot_bt.skills.support.steps import Steps
+from bookbot_bt.skills.support.work import Cancelled, WorkReport, offload
 from tests.skills.rig import blackboard
 
 Status = py_trees.common.Status
@@ -64,7 +64,12 @@ def test_on_the_simulator_the_work_is_charged_its_declared_clock_time() -> None:
 
 def test_on_the_simulator_a_slow_job_holds_the_world_until_it_is_done() -> None:
     clock = SimClock()
-    skill = node(lambda: time.sleep(0.3) or "late", clock, simulated=True)
+
+    def slow() -> str:
+        time.sleep(0.3)
+        return "late"
+
+    skill = node(slow, clock, simulated=True)
     for _ in range(4):
         skill.tick_once()
         clock.advance(0.05)

@@ -1,0 +1,93 @@
+"""`close_look`: measure the target again from in front of it, just before committing."""
+
+from __future__ import annotations
+
+from bookbot_bt.skills.spec import Param, SkillSpec
+from bookbot_bt.skills.support.arm import WORK_WRITES
+from bookbot_bt.skills.support.books import ShelfBook
+from bookbot_bt.skills.support.causes import CAUSE_WRITES, fail
+from bookbot_bt.skills.support.held import EXPECTED_KEY
+from bookbot_bt.skills.support.scan import ScanningSkill
+from bookbot_bt.skills.support.steps import SkillFailed, Steps
+
+
+class CloseLook(ScanningSkill):
+    """Look at the chosen target from ``distance_m`` straight in front of it and replace
+    its pose-feature with the fresh observation.
+
+    The survey saw the target from farther away and perhaps near the image's edge; this
+    look, with the target in the middle of the image and the arm where the extraction
+    starts from, measures its edges, depth and lean again (relative to the camera on the
+    hand, so the arm's own errors at this pose cancel), and the plan is made from it.
+    Among the books seen overlapping the target, the one of the catalogue's thickness
+    (when it gives one) or the one overlapping most is taken. FAILURE when none is there
+    (the target was pushed, or the scan took two books for one) or none has the
+    catalogue's thickness.
+    """
+
+    spec = SkillSpec(
+        name="close_look",
+        description="Measure the chosen target again from straight in front of it.",
+        params={
+            "distance_m": Param(
+                float, 0.25, unit="m", low=0.15, high=0.4, description="camera to spines"
+            ),
+            "settle_s": Param(
+                float, 0.05, unit="s", low=0.0, high=1.0, description="wait after a laser switch"
+            ),
+            "thickness_slack_m": Param(
+                float,
+                0.004,
+                unit="m",
+                low=0.0,
+                high=0.03,
+                description="a book matches the catalogue's thickness within this (plus 8 %)",
+            ),
+        },
+        reads={
+            "/shelf/id": "the shelf scanned",
+            "/shelf/board": "the board scanned",
+            EXPECTED_KEY: "the catalogue's thickness (m; 0 = none)",
+        },
+        writes={
+            "/target/book": "the target, measured again (skills.support.books.ShelfBook)",
+            **WORK_WRITES,
+            **CAUSE_WRITES,
+        },
+        uses_robot=True,
+    )
+
+    def steps(self) -> Steps:
+        target = self.read("/target/book")
+        if not isinstance(target, ShelfBook):
+            raise SkillFailed("no target book on the blackboard (locate_spine first)")
+        shelf, board = self.read("/shelf/id"), self.read("/shelf/board")
+        if shelf is None or board is None:
+            raise SkillFailed("no scanned shelf on the blackboard (scan_shelf first)")
+        shot = yield from self.look(
+            str(shelf),
+            int(board),
+            target.y_center_m,
+            float(self.params["distance_m"]),
+            float(self.params["settle_s"]),
+        )
+        here = [b for b in shot.books if not b.partial and b.overlap_m(target) > 0.0]
+        if not here:
+            raise fail(self, "lost", f"no book seen where the target was ({target.describe()})")
+        expected = float(self.read(EXPECTED_KEY, 0.0) or 0.0)
+        if expected > 0.0:
+            slack = float(self.params["thickness_slack_m"]) + 0.08 * expected
+            fits = [b for b in here if abs(b.thickness_m - expected) <= slack]
+            if not fits:
+                seen = ", ".join(f"{b.thickness_m * 1e3:.1f}" for b in here)
+                raise fail(
+                    self,
+                    "lost",
+                    f"no book {expected * 1e3:.0f} mm thick where the target was (seen: {seen} mm)",
+                )
+            chosen = min(fits, key=lambda b: abs(b.thickness_m - expected))
+        else:
+            chosen = max(here, key=lambda b: b.overlap_m(target))
+        self.write("/target/book", chosen)
+        shift_mm = (chosen.y_center_m - target.y_center_m) * 1e3
+        self.feedback_message = f"target {chosen.describe()} ({shift_mm:+.1f} mm from the scan's)"

@@ -1,0 +1,246 @@
+"""`locate_spine`: pick the target book from the scanned list and give its pose-feature."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import py_trees
+
+from bookbot_bt.skills.base import Skill
+from bookbot_bt.skills.spec import Param, SkillSpec
+from bookbot_bt.skills.support.books import ShelfBook, View, same_book, whole
+from bookbot_bt.skills.support.causes import CAUSE_KEY, CAUSE_WRITES, REJECTED_KEY
+from bookbot_bt.skills.support.context import sensor_model
+from bookbot_bt.skills.support.held import EXPECTED_KEY
+
+
+class LocateSpine(Skill):
+    """Choose the target book: by index from the left, by shelf position, or by column.
+
+    ``by: index`` counts the books seen whole, from the left (0 = leftmost). ``by:
+    position`` takes a catalogue entry: the position may be off by up to ``tolerance_m``
+    (0.15 m, as a library's catalogue is), so among the books within that of
+    ``position_m`` it takes the one nearest the catalogue's ``thickness_m`` (to the half
+    millimetre; the nearest to the position among equals), or the nearest book when no
+    thickness is given. ``by: column`` takes
+    the book under image column ``column_px`` of a view (what a remote user clicks). On
+    a retry (``follow``), when an earlier attempt chose a target, the book that overlaps
+    it most is taken again, since a failed attempt may have pushed books and shifted
+    their count; and whatever is taken on a retry must measure the first choice's
+    thickness, so a neighbour that moved into the target's place is never taken for it.
+    """
+
+    spec = SkillSpec(
+        name="locate_spine",
+        description="Choose the target book (index, shelf position or image column).",
+        params={
+            "by": Param(
+                str, "index", choices=("index", "position", "column"), description="how to choose"
+            ),
+            "book": Param(int, 0, low=0, high=200, description="index from the left (by: index)"),
+            "position_m": Param(
+                float, 0.0, unit="m", low=-2.0, high=2.0, description="shelf y (by: position)"
+            ),
+            "column_px": Param(
+                float, 256.0, unit="px", low=0.0, high=4096.0, description="column (by: column)"
+            ),
+            "view": Param(
+                int, -1, low=-1, high=15, description="view of the column (-1 = the middle one)"
+            ),
+            "tolerance_m": Param(
+                float,
+                0.15,
+                unit="m",
+                low=0.0,
+                high=1.0,
+                description="by: position: how far off the catalogue's position may be",
+            ),
+            "thickness_m": Param(
+                float,
+                0.0,
+                unit="m",
+                low=0.0,
+                high=0.1,
+                description="the catalogue's thickness of the book (0 = unknown)",
+            ),
+            "thickness_slack_m": Param(
+                float,
+                0.004,
+                unit="m",
+                low=0.0,
+                high=0.03,
+                description="a book matches thickness_m within this (plus 8 % of it)",
+            ),
+            "max_thickness_m": Param(
+                float,
+                0.066,
+                unit="m",
+                low=0.005,
+                high=0.1,
+                description="thickest book taken (the gripper's 70 mm less a little clearance)",
+            ),
+            "follow": Param(bool, True, description="on a retry, keep the earlier target"),
+            "thickness_tolerance_m": Param(
+                float,
+                0.004,
+                unit="m",
+                low=0.0,
+                high=0.02,
+                description="on a retry, the book must measure the first target's thickness",
+            ),
+        },
+        reads={
+            "/shelf/books": "the merged books, left to right",
+            REJECTED_KEY: "books that proved not to be the target (never taken again)",
+            "/shelf/views": "the views of the scan",
+        },
+        writes={
+            "/target/book": "the target's pose-feature (bookbot_bt.skills.support.books.ShelfBook)",
+            "/target/index": "its index among the books seen whole, from the left",
+            "/target/first": "the target as first chosen (a retry must find the same book)",
+            EXPECTED_KEY: "the catalogue's thickness of the target (m; 0 = none given)",
+            **CAUSE_WRITES,
+        },
+    )
+
+    def update(self) -> py_trees.common.Status:
+        rejected = tuple(self.read(REJECTED_KEY, ()) or ())
+        books = tuple(
+            book
+            for book in whole(self.read("/shelf/books", ()) or ())
+            if not any(same_book(book, other) for other in rejected)
+        )
+        if not books:
+            return self._fail("no books on the blackboard (scan_shelf first)")
+        previous = self.read("/target/book")
+        catalogue = self.params["by"] == "position" and float(self.params["thickness_m"]) > 0.0
+        self.write(EXPECTED_KEY, float(self.params["thickness_m"]) if catalogue else 0.0)
+        chosen: ShelfBook | None = None
+        if bool(self.params["follow"]) and isinstance(previous, ShelfBook):
+            # a retry: the book that overlaps the earlier target most (of the catalogue's
+            # thickness, when it gives one)
+            near = self._matching(books) if catalogue else books
+            if near:
+                nearest = max(near, key=lambda book: book.overlap_m(previous))
+                if nearest.overlap_m(previous) > 0.0:
+                    chosen = nearest
+        if chosen is None:
+            found = self._choose(books)
+            if isinstance(found, str):
+                return self._fail(found)
+            chosen = found
+        if chosen.thickness_m > float(self.params["max_thickness_m"]):
+            return self._fail(f"the book is {chosen.thickness_m * 1e3:.0f} mm thick, too thick")
+        first = self.read("/target/first")
+        if isinstance(first, ShelfBook) and not catalogue:
+            off_m = abs(chosen.thickness_m - first.thickness_m)
+            if off_m > float(self.params["thickness_tolerance_m"]):
+                return self._fail(
+                    f"the book there is {chosen.thickness_m * 1e3:.1f} mm thick, the target"
+                    f" was {first.thickness_m * 1e3:.1f} mm: not the same book"
+                )
+        elif not isinstance(first, ShelfBook):
+            self.write("/target/first", chosen)
+        index = books.index(chosen)
+        self.write("/target/book", chosen)
+        self.write("/target/index", index)
+        self.feedback_message = f"book {index}: {chosen.describe()}"
+        return py_trees.common.Status.SUCCESS
+
+    def _fail(self, message: str) -> py_trees.common.Status:
+        self.write(CAUSE_KEY, "lost")
+        self.feedback_message = message
+        return py_trees.common.Status.FAILURE
+
+    def _choose(self, books: Sequence[ShelfBook]) -> ShelfBook | str:
+        by = self.params["by"]
+        if by == "index":
+            index = int(self.params["book"])
+            if index >= len(books):
+                return f"book {index} asked, {len(books)} books seen whole"
+            return books[index]
+        if by == "position":
+            return self._by_position(books)
+        return self._by_column(books)
+
+    def _by_position(self, books: Sequence[ShelfBook]) -> ShelfBook | str:
+        """The catalogue's book: within ``tolerance_m`` of ``position_m``, of the
+        catalogue's thickness when it gives one (the best match; the nearest among
+        equals), else the nearest."""
+        y = float(self.params["position_m"])
+        window = float(self.params["tolerance_m"])
+        near = [book for book in books if _distance_m(book, y) <= window]
+        if not near:
+            nearest = min(_distance_m(book, y) for book in books)
+            return f"no book within {window * 1e3:.0f} mm of shelf y {y * 1e3:+.0f} mm" + (
+                f" (nearest {nearest * 1e3:.0f} mm off)"
+            )
+        expected = float(self.params["thickness_m"])
+        if expected <= 0.0:
+            return min(near, key=lambda book: _distance_m(book, y))
+        matching = self._matching(near)
+        if not matching:
+            seen = ", ".join(f"{book.thickness_m * 1e3:.0f}" for book in near)
+            return (
+                f"no book {expected * 1e3:.0f} mm thick within {window * 1e3:.0f} mm of shelf y"
+                f" {y * 1e3:+.0f} mm (seen there: {seen} mm)"
+            )
+        # The catalogue's position is only known to within the window (no book in it is
+        # likelier than another), so the thickness decides; the position breaks ties.
+        return min(
+            matching,
+            key=lambda book: (round(abs(book.thickness_m - expected) * 2e3), _distance_m(book, y)),
+        )
+
+    def _matching(self, books: Sequence[ShelfBook]) -> list[ShelfBook]:
+        """The books within the window of the catalogue's position and thickness."""
+        y = float(self.params["position_m"])
+        window = float(self.params["tolerance_m"])
+        expected = float(self.params["thickness_m"])
+        slack = float(self.params["thickness_slack_m"]) + 0.08 * expected
+        return [
+            book
+            for book in books
+            if _distance_m(book, y) <= window and abs(book.thickness_m - expected) <= slack
+        ]
+
+    def _by_column(self, books: Sequence[ShelfBook]) -> ShelfBook | str:
+        views = tuple(self.read("/shelf/views", ()) or ())
+        if not views:
+            return "no views on the blackboard (scan_shelf first)"
+        which = int(self.params["view"])
+        if which >= len(views):
+            return f"view {which} asked, the scan took {len(views)}"
+        view = views[len(views) // 2] if which < 0 else views[which]
+        column = float(self.params["column_px"])
+        matrix = sensor_model(self.config).camera_matrix
+        fx, cx = float(matrix[0, 0]), float(matrix[0, 2])
+        best: ShelfBook | None = None
+        best_px = math.inf
+        for book in books:
+            left, right = _columns(book, view, fx, cx)
+            off = 0.0 if left <= column <= right else min(abs(column - left), abs(column - right))
+            if off < best_px:
+                best, best_px = book, off
+        if best is None or best_px > 3.0:
+            return f"no book under column {column:.0f}"
+        return best
+
+
+def _distance_m(book: ShelfBook, y_m: float) -> float:
+    if book.y_right_m <= y_m <= book.y_left_m:
+        return 0.0
+    return min(abs(y_m - book.y_left_m), abs(y_m - book.y_right_m))
+
+
+def _columns(book: ShelfBook, view: View, fx: float, cx: float) -> tuple[float, float]:
+    """Rectified image columns of a book's edges in a view (left < right)."""
+    import numpy as np
+
+    T = np.linalg.inv(view.T_shelf_camera)
+    cols = []
+    for y in (book.y_left_m, book.y_right_m):
+        p = T @ np.array([book.spine_x_m, y, 0.0, 1.0])
+        cols.append(cx - fx * float(p[1]) / float(p[0]))
+    return min(cols), max(cols)
