@@ -10,16 +10,23 @@ from bookbot_bt.skills.support.causes import CAUSE_WRITES, fail
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
 from bookbot_bt.skills.support.trajectories import start_from
 
+#: Joints slower than this are still (rad/s).
+STILL_RPS = 0.02
+
+#: Ticks in a row a still, loaded joint must press before the swing is stopped.
+PRESSING_TICKS = 2
+
 
 class SwingDown(ArmSkill):
     """Run the plan's "swing_down" phase: wrist turned 90 degrees, gripper swung down by
     joint 6 alone on an inclined path into the gaps on both sides of the book (the
     paper's figure 13b), checking on every tick that no finger has landed on a spine.
 
-    A finger landing on a book shows in the joints: the arm reports a stall, or a joint
-    falls behind the planned motion by more than ``max_error_rad`` (a load the motion
-    did not plan for). The arm is then stopped at once, before the finger pushes the book
-    farther, and the skill fails with cause "stall"; the recovery lifts the fingers out.
+    A finger landing on a book shows in the joints: the arm holds still against a load
+    above ``max_load`` while the plan moves on (two ticks in a row), a joint falls behind
+    the planned motion by more than ``max_error_rad``, or the arm reports an overload.
+    The arm is then stopped at once, before the finger presses the book farther, and the
+    skill fails with cause "stall"; the recovery lifts the fingers out.
     """
 
     spec = SkillSpec(
@@ -33,6 +40,13 @@ class SwingDown(ArmSkill):
                 low=0.005,
                 high=1.0,
                 description="a joint this far behind the planned motion means a finger landed",
+            ),
+            "max_load": Param(
+                float,
+                0.6,
+                low=0.05,
+                high=1.0,
+                description="a still joint loaded beyond this (of its rated torque) is pressing",
             ),
         },
         reads={PLAN_KEY: "the extraction plan"},
@@ -55,6 +69,9 @@ class SwingDown(ArmSkill):
         limit = float(self.params["max_error_rad"])
         names = tuple(arm.joint_names)
 
+        max_load = float(self.params["max_load"])
+        pressing = [0]
+
         def watch() -> None:
             t_s = min(self.clock.now() - started_s, joined.duration_s)
             error = np.abs(self.q_arm() - joined.sample(t_s))
@@ -65,6 +82,19 @@ class SwingDown(ArmSkill):
                     "stall",
                     f"swing down: {names[worst]} is {float(error[worst]):.3f} rad behind the"
                     " plan: a finger landed on a book",
+                )
+            # A joint held still against a load while the plan moves on: pressing.
+            loads = np.abs(np.nan_to_num(np.asarray(arm.joint_loads(), dtype=float)))
+            still = float(np.max(np.abs(arm.joint_velocities()))) < STILL_RPS
+            moving = t_s < joined.duration_s - 1e-9
+            pressing[0] = pressing[0] + 1 if moving and still and loads.max() > max_load else 0
+            if pressing[0] >= PRESSING_TICKS:
+                joint = names[int(np.argmax(loads))]
+                raise fail(
+                    self,
+                    "stall",
+                    f"swing down: {joint} holds still at load {loads.max():.2f} while the plan"
+                    " moves on: a finger is pressing on a book",
                 )
 
         try:

@@ -133,6 +133,11 @@ class StubArm(Arm):
     def joint_velocities(self) -> FloatArray:
         return np.zeros(len(ARM_JOINTS))
 
+    def joint_loads(self) -> FloatArray:
+        out = np.array(getattr(self, "loads", np.zeros(len(ARM_JOINTS))), dtype=float)
+        out.setflags(write=False)
+        return out
+
 
 class StubGripper(Gripper):
     """Fingers that reach their width when DONE; ``contact_m`` is where a close stops."""
