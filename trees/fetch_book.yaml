@@ -66,5 +66,42 @@ root:
                       - timeout:
                           seconds: 20
                           child: {verify_taken: {name: Verify taken, check: $verify}}
-                - subtree: {tree: recover_attempt}
+                # After a failed attempt, the recovery its cause asks for (/fetch/cause, named
+                # by the skill that noticed; docs/skills.md, Recovery by cause).
+                - sequence:
+                    name: Recover
+                    children:
+                      - selector:
+                          name: By cause
+                          memory: true
+                          children:
+                            - sequence:
+                                name: A book fell
+                                children:
+                                  - check: {name: Cause is a drop, key: /fetch/cause, equals: dropped}
+                                  - back_off: {name: Back off}
+                                  - set: {name: Stop trying, key: /fetch/abort, value: true}
+                            - sequence:
+                                name: Finger on a spine
+                                children:
+                                  - check: {name: Cause is a stall, key: /fetch/cause, equals: stall}
+                                  - release: {name: Open, put_back: false}
+                                  - back_off: {name: Lift the fingers out}
+                                  - set: {name: Open wider next time, key: /fetch/widen_m, value: 0.003}
+                            - sequence:
+                                name: Wrong book held
+                                children:
+                                  - selector:
+                                      name: Another width held, or the target left standing
+                                      children:
+                                        - check: {key: /fetch/cause, equals: wrong_width}
+                                        - check: {key: /fetch/cause, equals: still_there}
+                                  - release: {name: Put it back}
+                                  - back_off: {name: Back off}
+                            - sequence:
+                                name: Missed or pushed
+                                children:
+                                  - release: {name: Let go}
+                                  - back_off: {name: Back off}
+                      - failure: {name: Attempt failed}
       - subtree: {tree: carry_to_desk, with: {speed_mps: $speed_mps}}

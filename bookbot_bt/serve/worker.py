@@ -232,8 +232,7 @@ class RobotWorker:
             "shelf": target.shelf,
             "board": target.board,
             "by": "position",
-            "position_m": target.position_m,
-            "y_m": target.position_m,
+            "position_m": target.position_m,  # fetch_book stands in front of it
         }
         try:
             run = self._build(self.options.tree, params)

@@ -35,11 +35,12 @@ class SwingDown(ArmSkill):
         params={
             "max_error_rad": Param(
                 float,
-                0.08,
+                0.4,
                 unit="rad",
                 low=0.005,
                 high=1.0,
-                description="a joint this far behind the planned motion means a finger landed",
+                description="a joint this far behind the plan is blocked (beyond the lag of its"
+                " acceleration limit)",
             ),
             "max_load": Param(
                 float,

@@ -1,7 +1,8 @@
 """Why an attempt failed, as one word the recovery subtree branches on.
 
 The skill that notices a failure names its cause on the blackboard (``CAUSE_KEY``) before
-it fails; `trees/recover_attempt.yaml` picks the recovery for it with `check` nodes. A
+it fails; the `Recover` branch of `trees/fetch_book.yaml` picks the recovery for it with
+`check` nodes. A
 book that proved not to be the target (the fingers held another width) is remembered
 (``REJECTED_KEY``) so that the next attempt does not take it again.
 """
