@@ -28,13 +28,13 @@ from typing import Any
 
 import py_trees
 
-from bookbot_bt.clock import Clock, SimClock, WallClock
+from bookbot_bt.clock import Clock, WallClock
 from bookbot_bt.config import RobotConfig, load_config
 from bookbot_bt.errors import BookbotError
 from bookbot_bt.halting import HaltHooks
 from bookbot_bt.loader import LoadedTree, load_document, load_tree
 from bookbot_bt.registry import Registry
-from bookbot_bt.ticktime import TickStats, TickTimer
+from bookbot_bt.ticktime import NodeTimer, TickStats, TickTimer
 
 Status = py_trees.common.Status
 
@@ -116,6 +116,8 @@ class Executive:
         self.bt = py_trees.trees.BehaviourTree(tree.root)
         self.hooks = HaltHooks()
         self.timer = TickTimer()
+        self.node_timer = NodeTimer()
+        self.bt.visitors.append(self.node_timer)
         self.ticks = 0
         self._set_up = False
         self._closed = False
@@ -150,10 +152,11 @@ class Executive:
         if self.drivers is not None:
             self.drivers.step(self.clock.now())
         start = time.perf_counter()
+        self.node_timer.heaviest = ""
         if not self.halting:  # once the hooks are done, a tick after the end starts afresh
             self.bt.tick()
         self.hooks.tick()
-        self.timer.add(time.perf_counter() - start)
+        self.timer.add(time.perf_counter() - start, self.node_timer.heaviest)
         self.ticks += 1
         return self.status
 
@@ -272,8 +275,8 @@ def build(
         params: the tree's parameter values.
         registry: the skills to build from (default: every installed skill).
         clock: the run's clock; required with ``drivers`` (the one they were built with).
-            Default: a `SimClock` under a simulated config (the caller advances it), else a
-            `WallClock`.
+            Default: a `WallClock`, time that passes by itself (a simulated robot then
+            moves in real time); hand in a `SimClock` and advance it to run faster.
         drivers: a ready `DriverSet`; default: built from ``config`` when a skill needs
             devices, and then closed by `Executive.close`.
         robot: the kinematic model; default: loaded from ``config`` when a skill needs it.
@@ -284,7 +287,7 @@ def build(
     if drivers is not None and clock is None:
         raise BookbotError("api.build: pass the clock the drivers were built with (clock=...)")
     config = config or load_config(None)
-    clock = clock or (SimClock() if config.simulated else WallClock())
+    clock = clock or WallClock()
     specs = [node.behaviour.spec for node in tree.skills() if hasattr(node.behaviour, "spec")]
     if robot is None and any(spec.uses_robot for spec in specs):
         from bookbot_bt.kinematics import Robot

@@ -8,6 +8,8 @@ import logging
 import sys
 from typing import Any
 
+LOG_LEVELS = ("debug", "info", "warning", "error", "critical")
+
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
@@ -27,16 +29,53 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--config", metavar="robot.yaml", help="robot configuration")
     parser.add_argument("--rate", type=float, default=20.0, metavar="HZ", help="tick rate")
     parser.add_argument("--timeout", type=float, metavar="S", help="run time limit (clock s)")
-    parser.add_argument("--record", metavar="FILE", help="write a JSON-lines recording")
+    parser.add_argument(
+        "--record",
+        metavar="FILE",
+        help="write a recording: MCAP for a name ending in .mcap, else JSON lines "
+        "(docs/recordings.md); never onto a file the run reads or a non-recording",
+    )
+    parser.add_argument(
+        "--force", action="store_true", help="let --record overwrite whatever FILE is"
+    )
+    parser.add_argument(
+        "--foxglove",
+        nargs="?",
+        type=_port,
+        const=8765,
+        default=None,
+        metavar="PORT",
+        help="serve the run live to Foxglove on ws://127.0.0.1:PORT (default 8765)",
+    )
     parser.add_argument("--seed", type=int, help="the simulation's seed")
     parser.add_argument(
         "--realtime", action="store_true", help="pace the simulated clock to the wall clock"
     )
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     parser.add_argument(
-        "--quiet", action="store_true", help="no live view or change lines, only the summary"
+        "--quiet",
+        action="store_true",
+        help="no live view, change lines or log messages below errors; only the summary",
+    )
+    parser.add_argument(
+        "--log-level",
+        choices=LOG_LEVELS,
+        type=str.lower,
+        default=None,
+        help="the least serious log messages shown (default info; with --quiet, error)",
     )
     parser.set_defaults(handler=handle)
+
+
+def _port(text: str) -> int:
+    """A TCP port, 0 (any free one) to 65535."""
+    try:
+        port = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a port number, got {text!r}") from None
+    if not 0 <= port <= 65535:
+        raise argparse.ArgumentTypeError(f"a port is 0 to 65535, got {port}")
+    return port
 
 
 def handle(args: argparse.Namespace) -> int:
@@ -56,9 +95,11 @@ def handle(args: argparse.Namespace) -> int:
 
 def _run(args: argparse.Namespace, interrupt: Any) -> int:
     from bookbot_bt.loader import parse_cli_params
+    from bookbot_bt.recording.streams import GuardedStream
     from bookbot_bt.runner import RunOptions, run_tree
 
-    logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s", stream=sys.stderr)
+    level = args.log_level or ("error" if args.quiet else "info")
+    logging.basicConfig(level=level.upper(), format="%(name)s: %(message)s", stream=sys.stderr)
     interrupt.check("starting")
     params = parse_cli_params(args.tree, args.param)
     display = "quiet" if args.quiet or args.json else "auto"
@@ -71,10 +112,11 @@ def _run(args: argparse.Namespace, interrupt: Any) -> int:
         realtime=args.realtime,
         display=display,
         interrupt=interrupt,
+        record_force=args.force,
+        foxglove_port=args.foxglove,
     )
     result = run_tree(args.tree, params, options)
-    if args.json:
-        print(json.dumps(result.as_json()))
-    else:
-        print(result.summary())
+    out = GuardedStream(sys.stdout)  # a closed or full stdout loses the line, not the status
+    out.write((json.dumps(result.as_json()) if args.json else result.summary()) + "\n")
+    out.flush()
     return result.exit_code

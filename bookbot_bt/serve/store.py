@@ -147,13 +147,16 @@ class Store:
         return [int(row["id"]) for row in rows]
 
     # --- the catalogue ----------------------------------------------------------------
-    def replace_catalogue(self, entries: Iterable[CatalogueEntry]) -> int:
-        """Put ``entries`` in the catalogue (an entry with a known id is updated)."""
+    def replace_catalogue(self, entries: Iterable[CatalogueEntry], *, prune: bool = False) -> int:
+        """Put ``entries`` in the catalogue (an entry with a known id is updated); with
+        ``prune`` the entries not among them are removed (requests keep their copy)."""
         rows = [
             (e.id, e.title, e.author, e.call_number, e.shelf, e.board, e.position_m)
             for e in entries
         ]
         with self._transaction() as db:
+            if prune:
+                db.execute("DELETE FROM catalogue")
             db.executemany(
                 "INSERT INTO catalogue (id, title, author, call_number, shelf, board, position_m)"
                 " VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT (id) DO UPDATE SET"
@@ -306,13 +309,15 @@ class Store:
                 (request_id,),
             )
 
-    def cancel_queued(self, request_id: int, reason: str) -> bool:
-        """queued -> cancelled; False when it is not queued."""
+    def cancel_queued(self, request_id: int, reason: str, state: str = "cancelled") -> bool:
+        """queued -> cancelled (or ``state``, an end state); False when it is not queued."""
+        if state not in END_STATES:
+            raise ValueError(f"not an end state: {state}")
         with self._transaction() as db:
             cursor = db.execute(
-                "UPDATE requests SET state = 'cancelled', reason = ?, finished_at = ?"
+                "UPDATE requests SET state = ?, reason = ?, finished_at = ?"
                 " WHERE id = ? AND state = 'queued'",
-                (reason, time.time(), request_id),
+                (state, reason, time.time(), request_id),
             )
         return cursor.rowcount == 1
 
