@@ -105,3 +105,4 @@ root:
                                   - back_off: {name: Back off}
                       - failure: {name: Attempt failed}
       - subtree: {tree: carry_to_desk, with: {speed_mps: $speed_mps}}
+      - still_holding: {name: Book still held}
