@@ -21,6 +21,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from bookbot_bt.commands.numbers import finite
+
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser("calibrate", help="calibrate the camera or the laser plane")
@@ -28,7 +30,12 @@ def register(subparsers: Any) -> None:
     camera = kinds.add_parser("camera", help="intrinsics and distortion from chessboard images")
     camera.add_argument("images", nargs="+", help="grey chessboard images")
     camera.add_argument("--board", default="9x6", help="inner corners, COLSxROWS (default 9x6)")
-    camera.add_argument("--square-mm", type=float, default=25.0, help="square size (mm)")
+    camera.add_argument(
+        "--square-mm",
+        type=finite(0, 1000, low_open=True),
+        default=25.0,
+        help="square size (mm), in (0, 1000]",
+    )
     camera.add_argument("-o", "--output", required=True, help="sensor file to write")
     camera.add_argument("--sensor", default=None, help="sensor file whose laser part to keep")
     camera.set_defaults(handler=_camera)
@@ -36,10 +43,49 @@ def register(subparsers: Any) -> None:
     laser.add_argument("frames", nargs="+", help="laser frames (LASER or LASER,SCENE)")
     laser.add_argument("--sensor", required=True, help="the sensor file (camera part used)")
     laser.add_argument(
-        "--distance-mm", type=float, nargs="+", required=True, help="board distance per frame"
+        "--distance-mm",
+        type=finite(0, 10_000, low_open=True),
+        nargs="+",
+        required=True,
+        help="board distance per frame (mm), in (0, 10000]",
     )
     laser.add_argument("-o", "--output", default=None, help="sensor file to write (default: print)")
     laser.set_defaults(handler=_laser)
+
+
+#: The most inner corners a chessboard may have each way (OpenCV's search grows with it).
+MAX_BOARD_CORNERS = 100
+SENSOR_EXTENSIONS = (".yaml", ".yml")
+
+
+def _output(path: str | None) -> str | None:
+    """The message for an output that cannot be written, checked before any work."""
+    from bookbot_bt.commands.outputs import OutputError, check_output_file
+
+    if path is None:
+        return None
+    try:
+        check_output_file(path, SENSOR_EXTENSIONS)
+    except OutputError as error:
+        return f"-o: {error}"
+    return None
+
+
+#: A laser baseline D outside this range (m) is no projector on a hand: the fit is wrong.
+BASELINE_RANGE_M = (0.005, 1.0)
+
+
+def _duplicates(images: list[tuple[str, Any]]) -> str | None:
+    """The message for two inputs with the same pixels (the same view twice adds nothing)."""
+    import hashlib
+
+    seen: dict[str, str] = {}
+    for name, image in images:
+        digest = hashlib.sha256(image.tobytes() + str(image.shape).encode()).hexdigest()
+        if digest in seen:
+            return f"{name} is the same image as {seen[digest]}; give each view once"
+        seen[digest] = name
+    return None
 
 
 def _fail(message: str) -> int:
@@ -49,7 +95,7 @@ def _fail(message: str) -> int:
 
 def _board(text: str) -> tuple[int, int] | None:
     parts = text.lower().split("x")
-    if len(parts) != 2 or not all(p.isdigit() and int(p) >= 2 for p in parts):
+    if len(parts) != 2 or not all(p.isdigit() and 2 <= int(p) <= MAX_BOARD_CORNERS for p in parts):
         return None
     return int(parts[0]), int(parts[1])
 
@@ -62,7 +108,13 @@ def _camera(args: argparse.Namespace) -> int:
 
     board = _board(args.board)
     if board is None:
-        return _fail(f"--board: expected COLSxROWS inner corners such as 9x6, got {args.board!r}")
+        return _fail(
+            f"--board: expected COLSxROWS inner corners (2..{MAX_BOARD_CORNERS} each) such as "
+            f"9x6, got {args.board!r}"
+        )
+    problem = _output(args.output)
+    if problem:
+        return _fail(problem)
     if not args.square_mm > 0:
         return _fail("--square-mm: expected a positive size")
     try:
@@ -71,6 +123,9 @@ def _camera(args: argparse.Namespace) -> int:
         )
         base = SensorModel.from_yaml(base_path)
         images = [(path, read_grey(path)) for path in args.images]
+        same = _duplicates(images)
+        if same:
+            return _fail(same)
         result = calibrate_camera(images, board=board, square_m=args.square_mm / 1000)
     except PerceptionError as error:
         return _fail(str(error))
@@ -97,6 +152,9 @@ def _laser(args: argparse.Namespace) -> int:
         return _fail(
             f"--distance-mm: {len(args.distance_mm)} distance(s) for {len(args.frames)} frame(s)"
         )
+    problem = _output(args.output)
+    if problem:
+        return _fail(problem)
     try:
         sensor = SensorModel.from_yaml(args.sensor)
         frames = []
@@ -105,9 +163,19 @@ def _laser(args: argparse.Namespace) -> int:
             laser = check_frame(read_grey(laser_path), sensor, laser_path)
             scene = check_frame(read_grey(scene_path), sensor, scene_path) if scene_path else None
             frames.append((laser_path, laser, scene, distance_mm / 1000))
+        same = _duplicates([(frame[0], frame[1]) for frame in frames])
+        if same:
+            return _fail(same)
         result = calibrate_laser(sensor, frames)
     except PerceptionError as error:
         return _fail(str(error))
+    low, high = BASELINE_RANGE_M
+    if result.baseline_m is not None and not low <= result.baseline_m <= high:
+        return _fail(
+            f"the fitted plane gives a baseline D = {result.baseline_m * 1e3:.1f} mm, outside "
+            f"{low * 1e3:g}..{high * 1e3:g} mm: not a physical projector (check --distance-mm "
+            "and that each frame shows a flat board)"
+        )
     n = result.normal
     offset_mm, rms_mm = result.offset_m * 1e3, result.rms_m * 1e3
     print(f"laser plane: normal ({n[0]:.5f}, {n[1]:.5f}, {n[2]:.5f}), offset {offset_mm:.3f} mm")
