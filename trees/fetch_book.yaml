@@ -7,21 +7,26 @@ parameters:
   board: {type: int, default: 1, low: 0, description: board of the shelf (0 = lowest)}
   by: {type: str, default: index, choices: [index, position, column], description: how the book is chosen}
   book: {type: int, default: 2, low: 0, description: book index from the left (among those in view)}
-  position_m: {type: float, default: 0.0, unit: m, description: shelf y of the book (by position)}
-  column_px: {type: float, default: 256.0, description: image column of the book (by column)}
+  position_m: {type: float, default: 0.0, unit: m, description: "shelf y of the book: the catalogue's (by position), or where the views are (by index, column)"}
+  window_m: {type: float, default: 0.15, unit: m, low: 0.0, description: how far off the catalogue's position may be}
+  thickness_m: {type: float, default: 0.0, unit: m, low: 0.0, description: "the catalogue's thickness of the book (0 = unknown)"}
+  column_px: {type: float, default: 256.0, description: image column of the book in the middle view (by column)}
   stand_m: {type: float, default: 0.85, unit: m, low: 0.3, description: base centre to the shelf's front edge}
-  y_m: {type: float, default: 0.0, unit: m, description: where to stand along the shelf (shelf y)}
   views: {type: int, default: 1, low: 1, description: views per scan along the shelf}
-  spacing_m: {type: float, default: 0.18, unit: m, low: 0.01, description: distance between the views}
-  closer_m: {type: float, default: 0.19, unit: m, low: 0.0, description: second look from this distance (0 = none)}
+  spacing_m: {type: float, default: 0.12, unit: m, low: 0.01, description: distance between the views}
+  scan_distance_m: {type: float, default: 0.32, unit: m, low: 0.15, description: "camera to spines when scanning (0.32 m sees +-0.17 m: the catalogue's window)"}
+  closer_m: {type: float, default: 0.0, unit: m, low: 0.0, description: second look from this distance (0 = none)}
   attempts: {type: int, default: 3, low: 1, description: attempts before giving up}
-  margin_m: {type: float, default: 0.004, unit: m, low: 0.0, description: opening beyond the thickness}
+  verify: {type: bool, default: true, description: check what was taken (false = the paper's sequence unchecked)}
+  margin_m: {type: float, default: 0.010, unit: m, low: 0.0, description: opening beyond the thickness (within the gripper's 70 mm)}
   speed_mps: {type: float, default: 0.3, unit: m/s, low: 0.01, high: 0.3, description: driving speed}
 root:
   sequence:
     name: Fetch book
     children:
-      - navigate: {name: Drive to shelf, shelf: $shelf, y_m: $y_m, distance_m: $stand_m, speed_mps: $speed_mps}
+      - navigate: {name: Drive to shelf, shelf: $shelf, y_m: $position_m, distance_m: $stand_m, speed_mps: $speed_mps}
+      - set: {name: No fall yet, key: /fetch/abort, value: false}
+      - set: {name: Usual opening, key: /fetch/widen_m, value: 0.0}
       - retry:
           name: Up to N attempts
           attempts: $attempts
@@ -33,14 +38,26 @@ root:
                 - sequence:
                     name: One attempt
                     children:
-                      - scan_shelf: {name: Scan, board: $board, views: $views, spacing_m: $spacing_m,
-                                     closer_m: $closer_m, attempt: true}
+                      - check: {name: No book fell, key: /fetch/abort, equals: false}
+                      - scan_shelf:
+                          name: Scan
+                          board: $board
+                          around: true
+                          position_m: $position_m
+                          distance_m: $scan_distance_m
+                          views: $views
+                          spacing_m: $spacing_m
+                          closer_m: $closer_m
+                          attempt: true
                       - locate_spine:
                           name: Locate spine
                           by: $by
                           book: $book
                           position_m: $position_m
+                          tolerance_m: $window_m
+                          thickness_m: $thickness_m
                           column_px: $column_px
+                      - close_look: {name: Look again}
                       - align_hand: {name: Align hand, margin_m: $margin_m}
                       - open_gripper: {name: Open gripper, margin_m: $margin_m}
                       - swing_down: {name: Swing down}
@@ -48,11 +65,44 @@ root:
                       - extract: {name: Extract}
                       - timeout:
                           seconds: 20
-                          child: {verify_taken: {name: Verify taken}}
+                          child: {verify_taken: {name: Verify taken, check: $verify}}
+                # After a failed attempt, the recovery its cause asks for (/fetch/cause, named
+                # by the skill that noticed; docs/skills.md, Recovery by cause).
                 - sequence:
                     name: Recover
                     children:
-                      - release: {name: Release}
-                      - back_off: {name: Back off}
+                      - selector:
+                          name: By cause
+                          memory: true
+                          children:
+                            - sequence:
+                                name: A book fell
+                                children:
+                                  - check: {name: Cause is a drop, key: /fetch/cause, equals: dropped}
+                                  - back_off: {name: Back off}
+                                  - set: {name: Stop trying, key: /fetch/abort, value: true}
+                            - sequence:
+                                name: Finger on a spine
+                                children:
+                                  - check: {name: Cause is a stall, key: /fetch/cause, equals: stall}
+                                  - release: {name: Open, put_back: false}
+                                  - back_off: {name: Lift the fingers out}
+                                  - set: {name: Open wider next time, key: /fetch/widen_m, value: 0.003}
+                            - sequence:
+                                name: Wrong book held
+                                children:
+                                  - selector:
+                                      name: Another width held, or the target left standing
+                                      children:
+                                        - check: {key: /fetch/cause, equals: wrong_width}
+                                        - check: {key: /fetch/cause, equals: still_there}
+                                  - release: {name: Put it back}
+                                  - back_off: {name: Back off}
+                            - sequence:
+                                name: Missed or pushed
+                                children:
+                                  - release: {name: Let go}
+                                  - back_off: {name: Back off}
                       - failure: {name: Attempt failed}
       - subtree: {tree: carry_to_desk, with: {speed_mps: $speed_mps}}
+      - still_holding: {name: Book still held}

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import EXECUTED_KEY, PLAN_KEY, ArmSkill
+from bookbot_bt.skills.support.causes import CAUSE_WRITES, fail
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
 
 
@@ -31,6 +32,7 @@ class Extract(ArmSkill):
         writes={
             EXECUTED_KEY: "the plan's phases run so far",
             "/fetch/extracted_s": "clock time the book was out",
+            **CAUSE_WRITES,
         },
         uses_robot=True,
     )
@@ -47,7 +49,7 @@ class Extract(ArmSkill):
 
         def watch() -> None:
             if not gripper.holding():
-                raise SkillFailed("the book slipped out of the gripper")
+                raise fail(self, "dropped", "the book slipped out of the gripper")
 
         yield from self.run_phases(plan, names, watch)
         watch()

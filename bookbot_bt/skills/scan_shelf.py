@@ -3,9 +3,14 @@
 from __future__ import annotations
 
 from bookbot_bt.skills.spec import Param, SkillSpec
+from bookbot_bt.skills.support.arm import WORK_WRITES
 from bookbot_bt.skills.support.books import ShelfBook, View, merge, whole
+from bookbot_bt.skills.support.causes import CAUSE_KEY, CAUSE_WRITES
 from bookbot_bt.skills.support.scan import ScanningSkill
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
+
+#: With move_base, the base stands within this of each view's place (m).
+VIEW_REACH_M = 0.01
 
 
 class ScanShelf(ScanningSkill):
@@ -16,6 +21,12 @@ class ScanShelf(ScanningSkill):
     since a boundary between touching books missed from one distance is often seen from
     another. The books are merged into one list in the board's shelf frame, left to
     right; a book seen in two views is one book, and a split beats a missed boundary.
+    With ``around`` the views are centred on ``position_m`` (a catalogue's) instead, and the
+    base first drives along the aisle to stand in front of it when it is farther than
+    ``reach_m`` (so a target the catalogue places anywhere on the board is in view).
+    With ``move_base`` the base stands in front of every view in turn: a view beside the
+    base turns the whole arm toward its place, which brings the stowed fingers within a
+    few centimetres of the spines of a full row.
     FAILURE when no book is found at all, or when a device, the planner or perception
     fails.
     """
@@ -53,6 +64,30 @@ class ScanShelf(ScanningSkill):
                 float, 0.05, unit="s", low=0.0, high=1.0, description="wait after a laser switch"
             ),
             "attempt": Param(bool, False, description="this scan starts a fetch attempt: count it"),
+            "around": Param(
+                bool, False, description="centre the views on position_m instead of the base"
+            ),
+            "position_m": Param(
+                float,
+                0.0,
+                unit="m",
+                low=-2.0,
+                high=2.0,
+                description="with around: the shelf y to look at (a catalogue's position)",
+            ),
+            "move_base": Param(
+                bool,
+                False,
+                description="stand in front of each view (no sideways turn of the camera)",
+            ),
+            "reach_m": Param(
+                float,
+                0.06,
+                unit="m",
+                low=0.0,
+                high=1.0,
+                description="with around: move the base first when it stands farther off",
+            ),
         },
         reads={"/nav/shelf": "the shelf the base stands at"},
         writes={
@@ -61,6 +96,8 @@ class ScanShelf(ScanningSkill):
             "/shelf/books": "the merged books, left to right (skills.support.books.ShelfBook)",
             "/shelf/views": "the views taken (bookbot_bt.skills.support.books.View)",
             "/fetch/attempts": "fetch attempts started in this run (scans with attempt: true)",
+            **CAUSE_WRITES,
+            **WORK_WRITES,
         },
         uses_robot=True,
     )
@@ -68,13 +105,19 @@ class ScanShelf(ScanningSkill):
     def steps(self) -> Steps:
         if bool(self.params["attempt"]):
             self.write("/fetch/attempts", int(self.read("/fetch/attempts", 0) or 0) + 1)
+            self.write(CAUSE_KEY, "")
         shelf = str(self.params["shelf"]) or str(self.read("/nav/shelf", "") or "")
         if not shelf:
             raise SkillFailed("no shelf given and navigate has not brought us to one")
         board = int(self.params["board"])
         count = int(self.params["views"])
         spacing = float(self.params["spacing_m"])
-        centre = self.base_shelf_y_m(shelf) + float(self.params["offset_m"])
+        around = float(self.params["position_m"])
+        if bool(self.params["around"]):
+            yield from self.stand_before(shelf, around, float(self.params["reach_m"]))
+            centre = around + float(self.params["offset_m"])
+        else:
+            centre = self.base_shelf_y_m(shelf) + float(self.params["offset_m"])
         # Left to right, as books are listed.
         aims = [centre + spacing * (0.5 * (count - 1) - i) for i in range(count)]
         books: tuple[ShelfBook, ...] = ()
@@ -83,6 +126,8 @@ class ScanShelf(ScanningSkill):
         if float(self.params["closer_m"]) > 0.0:
             distances.append(float(self.params["closer_m"]))
         for i, y_m in enumerate(aims):
+            if bool(self.params["move_base"]):
+                yield from self.stand_before(shelf, y_m, VIEW_REACH_M)
             for distance_m in distances:
                 shot = yield from self.look(
                     shelf, board, y_m, distance_m, float(self.params["settle_s"])
