@@ -9,5 +9,8 @@ root:
   sequence:
     name: Fetch and return
     children:
-      - subtree: {tree: fetch_book, with: {shelf: $shelf, board: $board, book: $book, y_m: $y_m}}
+      - subtree:
+          tree: fetch_book
+          # the return scans one view from 0.25 m where the base stands: fetch from there too
+          with: {shelf: $shelf, board: $board, book: $book, position_m: $y_m, scan_distance_m: 0.25}
       - subtree: {tree: return_book, with: {shelf: $shelf, board: $board, y_m: $y_m}}

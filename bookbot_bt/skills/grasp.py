@@ -5,6 +5,8 @@ from __future__ import annotations
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import EXECUTED_KEY, PLAN_KEY, ArmSkill
 from bookbot_bt.skills.support.books import ShelfBook
+from bookbot_bt.skills.support.causes import CAUSE_WRITES, REJECTED_KEY, fail, reject
+from bookbot_bt.skills.support.held import EXPECTED_KEY, held_mismatch
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
 
 
@@ -28,10 +30,24 @@ class Grasp(ArmSkill):
                 high=0.02,
                 description="held width may differ from the thickness by this much",
             ),
+            "catalogue_tolerance_m": Param(
+                float,
+                0.003,
+                unit="m",
+                low=0.0,
+                high=0.02,
+                description="held width against the catalogue's thickness, when it gives one",
+            ),
         },
-        reads={"/target/book": "the target's pose-feature", PLAN_KEY: "the extraction plan"},
+        reads={
+            "/target/book": "the target's pose-feature",
+            EXPECTED_KEY: "the catalogue's thickness (m; 0 = none)",
+            PLAN_KEY: "the extraction plan",
+        },
         writes={
             "/hand/grasp_width_m": "the width the fingers stopped at",
+            **CAUSE_WRITES,
+            REJECTED_KEY: "the books that proved not to be the target",
             EXECUTED_KEY: "the plan's phases run so far",
         },
         uses_robot=True,
@@ -47,12 +63,19 @@ class Grasp(ArmSkill):
         width_m = float(gripper.width())
         self.write("/hand/grasp_width_m", width_m)
         if not gripper.holding():
-            raise SkillFailed(f"the fingers closed on nothing (width {width_m * 1e3:.1f} mm)")
-        error_m = width_m - book.thickness_m
-        if abs(error_m) > float(self.params["tolerance_m"]):
-            raise SkillFailed(
-                f"holding {width_m * 1e3:.1f} mm, the book is {book.thickness_m * 1e3:.1f} mm"
-            )
+            message = f"the fingers closed on nothing (width {width_m * 1e3:.1f} mm)"
+            raise fail(self, "empty", message)
+        wrong = held_mismatch(
+            width_m,
+            book.thickness_m,
+            float(self.read(EXPECTED_KEY, 0.0) or 0.0),
+            tolerance_m=float(self.params["tolerance_m"]),
+            catalogue_tolerance_m=float(self.params["catalogue_tolerance_m"]),
+        )
+        if wrong:
+            if abs(width_m - book.thickness_m) <= float(self.params["tolerance_m"]):
+                reject(self, book)  # fingers and camera agree: that book is another one
+            raise fail(self, "wrong_width", wrong)
         if self.read(PLAN_KEY) is not None:
             yield from self.run_phases(self.plan(), ["grasp"])
         self.feedback_message = f"holding {width_m * 1e3:.1f} mm"

@@ -9,21 +9,26 @@ import py_trees
 
 from bookbot_bt.skills.base import Skill
 from bookbot_bt.skills.spec import Param, SkillSpec
-from bookbot_bt.skills.support.books import ShelfBook, View, whole
+from bookbot_bt.skills.support.books import ShelfBook, View, same_book, whole
+from bookbot_bt.skills.support.causes import CAUSE_KEY, CAUSE_WRITES, REJECTED_KEY
 from bookbot_bt.skills.support.context import sensor_model
+from bookbot_bt.skills.support.held import EXPECTED_KEY
 
 
 class LocateSpine(Skill):
     """Choose the target book: by index from the left, by shelf position, or by column.
 
     ``by: index`` counts the books seen whole, from the left (0 = leftmost). ``by:
-    position`` takes the book whose spine spans shelf y ``position_m`` (or the nearest
-    within ``tolerance_m``). ``by: column`` takes the book under image column
-    ``column_px`` of a view (what a remote user clicks). On a retry (``follow``), when an
-    earlier attempt chose a target, the book that overlaps it most is taken again, since
-    a failed attempt may have pushed books and shifted their count; and whatever is taken
-    on a retry must measure the first choice's thickness, so a neighbour that moved into
-    the target's place is never taken for it.
+    position`` takes a catalogue entry: the position may be off by up to ``tolerance_m``
+    (0.15 m, as a library's catalogue is), so among the books within that of
+    ``position_m`` it takes the one nearest the catalogue's ``thickness_m`` (to the half
+    millimetre; the nearest to the position among equals), or the nearest book when no
+    thickness is given. ``by: column`` takes
+    the book under image column ``column_px`` of a view (what a remote user clicks). On
+    a retry (``follow``), when an earlier attempt chose a target, the book that overlaps
+    it most is taken again, since a failed attempt may have pushed books and shifted
+    their count; and whatever is taken on a retry must measure the first choice's
+    thickness, so a neighbour that moved into the target's place is never taken for it.
     """
 
     spec = SkillSpec(
@@ -44,15 +49,36 @@ class LocateSpine(Skill):
                 int, -1, low=-1, high=15, description="view of the column (-1 = the middle one)"
             ),
             "tolerance_m": Param(
-                float, 0.01, unit="m", low=0.0, high=0.1, description="slack for by: position"
+                float,
+                0.15,
+                unit="m",
+                low=0.0,
+                high=1.0,
+                description="by: position: how far off the catalogue's position may be",
+            ),
+            "thickness_m": Param(
+                float,
+                0.0,
+                unit="m",
+                low=0.0,
+                high=0.1,
+                description="the catalogue's thickness of the book (0 = unknown)",
+            ),
+            "thickness_slack_m": Param(
+                float,
+                0.004,
+                unit="m",
+                low=0.0,
+                high=0.03,
+                description="a book matches thickness_m within this (plus 8 % of it)",
             ),
             "max_thickness_m": Param(
                 float,
-                0.053,
+                0.066,
                 unit="m",
                 low=0.005,
-                high=0.065,
-                description="thickest book taken (50 mm books, plus the measuring error)",
+                high=0.1,
+                description="thickest book taken (the gripper's 70 mm less a little clearance)",
             ),
             "follow": Param(bool, True, description="on a retry, keep the earlier target"),
             "thickness_tolerance_m": Param(
@@ -66,25 +92,39 @@ class LocateSpine(Skill):
         },
         reads={
             "/shelf/books": "the merged books, left to right",
+            REJECTED_KEY: "books that proved not to be the target (never taken again)",
             "/shelf/views": "the views of the scan",
         },
         writes={
             "/target/book": "the target's pose-feature (bookbot_bt.skills.support.books.ShelfBook)",
             "/target/index": "its index among the books seen whole, from the left",
             "/target/first": "the target as first chosen (a retry must find the same book)",
+            EXPECTED_KEY: "the catalogue's thickness of the target (m; 0 = none given)",
+            **CAUSE_WRITES,
         },
     )
 
     def update(self) -> py_trees.common.Status:
-        books = whole(self.read("/shelf/books", ()) or ())
+        rejected = tuple(self.read(REJECTED_KEY, ()) or ())
+        books = tuple(
+            book
+            for book in whole(self.read("/shelf/books", ()) or ())
+            if not any(same_book(book, other) for other in rejected)
+        )
         if not books:
             return self._fail("no books on the blackboard (scan_shelf first)")
         previous = self.read("/target/book")
+        catalogue = self.params["by"] == "position" and float(self.params["thickness_m"]) > 0.0
+        self.write(EXPECTED_KEY, float(self.params["thickness_m"]) if catalogue else 0.0)
         chosen: ShelfBook | None = None
         if bool(self.params["follow"]) and isinstance(previous, ShelfBook):
-            nearest = max(books, key=lambda book: book.overlap_m(previous))
-            if nearest.overlap_m(previous) > 0.0:
-                chosen = nearest
+            # a retry: the book that overlaps the earlier target most (of the catalogue's
+            # thickness, when it gives one)
+            near = self._matching(books) if catalogue else books
+            if near:
+                nearest = max(near, key=lambda book: book.overlap_m(previous))
+                if nearest.overlap_m(previous) > 0.0:
+                    chosen = nearest
         if chosen is None:
             found = self._choose(books)
             if isinstance(found, str):
@@ -93,14 +133,14 @@ class LocateSpine(Skill):
         if chosen.thickness_m > float(self.params["max_thickness_m"]):
             return self._fail(f"the book is {chosen.thickness_m * 1e3:.0f} mm thick, too thick")
         first = self.read("/target/first")
-        if isinstance(first, ShelfBook):
+        if isinstance(first, ShelfBook) and not catalogue:
             off_m = abs(chosen.thickness_m - first.thickness_m)
             if off_m > float(self.params["thickness_tolerance_m"]):
                 return self._fail(
                     f"the book there is {chosen.thickness_m * 1e3:.1f} mm thick, the target"
                     f" was {first.thickness_m * 1e3:.1f} mm: not the same book"
                 )
-        else:
+        elif not isinstance(first, ShelfBook):
             self.write("/target/first", chosen)
         index = books.index(chosen)
         self.write("/target/book", chosen)
@@ -109,6 +149,7 @@ class LocateSpine(Skill):
         return py_trees.common.Status.SUCCESS
 
     def _fail(self, message: str) -> py_trees.common.Status:
+        self.write(CAUSE_KEY, "lost")
         self.feedback_message = message
         return py_trees.common.Status.FAILURE
 
@@ -120,13 +161,49 @@ class LocateSpine(Skill):
                 return f"book {index} asked, {len(books)} books seen whole"
             return books[index]
         if by == "position":
-            y = float(self.params["position_m"])
-            nearest = min(books, key=lambda book: _distance_m(book, y))
-            slack = _distance_m(nearest, y)
-            if slack > float(self.params["tolerance_m"]):
-                return f"no book at shelf y {y * 1e3:+.0f} mm (nearest {slack * 1e3:.0f} mm off)"
-            return nearest
+            return self._by_position(books)
         return self._by_column(books)
+
+    def _by_position(self, books: Sequence[ShelfBook]) -> ShelfBook | str:
+        """The catalogue's book: within ``tolerance_m`` of ``position_m``, of the
+        catalogue's thickness when it gives one (the best match; the nearest among
+        equals), else the nearest."""
+        y = float(self.params["position_m"])
+        window = float(self.params["tolerance_m"])
+        near = [book for book in books if _distance_m(book, y) <= window]
+        if not near:
+            nearest = min(_distance_m(book, y) for book in books)
+            return f"no book within {window * 1e3:.0f} mm of shelf y {y * 1e3:+.0f} mm" + (
+                f" (nearest {nearest * 1e3:.0f} mm off)"
+            )
+        expected = float(self.params["thickness_m"])
+        if expected <= 0.0:
+            return min(near, key=lambda book: _distance_m(book, y))
+        matching = self._matching(near)
+        if not matching:
+            seen = ", ".join(f"{book.thickness_m * 1e3:.0f}" for book in near)
+            return (
+                f"no book {expected * 1e3:.0f} mm thick within {window * 1e3:.0f} mm of shelf y"
+                f" {y * 1e3:+.0f} mm (seen there: {seen} mm)"
+            )
+        # The catalogue's position is only known to within the window (no book in it is
+        # likelier than another), so the thickness decides; the position breaks ties.
+        return min(
+            matching,
+            key=lambda book: (round(abs(book.thickness_m - expected) * 2e3), _distance_m(book, y)),
+        )
+
+    def _matching(self, books: Sequence[ShelfBook]) -> list[ShelfBook]:
+        """The books within the window of the catalogue's position and thickness."""
+        y = float(self.params["position_m"])
+        window = float(self.params["tolerance_m"])
+        expected = float(self.params["thickness_m"])
+        slack = float(self.params["thickness_slack_m"]) + 0.08 * expected
+        return [
+            book
+            for book in books
+            if _distance_m(book, y) <= window and abs(book.thickness_m - expected) <= slack
+        ]
 
     def _by_column(self, books: Sequence[ShelfBook]) -> ShelfBook | str:
         views = tuple(self.read("/shelf/views", ()) or ())

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 from bookbot_bt.skills.spec import Param, SkillSpec
+from bookbot_bt.skills.support.arm import WORK_WRITES
 from bookbot_bt.skills.support.books import ShelfBook, same_book
+from bookbot_bt.skills.support.causes import CAUSE_WRITES, REJECTED_KEY, fail, reject
+from bookbot_bt.skills.support.held import EXPECTED_KEY, held_mismatch
 from bookbot_bt.skills.support.scan import ScanningSkill
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
 
@@ -29,7 +32,18 @@ class VerifyTaken(ScanningSkill):
                 high=0.02,
                 description="held width against the measured thickness",
             ),
+            "catalogue_tolerance_m": Param(
+                float,
+                0.003,
+                unit="m",
+                low=0.0,
+                high=0.02,
+                description="held width against the catalogue's thickness, when it gives one",
+            ),
             "look": Param(bool, True, description="look at the shelf again (check 2)"),
+            "check": Param(
+                bool, True, description="false: check nothing, only report (a baseline's run)"
+            ),
             "distance_m": Param(
                 float, 0.25, unit="m", low=0.15, high=0.4, description="camera to spines"
             ),
@@ -39,6 +53,7 @@ class VerifyTaken(ScanningSkill):
         },
         reads={
             "/target/book": "the target's pose-feature",
+            EXPECTED_KEY: "the catalogue's thickness (m; 0 = none)",
             "/shelf/id": "the shelf scanned",
             "/shelf/board": "the board scanned",
             "/target/index": "the target's index from the left",
@@ -49,6 +64,9 @@ class VerifyTaken(ScanningSkill):
             "/fetch/verified_s": "clock time the book was verified",
             "/fetch/verify": "what the check found (a one-line report)",
             "/result/summary": "the run's result line: which book, attempts, pick time",
+            **CAUSE_WRITES,
+            REJECTED_KEY: "the books that proved not to be the target",
+            **WORK_WRITES,
         },
         uses_robot=True,
     )
@@ -59,12 +77,22 @@ class VerifyTaken(ScanningSkill):
             raise SkillFailed("no target book on the blackboard (locate_spine first)")
         gripper = self.drivers.gripper
         width_m = float(gripper.width())
+        if not bool(self.params["check"]):
+            self._done(book, width_m, "not checked")
+            return
         if not gripper.holding():
-            self._report(f"the gripper holds nothing (width {width_m * 1e3:.1f} mm)")
-        if abs(width_m - book.thickness_m) > float(self.params["tolerance_m"]):
-            self._report(
-                f"holding {width_m * 1e3:.1f} mm, the book is {book.thickness_m * 1e3:.1f} mm"
-            )
+            self._report("dropped", f"the gripper holds nothing (width {width_m * 1e3:.1f} mm)")
+        wrong = held_mismatch(
+            width_m,
+            book.thickness_m,
+            float(self.read(EXPECTED_KEY, 0.0) or 0.0),
+            tolerance_m=float(self.params["tolerance_m"]),
+            catalogue_tolerance_m=float(self.params["catalogue_tolerance_m"]),
+        )
+        if wrong:
+            if abs(width_m - book.thickness_m) <= float(self.params["tolerance_m"]):
+                reject(self, book)  # fingers and camera agree: that book is another one
+            self._report("wrong_width", wrong)
         shelf = self.read("/shelf/id")
         board = self.read("/shelf/board")
         if bool(self.params["look"]):
@@ -73,7 +101,7 @@ class VerifyTaken(ScanningSkill):
             shot = yield from self.look(
                 str(shelf),
                 int(board),
-                book.view.y_m,
+                book.y_center_m,
                 float(self.params["distance_m"]),
                 float(self.params["settle_s"]),
             )
@@ -84,21 +112,29 @@ class VerifyTaken(ScanningSkill):
                 and abs(seen.thickness_m - book.thickness_m) <= float(self.params["tolerance_m"])
             ]
             if still:
-                self._report(f"the book is still on the shelf ({still[0].describe()})")
-        self.write("/fetch/verify", f"holding {width_m * 1e3:.1f} mm; the place is empty")
+                self._report(
+                    "still_there", f"the book is still on the shelf ({still[0].describe()})"
+                )
+        self._done(book, width_m, f"holding {width_m * 1e3:.1f} mm; the place is empty")
+
+    def _done(self, book: ShelfBook, width_m: float, found: str) -> None:
+        shelf, board = self.read("/shelf/id"), self.read("/shelf/board")
+        self.write("/fetch/verify", found)
         now_s = self.clock.now()
         self.write("/fetch/verified_s", now_s)
         attempts = int(self.read("/fetch/attempts", 0) or 0)
         arrived_s = self.read("/nav/arrived_s")
         picked = f", picked in {now_s - float(arrived_s):.1f} s" if arrived_s is not None else ""
+        how = "verified in the hand" if bool(self.params["check"]) else "taken, not checked,"
         self.write(
             "/result/summary",
             f"book {self.read('/target/index', '?')} of {shelf}/{board} ({book.describe()})"
-            f" verified in the hand after {attempts} attempt{'s' if attempts != 1 else ''}"
-            f"{picked}",
+            f" {how} after {attempts} attempt{'s' if attempts != 1 else ''}{picked}",
         )
-        self.feedback_message = "verified: the book is in the hand"
+        self.feedback_message = (
+            "verified: the book is in the hand" if bool(self.params["check"]) else found
+        )
 
-    def _report(self, message: str) -> None:
+    def _report(self, cause: str, message: str) -> None:
         self.write("/fetch/verify", message)
-        raise SkillFailed(message)
+        raise fail(self, cause, message)

@@ -144,6 +144,28 @@ def test_swing_down_fails_when_the_arm_does(rig: Rig, target: ShelfBook) -> None
     assert "finger hit a book" in root.children[0].feedback_message
 
 
+def test_swing_down_stops_when_a_finger_presses_on_a_book(rig: Rig, target: ShelfBook) -> None:
+    aligned(rig)
+    rig.arm.script.next = [RUNNING]  # the goal never fails by itself (no overload yet)
+    rig.arm.loads = np.array([0.0, 0.9, 0.0, 0.0, 0.0, 0.0])  # type: ignore[attr-defined]
+    root = rig.tree(SwingDown("swing", {"max_error_rad": 1.0}))  # the loads alone decide
+    statuses = rig.run(root)
+    assert statuses == [Status.RUNNING, Status.FAILURE]  # stopped on the second tick pressing
+    assert rig.arm.script.stopped == 1
+    assert blackboard("/fetch/cause") == "stall"
+    assert "load 0.90" in root.children[0].feedback_message
+
+
+def test_swing_down_stops_when_a_joint_falls_behind_the_plan(rig: Rig, target: ShelfBook) -> None:
+    aligned(rig)
+    rig.arm.script.next = [RUNNING]  # the stub arm stays where it is: the plan runs away
+    root = rig.tree(SwingDown("swing", {"max_error_rad": 0.01}))
+    assert rig.run(root)[-1] == Status.FAILURE
+    assert rig.arm.script.stopped == 1
+    assert blackboard("/fetch/cause") == "stall"
+    assert "behind the plan" in root.children[0].feedback_message
+
+
 def test_swing_down_preempted_stops_the_arm(rig: Rig, target: ShelfBook) -> None:
     aligned(rig)
     rig.arm.script.next = [RUNNING]
