@@ -62,9 +62,9 @@ class Interrupt:
         try:
             yield self
         finally:
-            # Once a signal came, the command is on its way out (exit 130): later signals
-            # stay noted until the process ends, so none can cut short the closing of the
-            # drivers, the recording or the interpreter's own shutdown.
-            if self.signal is None:
-                for sig, old in previous.items():
-                    signal.signal(sig, old)
+            # Once a signal came, the command is on its way out (exit 130) and the robot is
+            # stopped: later signals are ignored until the process ends, so none can cut
+            # short the summary, the recording or the interpreter's own shutdown (which
+            # resets Python-level handlers, but not an ignored signal, to the default).
+            for sig, old in previous.items():
+                signal.signal(sig, old if self.signal is None else signal.SIG_IGN)

@@ -29,12 +29,34 @@ FUZZ = settings(
 )
 
 
-def _peak_rss_bytes() -> int:
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # Linux: kilobytes
+_STATUS = "/proc/self/status"
+_CLEAR_REFS = "/proc/self/clear_refs"
 
 
-#: The process's peak before any fuzzed call: a call that allocates 200 MB lifts it past.
-_BASELINE = _peak_rss_bytes()
+def _status_kb(field: str) -> int:
+    with open(_STATUS) as status:
+        for line in status:
+            if line.startswith(field + ":"):
+                return int(line.split()[1])
+    raise LookupError(field)
+
+
+def _start_measuring() -> int:
+    """Reset the process's peak resident size to its present one (Linux: clear_refs 5)
+    and return that size in bytes, so the peak after a call is the call's own."""
+    try:
+        with open(_CLEAR_REFS, "w") as clear:
+            clear.write("5")
+        return _status_kb("VmRSS") * 1024
+    except OSError:  # no /proc to reset: measure from the process's peak so far
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # Linux: kB
+
+
+def _peak_bytes() -> int:
+    try:
+        return _status_kb("VmHWM") * 1024
+    except OSError:
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 
 
 def _timed(call: Callable[[], T], allowed: tuple[type[BaseException], ...]) -> tuple[Any, float]:
@@ -49,11 +71,12 @@ def _timed(call: Callable[[], T], allowed: tuple[type[BaseException], ...]) -> t
 def bounded(call: Callable[[], T], allowed: tuple[type[BaseException], ...]) -> T | None:
     """Run ``call``; an ``allowed`` error is fine (None), anything else fails the test, and
     so does a call over `MAX_SECONDS` twice running (once may be the machine's load) or one
-    that lifts the process's peak memory `MAX_BYTES` above where the suite started."""
+    that lifts the process's peak memory `MAX_BYTES` above where the call started."""
+    before = _start_measuring()
     result, elapsed_s = _timed(call, allowed)
     if elapsed_s > MAX_SECONDS:
         result, elapsed_s = _timed(call, allowed)
     assert elapsed_s <= MAX_SECONDS, f"took {elapsed_s:.2f} s (twice over {MAX_SECONDS} s)"
-    grown = _peak_rss_bytes() - _BASELINE
+    grown = _peak_bytes() - before
     assert grown <= MAX_BYTES, f"the peak memory grew by {grown / 1e6:.0f} MB"
     return result  # type: ignore[no-any-return]
