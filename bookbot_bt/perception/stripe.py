@@ -91,7 +91,8 @@ def _strongest_track(
     comparable peak of the column's own and its own peak stays."""
     height = summed.shape[0]
     own = np.argmax(summed, axis=0)
-    wide = cv2.boxFilter(signal, cv2.CV_32F, (TRACK_COLS, 5), normalize=False)
+    # integer sums (at most 9 x 5 x 255) are exact in 16 bits and cheaper than floats
+    wide = cv2.boxFilter(signal, cv2.CV_16U, (TRACK_COLS, 5), normalize=False)
     centre = np.argmax(wide, axis=0)
     reach = np.arange(-TRACK_ROWS, TRACK_ROWS + 1)
     near = np.clip(centre[None, :] + reach[:, None], 0, height - 1)
