@@ -10,7 +10,7 @@ from typing import Any
 import pytest
 
 from bookbot_bt.recording import RecordingError, read_recording
-from bookbot_bt.replay import timeline, tree_at_text
+from bookbot_bt.replay import ghost_tree, timeline, tree_at_text
 
 
 def lines_of(path: Path) -> list[dict[str, Any]]:
@@ -157,3 +157,17 @@ def test_records_after_the_end_and_unknown_types(small_recording: Path) -> None:
     records[1]["type"] = "tock"
     with pytest.raises(RecordingError, match=r":2: unknown record type 'tock'"):
         read_recording(write_lines(small_recording, records))
+
+
+def test_a_version_1_recording_still_replays(small_recording: Path) -> None:
+    records = lines_of(small_recording)
+    records[0]["version"] = 1
+    for node in records[0]["nodes"]:
+        for key in ("settings", "remap", "class", "category"):
+            del node[key]
+    for record in records[1:]:
+        record.pop("visited", None)
+    recording = read_recording(write_lines(small_recording, records))
+    ghost = ghost_tree(recording, 2)
+    assert ghost.visited is None and "Pause" in ghost.text()
+    assert "[*] Pause (wait)" in tree_at_text(recording, 2)
