@@ -27,7 +27,7 @@ class Release(ArmSkill):
                 float, 0.006, unit="m", low=0.0, high=0.03, description="opening beyond the grip"
             ),
             "max_width_m": Param(
-                float, 0.06, unit="m", low=0.01, high=0.1, description="the widest opening"
+                float, 0.07, unit="m", low=0.01, high=0.1, description="the widest opening"
             ),
             "put_back": Param(bool, True, description="retrace pull and lift before opening"),
         },
