@@ -22,15 +22,14 @@ from typing import Any
 
 from bookbot_bt.config import RobotConfig
 from bookbot_bt.errors import BookbotError
-from bookbot_bt.library.catalogue import CatalogueEntry
 from bookbot_bt.serve.link import (
     Job,
     JobUpdate,
     LinkEvent,
-    Listener,
     RobotState,
     ShelfView,
 )
+from bookbot_bt.serve.mirror import LinkMirror
 from bookbot_bt.serve.worker import WorkerOptions
 
 LOGGER = logging.getLogger("bookbot.serve")
@@ -39,11 +38,11 @@ LOGGER = logging.getLogger("bookbot.serve")
 START_TIMEOUT_S = 120.0
 
 
-class ProcessLink:
+class ProcessLink(LinkMirror):
     """A `RobotWorker` run in a child process (implements `RobotLink`)."""
 
     def __init__(self, config: RobotConfig, options: WorkerOptions | None = None) -> None:
-        self.config = config
+        super().__init__(config)
         self.options = options or WorkerOptions()
         context = multiprocessing.get_context("spawn")
         self._commands, child_end = context.Pipe()
@@ -55,10 +54,6 @@ class ProcessLink:
             daemon=True,
         )
         self._child_end = child_end
-        self._lock = threading.Lock()
-        self._listeners: list[Listener] = []
-        self._state = RobotState(mode="idle", pose=(0.0, 0.0, 0.0))
-        self._view: ShelfView | None = None
         self._halted = False
         self._closed = threading.Event()
         self._reader = threading.Thread(target=self._read, name="bookbot-link", daemon=True)
@@ -105,26 +100,6 @@ class ProcessLink:
         with self._lock:
             self._halted = False
         self._send("resume", None)
-
-    def state(self) -> RobotState:
-        with self._lock:
-            return self._state
-
-    def latest_view(self) -> ShelfView | None:
-        with self._lock:
-            return self._view
-
-    def subscribe(self, listener: Listener) -> None:
-        with self._lock:
-            self._listeners.append(listener)
-
-    def catalogue(self) -> list[CatalogueEntry]:
-        """The simulated library's catalogue (computed here: it is a function of the config)."""
-        if not self.config.simulated:
-            return []
-        from bookbot_bt.serve.simcatalogue import sim_catalogue
-
-        return sim_catalogue(self.config)
 
     def close(self) -> None:
         if self._process.is_alive():

@@ -22,17 +22,14 @@ from typing import Any, cast
 from bookbot_bt import api
 from bookbot_bt.clock import Clock, SimClock, WallClock
 from bookbot_bt.config import RobotConfig
-from bookbot_bt.library.catalogue import CatalogueEntry
 from bookbot_bt.serve.execution import FAILURE, SUCCESS, TreeRun
 from bookbot_bt.serve.link import (
     Job,
     JobPhase,
     JobUpdate,
     LinkEvent,
-    Listener,
-    RobotState,
-    ShelfView,
 )
+from bookbot_bt.serve.mirror import LinkMirror
 from bookbot_bt.serve.views import FrameTap, make_view
 
 LOGGER = logging.getLogger("bookbot.serve")
@@ -67,17 +64,13 @@ class _Active:
     views_seen: Any = None
 
 
-class RobotWorker:
+class RobotWorker(LinkMirror):
     """The robot behind the service (implements `RobotLink`)."""
 
     def __init__(self, config: RobotConfig, options: WorkerOptions | None = None) -> None:
-        self.config = config
+        super().__init__(config)
         self.options = options or WorkerOptions()
         self._commands: queue.Queue[tuple[str, Any]] = queue.Queue()
-        self._listeners: list[Listener] = []
-        self._lock = threading.Lock()
-        self._state = RobotState(mode="idle", pose=(0.0, 0.0, 0.0))
-        self._view: ShelfView | None = None
         self._active: _Active | None = None
         self._halted = ""
         self._closed = threading.Event()
@@ -120,26 +113,6 @@ class RobotWorker:
 
     def resume(self) -> None:
         self._commands.put(("resume", None))
-
-    def state(self) -> RobotState:
-        with self._lock:
-            return self._state
-
-    def latest_view(self) -> ShelfView | None:
-        with self._lock:
-            return self._view
-
-    def subscribe(self, listener: Listener) -> None:
-        with self._lock:
-            self._listeners.append(listener)
-
-    def catalogue(self) -> list[CatalogueEntry]:
-        """The catalogue of the simulated library (empty for a real one: import a CSV)."""
-        if not self.config.simulated:
-            return []
-        from bookbot_bt.serve.simcatalogue import sim_catalogue
-
-        return sim_catalogue(self.config)
 
     def close(self) -> None:
         if self._thread.is_alive():
