@@ -10,6 +10,8 @@ parameters:
   position_m: {type: float, default: 0.0, unit: m, description: "shelf y of the book: the catalogue's (by position), or where the views are (by index, column)"}
   window_m: {type: float, default: 0.15, unit: m, low: 0.0, description: how far off the catalogue's position may be}
   thickness_m: {type: float, default: 0.0, unit: m, low: 0.0, description: "the catalogue's thickness of the book (0 = unknown)"}
+  row_m: {type: list, default: [], description: "the catalogue's thicknesses of the books around the target in call-number order, left to right, m (by position; empty = none)"}
+  row_index: {type: int, default: 0, low: 0, description: "the target's place in row_m"}
   column_px: {type: float, default: 256.0, description: image column of the book in the middle view (by column)}
   stand_m: {type: float, default: 0.85, unit: m, low: 0.3, description: base centre to the shelf's front edge}
   views: {type: int, default: 1, low: 1, description: views per scan along the shelf}
@@ -56,6 +58,8 @@ root:
                           position_m: $position_m
                           tolerance_m: $window_m
                           thickness_m: $thickness_m
+                          row_m: $row_m
+                          row_index: $row_index
                           column_px: $column_px
                       - close_look: {name: Look again}
                       - align_hand: {name: Align hand, margin_m: $margin_m}

@@ -3,7 +3,18 @@
 The bench draws the target from the generated world (it may: ground truth is the judge's),
 but hands the robot only what a catalogue says: the shelf, the board, a position along the
 board off by up to ``position_error_m`` and a thickness off by up to
-``thickness_error_m``. Nothing the robot receives is the true spine position.
+``thickness_error_m``, and the catalogue's row around it (`catalogue_row`). Nothing the
+robot receives is the true spine position.
+
+The row is what a library holds because it shelves by call number: the records of the
+``ROW_NEIGHBOURS`` books on either side of the target in call-number order, each with its
+thickness off by up to ``thickness_error_m`` like the target's. Its error model: a
+neighbour standing on the board is missing from the list with probability
+``UNLISTED_P`` (a misshelved book, one the catalogue does not place there), and with
+probability ``ABSENT_P`` per neighbour the list holds a book that is not on the board
+(taken off by a reader or shelved elsewhere), of a thickness drawn like the world's
+books. The list never says where a book stands: positions come only with the target's
+own entry, wrong by up to ``position_error_m``.
 """
 
 from __future__ import annotations
@@ -23,6 +34,12 @@ THIN_M = 0.025
 #: A neighbour taken instead must fit the fingers opened for the target: at most this
 #: thicker than it, m.
 FITS_M = 0.004
+#: Catalogue records listed on either side of the target (call-number order).
+ROW_NEIGHBOURS = 3
+#: Chance that a neighbour on the board is missing from the catalogue's row (misshelved).
+UNLISTED_P = 0.05
+#: Chance, per listed neighbour, of an extra record whose book is not on the board.
+ABSENT_P = 0.05
 
 
 @dataclass(frozen=True)
@@ -35,6 +52,10 @@ class CatalogueEntry:
     position_m: float  # shelf y of the book's middle, as the catalogue has it
     thickness_m: float  # the catalogue's thickness
     true_position_m: float  # for the report only
+    #: the catalogue's thicknesses of the books around it in call-number order, left to
+    #: right (the target's own among them, at ``row_index``), m
+    row_m: tuple[float, ...] = ()
+    row_index: int = 0
 
 
 def world_config(suite: Suite, seed: int, world: str | None = None) -> Any:
@@ -79,6 +100,14 @@ def choose_target(suite: Suite, seed: int, fault: str = "") -> CatalogueEntry:
     half = shelf.length_m / 2.0
     position = min(half, max(-half, centre + error))
     thickness = book.thickness_m + suite.targets.thickness_error_m * float(rng.uniform(-1, 1))
+    row, index = catalogue_row(
+        books,
+        books.index(book),
+        round(max(thickness, 0.003), 3),
+        suite.targets.thickness_error_m,
+        np.random.default_rng([seed, 11]),
+        (settings.thickness_min_m, settings.thickness_max_m),
+    )
     return CatalogueEntry(
         book_id=book.id,
         shelf=shelf.id,
@@ -86,7 +115,39 @@ def choose_target(suite: Suite, seed: int, fault: str = "") -> CatalogueEntry:
         position_m=round(position, 3),
         thickness_m=round(max(thickness, 0.003), 3),
         true_position_m=centre,
+        row_m=row,
+        row_index=index,
     )
+
+
+def catalogue_row(
+    books: list[Any],
+    index: int,
+    thickness_m: float,
+    error_m: float,
+    rng: np.random.Generator,
+    thickness_range_m: tuple[float, float],
+) -> tuple[tuple[float, ...], int]:
+    """The catalogue's row around ``books[index]`` (the board's books, left to right) and
+    the target's place in it, with the error model of the module's docstring."""
+
+    def record(book: Any) -> float:
+        return round(max(float(book.thickness_m) + error_m * float(rng.uniform(-1, 1)), 0.003), 3)
+
+    def side(neighbours: list[Any]) -> list[float]:  # nearest first
+        out: list[float] = []
+        for book in neighbours:
+            if len(out) >= ROW_NEIGHBOURS:
+                break
+            if rng.uniform() < ABSENT_P:
+                out.append(round(float(rng.uniform(*thickness_range_m)), 3))
+            if rng.uniform() >= UNLISTED_P:
+                out.append(record(book))
+        return out[:ROW_NEIGHBOURS]
+
+    left = side(books[index - 1 :: -1] if index > 0 else [])
+    right = side(books[index + 1 :])
+    return (*reversed(left), thickness_m, *right), len(left)
 
 
 def _candidates(

@@ -76,6 +76,9 @@ def parameters(entry: CatalogueEntry, declared: set[str], *, verify: bool) -> di
         params["by"] = "position"
     if "thickness_m" in declared:
         params["thickness_m"] = entry.thickness_m
+    if "row_m" in declared and entry.row_m:
+        params["row_m"] = list(entry.row_m)
+        params["row_index"] = entry.row_index
     if not verify:
         if "attempts" in declared:
             params["attempts"] = 1

@@ -13,6 +13,7 @@ from bookbot_bt.skills.support.books import ShelfBook, View, same_book, whole
 from bookbot_bt.skills.support.causes import CAUSE_KEY, CAUSE_WRITES, REJECTED_KEY
 from bookbot_bt.skills.support.context import sensor_model
 from bookbot_bt.skills.support.held import EXPECTED_KEY
+from bookbot_bt.skills.support.row import ROW_INDEX_KEY, ROW_KEY, anchor_costs
 
 
 class LocateSpine(Skill):
@@ -23,7 +24,11 @@ class LocateSpine(Skill):
     (0.15 m, as a library's catalogue is), so among the books within that of
     ``position_m`` it takes the one nearest the catalogue's ``thickness_m`` (to the half
     millimetre; the nearest to the position among equals), or the nearest book when no
-    thickness is given. ``by: column`` takes
+    thickness is given. With the catalogue's row (``row_m``: the thicknesses of the books
+    around the target in call-number order, left to right, the target's at ``row_index``),
+    the candidates of the catalogue's thickness are told apart by how well the row of
+    books seen around each matches the catalogue's (`bookbot_bt.skills.support.row`).
+    ``by: column`` takes
     the book under image column ``column_px`` of a view (what a remote user clicks). On
     a retry (``follow``), when an earlier attempt chose a target, the book that overlaps
     it most is taken again, since a failed attempt may have pushed books and shifted
@@ -80,6 +85,14 @@ class LocateSpine(Skill):
                 high=0.1,
                 description="thickest book taken (the gripper's 70 mm less a little clearance)",
             ),
+            "row_m": Param(
+                list,
+                [],
+                unit="m",
+                description="by: position: the catalogue's thicknesses of the books around the"
+                " target, left to right (empty = none)",
+            ),
+            "row_index": Param(int, 0, low=0, high=200, description="the target's place in row_m"),
             "follow": Param(bool, True, description="on a retry, keep the earlier target"),
             "thickness_tolerance_m": Param(
                 float,
@@ -100,22 +113,30 @@ class LocateSpine(Skill):
             "/target/index": "its index among the books seen whole, from the left",
             "/target/first": "the target as first chosen (a retry must find the same book)",
             EXPECTED_KEY: "the catalogue's thickness of the target (m; 0 = none given)",
+            ROW_KEY: "the catalogue's row around the target (m, left to right; () = none)",
+            ROW_INDEX_KEY: "the target's place in that row",
             **CAUSE_WRITES,
         },
     )
 
+    _seen: tuple[ShelfBook, ...] = ()
+    _row_note = ""
+
     def update(self) -> py_trees.common.Status:
+        self._row_note = ""
         rejected = tuple(self.read(REJECTED_KEY, ()) or ())
+        self._seen = tuple(whole(self.read("/shelf/books", ()) or ()))
         books = tuple(
-            book
-            for book in whole(self.read("/shelf/books", ()) or ())
-            if not any(same_book(book, other) for other in rejected)
+            book for book in self._seen if not any(same_book(book, other) for other in rejected)
         )
         if not books:
             return self._fail("no books on the blackboard (scan_shelf first)")
         previous = self.read("/target/book")
         catalogue = self.params["by"] == "position" and float(self.params["thickness_m"]) > 0.0
         self.write(EXPECTED_KEY, float(self.params["thickness_m"]) if catalogue else 0.0)
+        row = self._row() if catalogue else ()
+        self.write(ROW_KEY, row)
+        self.write(ROW_INDEX_KEY, int(self.params["row_index"]) if row else 0)
         chosen: ShelfBook | None = None
         if bool(self.params["follow"]) and isinstance(previous, ShelfBook):
             # a retry: the book that overlaps the earlier target most (of the catalogue's
@@ -145,7 +166,7 @@ class LocateSpine(Skill):
         index = books.index(chosen)
         self.write("/target/book", chosen)
         self.write("/target/index", index)
-        self.feedback_message = f"book {index}: {chosen.describe()}"
+        self.feedback_message = f"book {index}: {chosen.describe()}{self._row_note}"
         return py_trees.common.Status.SUCCESS
 
     def _fail(self, message: str) -> py_trees.common.Status:
@@ -186,12 +207,34 @@ class LocateSpine(Skill):
                 f"no book {expected * 1e3:.0f} mm thick within {window * 1e3:.0f} mm of shelf y"
                 f" {y * 1e3:+.0f} mm (seen there: {seen} mm)"
             )
+        row = self._row()
+        if row and len(matching) > 1:
+            # the row of thicknesses around each candidate against the catalogue's
+            costs = anchor_costs(
+                [book.thickness_m for book in self._seen], row, int(self.params["row_index"])
+            )
+            cost = {id(book): c for book, c in zip(self._seen, costs, strict=True)}
+            ranked = sorted(matching, key=lambda book: cost[id(book)])
+            self._row_note = (
+                f"; row match {cost[id(ranked[0])]:.1f} against {cost[id(ranked[1])]:.1f}"
+            )
+            return ranked[0]
         # The catalogue's position is only known to within the window (no book in it is
         # likelier than another), so the thickness decides; the position breaks ties.
         return min(
             matching,
             key=lambda book: (round(abs(book.thickness_m - expected) * 2e3), _distance_m(book, y)),
         )
+
+    def _row(self) -> tuple[float, ...]:
+        """The catalogue's row (empty when none, or when it does not hold the target)."""
+        values = self.params["row_m"] or ()
+        index = int(self.params["row_index"])
+        if len(values) < 2 or not 0 <= index < len(values):
+            return ()
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values):
+            return ()
+        return tuple(float(v) for v in values)
 
     def _matching(self, books: Sequence[ShelfBook]) -> list[ShelfBook]:
         """The books within the window of the catalogue's position and thickness."""
