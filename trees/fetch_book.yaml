@@ -15,6 +15,8 @@ parameters:
   column_px: {type: float, default: 256.0, description: image column of the book in the middle view (by column)}
   stand_m: {type: float, default: 0.85, unit: m, low: 0.3, description: base centre to the shelf's front edge}
   views: {type: int, default: 1, low: 1, description: views per scan along the shelf}
+  wide_views: {type: int, default: 3, low: 1, description: "views of the scan along the shelf when the first finds no book that fits"}
+  wide_spacing_m: {type: float, default: 0.15, unit: m, low: 0.01, description: distance between the wide scan's views}
   spacing_m: {type: float, default: 0.12, unit: m, low: 0.01, description: distance between the views}
   scan_distance_m: {type: float, default: 0.32, unit: m, low: 0.15, description: "camera to spines when scanning (0.32 m sees +-0.17 m: the catalogue's window)"}
   closer_m: {type: float, default: 0.0, unit: m, low: 0.0, description: second look from this distance (0 = none)}
@@ -41,26 +43,47 @@ root:
                     name: One attempt
                     children:
                       - check: {name: No book fell, key: /fetch/abort, equals: false}
-                      - scan_shelf:
-                          name: Scan
-                          board: $board
-                          around: true
-                          position_m: $position_m
-                          distance_m: $scan_distance_m
-                          views: $views
-                          spacing_m: $spacing_m
-                          closer_m: $closer_m
-                          attempt: true
-                      - locate_spine:
-                          name: Locate spine
-                          by: $by
-                          book: $book
-                          position_m: $position_m
-                          tolerance_m: $window_m
-                          thickness_m: $thickness_m
-                          row_m: $row_m
-                          row_index: $row_index
-                          column_px: $column_px
+                      - selector:
+                          name: Find the book
+                          memory: true
+                          children:
+                            - sequence:
+                                name: In the catalogue's window
+                                children:
+                                  - scan_shelf:
+                                      name: Scan
+                                      board: $board
+                                      around: true
+                                      position_m: $position_m
+                                      distance_m: $scan_distance_m
+                                      views: $views
+                                      spacing_m: $spacing_m
+                                      closer_m: $closer_m
+                                      attempt: true
+                                  - locate_spine: &locate
+                                      name: Locate spine
+                                      by: $by
+                                      book: $book
+                                      position_m: $position_m
+                                      tolerance_m: $window_m
+                                      thickness_m: $thickness_m
+                                      row_m: $row_m
+                                      row_index: $row_index
+                                      column_px: $column_px
+                            # not found there: views along the shelf on both sides, so the
+                            # target's neighbours (the catalogue's row) come into view too
+                            - sequence:
+                                name: Along the shelf
+                                children:
+                                  - scan_shelf:
+                                      name: Wide scan
+                                      board: $board
+                                      around: true
+                                      position_m: $position_m
+                                      distance_m: $scan_distance_m
+                                      views: $wide_views
+                                      spacing_m: $wide_spacing_m
+                                  - locate_spine: *locate
                       - close_look: {name: Look again}
                       - align_hand: {name: Align hand, margin_m: $margin_m}
                       - open_gripper: {name: Open gripper, margin_m: $margin_m}

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import WORK_WRITES
-from bookbot_bt.skills.support.books import ShelfBook
+from bookbot_bt.skills.support.books import ShelfBook, whole
 from bookbot_bt.skills.support.causes import CAUSE_WRITES, fail
 from bookbot_bt.skills.support.held import EXPECTED_KEY
+from bookbot_bt.skills.support.row import AROUND_KEY
 from bookbot_bt.skills.support.scan import ScanningSkill
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
 
@@ -43,6 +44,12 @@ class CloseLook(ScanningSkill):
                 high=0.03,
                 description="a book matches the catalogue's thickness within this (plus 8 %)",
             ),
+            "keep_scan": Param(
+                bool,
+                True,
+                description="when this look sees no book of the target's thickness there, keep"
+                " the scan's observation (false: fail, cause lost)",
+            ),
         },
         reads={
             "/shelf/id": "the shelf scanned",
@@ -51,6 +58,7 @@ class CloseLook(ScanningSkill):
         },
         writes={
             "/target/book": "the target, measured again (skills.support.books.ShelfBook)",
+            AROUND_KEY: "the books this look saw whole, left to right (the target among them)",
             **WORK_WRITES,
             **CAUSE_WRITES,
         },
@@ -75,19 +83,34 @@ class CloseLook(ScanningSkill):
         if not here:
             raise fail(self, "lost", f"no book seen where the target was ({target.describe()})")
         expected = float(self.read(EXPECTED_KEY, 0.0) or 0.0)
+        slack = float(self.params["thickness_slack_m"])
+        note = ""
         if expected > 0.0:
-            slack = float(self.params["thickness_slack_m"]) + 0.08 * expected
-            fits = [b for b in here if abs(b.thickness_m - expected) <= slack]
+            fits = [b for b in here if abs(b.thickness_m - expected) <= slack + 0.08 * expected]
             if not fits:
+                # the scan's own measurement of the target (found by the catalogue's row,
+                # perhaps a few millimetres off the catalogue's thickness) may still be seen
+                fits = [b for b in here if abs(b.thickness_m - target.thickness_m) <= slack]
+            if fits:
+                chosen = min(fits, key=lambda b: abs(b.thickness_m - expected))
+            elif bool(self.params["keep_scan"]):
+                # this look saw the spines differently (a seam missed or found); the scan's
+                # observation stands, measured from farther off
+                seen = ", ".join(f"{b.thickness_m * 1e3:.1f}" for b in here)
+                chosen, note = target, f" (this look saw {seen} mm there: the scan's kept)"
+            else:
                 seen = ", ".join(f"{b.thickness_m * 1e3:.1f}" for b in here)
                 raise fail(
                     self,
                     "lost",
                     f"no book {expected * 1e3:.0f} mm thick where the target was (seen: {seen} mm)",
                 )
-            chosen = min(fits, key=lambda b: abs(b.thickness_m - expected))
         else:
             chosen = max(here, key=lambda b: b.overlap_m(target))
         self.write("/target/book", chosen)
+        # the row as this look saw it, for verify_taken to compare with after the extraction
+        self.write(AROUND_KEY, tuple(sorted(whole(shot.books), key=lambda b: -b.y_center_m)))
         shift_mm = (chosen.y_center_m - target.y_center_m) * 1e3
-        self.feedback_message = f"target {chosen.describe()} ({shift_mm:+.1f} mm from the scan's)"
+        self.feedback_message = (
+            f"target {chosen.describe()} ({shift_mm:+.1f} mm from the scan's){note}"
+        )

@@ -93,6 +93,22 @@ class LocateSpine(Skill):
                 " target, left to right (empty = none)",
             ),
             "row_index": Param(int, 0, low=0, high=200, description="the target's place in row_m"),
+            "row_accept": Param(
+                float,
+                -2.0,
+                low=-50.0,
+                high=50.0,
+                description="by: position with row_m: the worst row fit (log-likelihood ratio"
+                " cost) taken; about -2 per book that fits",
+            ),
+            "row_margin": Param(
+                float,
+                3.0,
+                low=0.0,
+                high=50.0,
+                description="by: position with row_m: a worse fit is taken if it beats every"
+                " other book by this and the book has the catalogue's thickness",
+            ),
             "follow": Param(bool, True, description="on a retry, keep the earlier target"),
             "thickness_tolerance_m": Param(
                 float,
@@ -200,6 +216,9 @@ class LocateSpine(Skill):
         expected = float(self.params["thickness_m"])
         if expected <= 0.0:
             return min(near, key=lambda book: _distance_m(book, y))
+        row = self._row()
+        if row:
+            return self._by_row(near, row)
         matching = self._matching(near)
         if not matching:
             seen = ", ".join(f"{book.thickness_m * 1e3:.0f}" for book in near)
@@ -207,24 +226,38 @@ class LocateSpine(Skill):
                 f"no book {expected * 1e3:.0f} mm thick within {window * 1e3:.0f} mm of shelf y"
                 f" {y * 1e3:+.0f} mm (seen there: {seen} mm)"
             )
-        row = self._row()
-        if row and len(matching) > 1:
-            # the row of thicknesses around each candidate against the catalogue's
-            costs = anchor_costs(
-                [book.thickness_m for book in self._seen], row, int(self.params["row_index"])
-            )
-            cost = {id(book): c for book, c in zip(self._seen, costs, strict=True)}
-            ranked = sorted(matching, key=lambda book: cost[id(book)])
-            self._row_note = (
-                f"; row match {cost[id(ranked[0])]:.1f} against {cost[id(ranked[1])]:.1f}"
-            )
-            return ranked[0]
         # The catalogue's position is only known to within the window (no book in it is
         # likelier than another), so the thickness decides; the position breaks ties.
         return min(
             matching,
             key=lambda book: (round(abs(book.thickness_m - expected) * 2e3), _distance_m(book, y)),
         )
+
+    def _by_row(self, near: Sequence[ShelfBook], row: tuple[float, ...]) -> ShelfBook | str:
+        """The book in the window around which the books seen fit the catalogue's row best
+        (its own thickness is one term of the fit, so a book the camera measured a few
+        millimetres off is still found by its neighbours)."""
+        costs = anchor_costs(
+            [book.thickness_m for book in self._seen], row, int(self.params["row_index"])
+        )
+        cost = {id(book): c for book, c in zip(self._seen, costs, strict=True)}
+        ranked = sorted(near, key=lambda book: cost[id(book)])
+        best = cost[id(ranked[0])]
+        second = f" against {cost[id(ranked[1])]:.1f}" if len(ranked) > 1 else ""
+        # taken when the fit is evidence of itself (about -2 a book that fits), or when it
+        # beats every other book in the window by ``row_margin`` and the book measures the
+        # catalogue's thickness (a target near the view's edge has few neighbours in view)
+        runner_up = cost[id(ranked[1])] if len(ranked) > 1 else math.inf
+        clear = runner_up - best >= float(self.params["row_margin"]) and bool(
+            self._matching([ranked[0]])
+        )
+        if best > float(self.params["row_accept"]) and not clear:
+            return (
+                f"no book within {float(self.params['tolerance_m']) * 1e3:.0f} mm fits the"
+                f" catalogue's row (best fit {best:.1f}{second}, {ranked[0].describe()})"
+            )
+        self._row_note = f"; row fit {best:.1f}{second}"
+        return ranked[0]
 
     def _row(self) -> tuple[float, ...]:
         """The catalogue's row (empty when none, or when it does not hold the target)."""

@@ -7,12 +7,7 @@ from bookbot_bt.skills.support.arm import WORK_WRITES
 from bookbot_bt.skills.support.books import ShelfBook, same_book, whole
 from bookbot_bt.skills.support.causes import CAUSE_WRITES, REJECTED_KEY, fail, reject
 from bookbot_bt.skills.support.held import EXPECTED_KEY, held_mismatch
-from bookbot_bt.skills.support.row import (
-    ROW_INDEX_KEY,
-    ROW_KEY,
-    anchor_costs,
-    departure_costs,
-)
+from bookbot_bt.skills.support.row import AROUND_KEY, anchor_costs, departure_costs
 from bookbot_bt.skills.support.scan import ScanningSkill
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
 
@@ -49,11 +44,19 @@ class VerifyTaken(ScanningSkill):
             "look": Param(bool, True, description="look at the shelf again (check 2)"),
             "row_margin": Param(
                 float,
-                2.0,
+                3.0,
                 low=0.0,
                 high=20.0,
-                description="with the catalogue's row: how much better (log-likelihood) another"
-                " explanation of the books left must be to fail",
+                description="how much better (log-likelihood) another explanation of the books"
+                " left standing must be than the target alone gone, to fail",
+            ),
+            "sigma_m": Param(
+                float,
+                0.0015,
+                unit="m",
+                low=0.0002,
+                high=0.01,
+                description="spread of a book's thickness seen before and after from one place",
             ),
             "check": Param(
                 bool, True, description="false: check nothing, only report (a baseline's run)"
@@ -68,8 +71,7 @@ class VerifyTaken(ScanningSkill):
         reads={
             "/target/book": "the target's pose-feature",
             EXPECTED_KEY: "the catalogue's thickness (m; 0 = none)",
-            ROW_KEY: "the catalogue's row around the target (m, left to right)",
-            ROW_INDEX_KEY: "the target's place in that row",
+            AROUND_KEY: "the books seen around the target before the extraction",
             "/shelf/id": "the shelf scanned",
             "/shelf/board": "the board scanned",
             "/target/index": "the target's index from the left",
@@ -131,40 +133,43 @@ class VerifyTaken(ScanningSkill):
                 self._report(
                     "still_there", f"the book is still on the shelf ({still[0].describe()})"
                 )
-            row = tuple(float(v) for v in self.read(ROW_KEY, ()) or ())
-            if row:
-                self._check_row(shot.books, book, row, int(self.read(ROW_INDEX_KEY, 0) or 0))
+            around = tuple(self.read(AROUND_KEY, ()) or ())
+            if len(around) >= 2:
+                self._check_around(shot.books, book, around)
         self._done(book, width_m, f"holding {width_m * 1e3:.1f} mm; the place is empty")
 
-    def _check_row(
-        self, seen: tuple[ShelfBook, ...], book: ShelfBook, row: tuple[float, ...], index: int
+    def _check_around(
+        self, seen: tuple[ShelfBook, ...], book: ShelfBook, around: tuple[ShelfBook, ...]
     ) -> None:
-        """The catalogue's row, read outward from the place the book was taken from, must
-        fit the books left standing better with the target gone than with a neighbour gone
-        with it (a stack), instead of it (a neighbour taken), or with the target still
-        standing anywhere in view."""
-        books = sorted(whole(seen), key=lambda b: -b.y_center_m)
-        y = book.y_center_m
-        left = [b.thickness_m for b in reversed(books) if b.y_center_m > y]
-        right = [b.thickness_m for b in books if b.y_center_m <= y]
-        costs = departure_costs(left, right, row, index)
+        """The books seen around the target just before the extraction (the close look,
+        from where this look is taken) must explain the books left standing best with the
+        target alone gone: not with a neighbour gone with it (a stack), instead of it (a
+        neighbour taken, the target beside its place), or with the target still there."""
+        before = sorted(around, key=lambda b: -b.y_center_m)
+        index = min(range(len(before)), key=lambda i: abs(before[i].y_center_m - book.y_center_m))
+        row = [b.thickness_m for b in before]
+        after = sorted(whole(seen), key=lambda b: -b.y_center_m)
+        y = before[index].y_center_m
+        left = [b.thickness_m for b in reversed(after) if b.y_center_m > y]
+        right = [b.thickness_m for b in after if b.y_center_m <= y]
+        sigma = float(self.params["sigma_m"])
+        costs = departure_costs(left, right, row, index, sigma)
         gone = costs["target"]
         name, best = min(costs.items(), key=lambda item: item[1])
         margin = float(self.params["row_margin"])
         if name != "target" and gone - best > margin:
-            what = "stack" if name.startswith("stack") else "neighbour"
-            cause = "wrong_width" if what == "stack" else "still_there"
+            cause = "wrong_width" if name.startswith("stack") else "still_there"
             self._report(
                 cause,
-                f"the books left on the shelf fit the catalogue's row with the {name} gone"
+                f"the books left on the shelf fit those seen before with the {name} gone"
                 f" (cost {best:.1f}) better than with the target alone gone ({gone:.1f})",
             )
-        standing = anchor_costs([b.thickness_m for b in books], row, index)
+        standing = anchor_costs([b.thickness_m for b in after], row, index, sigma)
         if standing and min(standing) + margin < gone:
-            where = books[standing.index(min(standing))]
+            where = after[standing.index(min(standing))]
             self._report(
                 "still_there",
-                "the catalogue's row fits the shelf with the target still on it"
+                "the books seen before fit the shelf with the target still on it"
                 f" ({where.describe()}, cost {min(standing):.1f} against {gone:.1f} with it gone)",
             )
 

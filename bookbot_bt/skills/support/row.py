@@ -33,6 +33,10 @@ ROW_KEY = "/target/row_m"
 #: Blackboard key of the target's place in that row.
 ROW_INDEX_KEY = "/target/row_index"
 
+#: Blackboard key of the books seen whole around the target just before the extraction
+#: (ShelfBook, left to right), for comparing with what stands there after it.
+AROUND_KEY = "/target/around"
+
 #: Spread of the difference between a catalogue thickness and a camera measurement, m
 #: (the catalogue's +-2 mm, uniform, and the camera's ~1.5 mm).
 SIGMA_M = 0.002
