@@ -7,7 +7,7 @@ from bookbot_bt.skills.support.arm import WORK_WRITES
 from bookbot_bt.skills.support.books import ShelfBook, same_book, whole
 from bookbot_bt.skills.support.causes import CAUSE_WRITES, REJECTED_KEY, fail, reject
 from bookbot_bt.skills.support.held import EXPECTED_KEY, held_mismatch
-from bookbot_bt.skills.support.row import AROUND_KEY, anchor_costs, departure_costs
+from bookbot_bt.skills.support.row import AROUND_KEY
 from bookbot_bt.skills.support.scan import ScanningSkill
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
 
@@ -42,21 +42,13 @@ class VerifyTaken(ScanningSkill):
                 description="held width against the catalogue's thickness, when it gives one",
             ),
             "look": Param(bool, True, description="look at the shelf again (check 2)"),
-            "row_margin": Param(
+            "shift_m": Param(
                 float,
-                3.0,
-                low=0.0,
-                high=20.0,
-                description="how much better (log-likelihood) another explanation of the books"
-                " left standing must be than the target alone gone, to fail",
-            ),
-            "sigma_m": Param(
-                float,
-                0.0015,
+                0.006,
                 unit="m",
-                low=0.0002,
-                high=0.01,
-                description="spread of a book's thickness seen before and after from one place",
+                low=0.0,
+                high=0.05,
+                description="a book seen before is found again within this of where it stood",
             ),
             "check": Param(
                 bool, True, description="false: check nothing, only report (a baseline's run)"
@@ -141,37 +133,38 @@ class VerifyTaken(ScanningSkill):
     def _check_around(
         self, seen: tuple[ShelfBook, ...], book: ShelfBook, around: tuple[ShelfBook, ...]
     ) -> None:
-        """The books seen around the target just before the extraction (the close look,
-        from where this look is taken) must explain the books left standing best with the
-        target alone gone: not with a neighbour gone with it (a stack), instead of it (a
-        neighbour taken, the target beside its place), or with the target still there."""
+        """A neighbour that came out with the target (a stack), or was taken instead of it
+        (the target moved into its place): the close look saw the books around the target
+        from this same place, so each of them should be found again where it stood. The
+        attempt fails when a neighbour is not, while the book beyond it and the neighbour
+        on the target's other side are (the shelf around was not disturbed: books that
+        fell into the gap, or that perception missed beside a fallen one, are no evidence).
+        """
         before = sorted(around, key=lambda b: -b.y_center_m)
-        index = min(range(len(before)), key=lambda i: abs(before[i].y_center_m - book.y_center_m))
-        row = [b.thickness_m for b in before]
-        after = sorted(whole(seen), key=lambda b: -b.y_center_m)
-        y = before[index].y_center_m
-        left = [b.thickness_m for b in reversed(after) if b.y_center_m > y]
-        right = [b.thickness_m for b in after if b.y_center_m <= y]
-        sigma = float(self.params["sigma_m"])
-        costs = departure_costs(left, right, row, index, sigma)
-        gone = costs["target"]
-        name, best = min(costs.items(), key=lambda item: item[1])
-        margin = float(self.params["row_margin"])
-        if name != "target" and gone - best > margin:
-            cause = "wrong_width" if name.startswith("stack") else "still_there"
-            self._report(
-                cause,
-                f"the books left on the shelf fit those seen before with the {name} gone"
-                f" (cost {best:.1f}) better than with the target alone gone ({gone:.1f})",
+        t = min(range(len(before)), key=lambda i: abs(before[i].y_center_m - book.y_center_m))
+        after = whole(seen)
+        shift = float(self.params["shift_m"])
+        slack = float(self.params["tolerance_m"])
+
+        def found(i: int) -> bool | None:
+            if not 0 <= i < len(before):
+                return None  # not seen before: no evidence
+            pre = before[i]
+            return any(
+                abs(post.y_center_m - pre.y_center_m) <= shift
+                and abs(post.thickness_m - pre.thickness_m) <= slack + 0.05 * pre.thickness_m
+                for post in after
             )
-        standing = anchor_costs([b.thickness_m for b in after], row, index, sigma)
-        if standing and min(standing) + margin < gone:
-            where = after[standing.index(min(standing))]
-            self._report(
-                "still_there",
-                "the books seen before fit the shelf with the target still on it"
-                f" ({where.describe()}, cost {min(standing):.1f} against {gone:.1f} with it gone)",
-            )
+
+        for step, side in ((-1, "left"), (1, "right")):
+            neighbour, beyond, other = found(t + step), found(t + 2 * step), found(t - step)
+            if neighbour is False and beyond is True and other is not False:
+                gone = before[t + step]
+                self._report(
+                    "wrong_width",
+                    f"the {side} neighbour ({gone.describe()}) left the shelf too, while the"
+                    " books around stand where they stood: two books were taken",
+                )
 
     def _done(self, book: ShelfBook, width_m: float, found: str) -> None:
         shelf, board = self.read("/shelf/id"), self.read("/shelf/board")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bookbot_bt.skills.support.row import align, anchor_costs, departure_costs
+from bookbot_bt.skills.support.row import align, anchor_costs
 
 MM = 1e-3
 
@@ -43,17 +43,3 @@ def test_an_alignment_may_run_past_the_view_for_free_but_pays_for_mismatches() -
     row = [10 * MM, 30 * MM, 50 * MM]
     assert align(row, []) == 0.0
     assert align(row, [10 * MM, 30 * MM, 50 * MM]) < align(row, [50 * MM, 10 * MM, 30 * MM])
-
-
-def test_what_left_the_shelf_is_told_by_the_books_left_on_either_side() -> None:
-    row = [m * MM for m in (40.0, 15.0, 22.0, 12.0, 35.0)]  # target 22 mm, index 2
-    # left outward: 15, 40; right outward: 12, 35
-    clean = departure_costs([15 * MM, 40 * MM], [12 * MM, 35 * MM], row, 2)
-    assert min(clean, key=clean.__getitem__) == "target"
-    # the 12 mm neighbour came out with the target
-    stack = departure_costs([15 * MM, 40 * MM], [35 * MM], row, 2)
-    assert min(stack, key=stack.__getitem__) == "stack right"
-    assert stack["target"] - stack["stack right"] > 2.0
-    # the 12 mm neighbour was taken and the target stands beside its place
-    swapped = departure_costs([15 * MM, 40 * MM], [22 * MM, 35 * MM], row, 2)
-    assert swapped["target"] - swapped["neighbour right"] > 2.0
