@@ -12,6 +12,7 @@ over 5 mm is empty space: each side is an edge of its own.
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,6 +33,10 @@ MERGE_GAP_M = 0.012
 MERGE_DEPTH_M = 0.0006
 MERGE_BEND_M = 0.00035
 CORNER_FLAT_SLOPE = 0.4
+#: Steps, grooves and corners must also stand NOISE_SIGMAS out of the points' depth noise,
+#: measured over NOISE_POINTS neighbours.
+NOISE_SIGMAS = 4.0
+NOISE_POINTS = 15
 
 
 @dataclass(frozen=True)
@@ -72,9 +77,13 @@ def split_surfaces(
     n = len(points)
     if n == 0:
         return []
+    noise = depth_noise(points[:, 0])
     dy = -np.diff(points[:, 1])
     dx = np.abs(np.diff(points[:, 0]))
-    cut = np.nonzero((dy >= step_m) | (dx >= depth_step_m))[0] + 1
+    # a step must stand out of the points' own depth noise too (a faint stripe's points
+    # scatter by a millimetre or more)
+    step = np.maximum(depth_step_m, NOISE_SIGMAS * math.sqrt(2) * np.maximum(noise[1:], noise[:-1]))
+    cut = np.nonzero((dy >= step_m) | (dx >= step))[0] + 1
     bounds = np.concatenate([[0], cut, [n]])
     runs = [(int(a), int(b)) for a, b in itertools.pairwise(bounds)]
     out: list[tuple[int, int]] = []
@@ -82,12 +91,30 @@ def split_surfaces(
         if stop - start < 8 or np.ptp(points[start:stop, 0]) < GROOVE_DEPTH_M:
             out.append((start, stop))  # too short, or too flat for a groove or a corner
             continue
-        for a, b in split_grooves(points, start, stop):
-            out.extend(split_corners(points, a, b))
+        for a, b in split_grooves(points, start, stop, noise):
+            out.extend(split_corners(points, a, b, noise))
     return out
 
 
-def split_corners(points: FloatArray, start: int, stop: int) -> list[tuple[int, int]]:
+def depth_noise(x: FloatArray) -> FloatArray:
+    """Per point, the depth noise (m) of the y-sorted points around it: the robust sigma
+    of the second differences over NOISE_POINTS neighbours (a plane's points lie on a
+    line, so what is left is noise; a step or a groove touches a few of them only)."""
+    n = len(x)
+    if n < 3:
+        return np.zeros(n)
+    d2 = np.abs(x[1:-1] - 0.5 * (x[:-2] + x[2:]))
+    d2 = np.concatenate([d2[:1], d2, d2[-1:]])
+    half = NOISE_POINTS // 2
+    padded = np.pad(d2, half, mode="edge")
+    windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1)
+    out: FloatArray = 1.4826 * np.median(windows, axis=1) / math.sqrt(1.5)
+    return out
+
+
+def split_corners(
+    points: FloatArray, start: int, stop: int, noise: FloatArray | None = None
+) -> list[tuple[int, int]]:
     """Split a continuous surface where it turns a corner: a spine face that runs on into
     the side face of its book (seen when the book leans or stands off the axis)."""
     y, x = points[start:stop, 1], points[start:stop, 0]
@@ -104,16 +131,22 @@ def split_corners(points: FloatArray, start: int, stop: int) -> list[tuple[int, 
         s_right = (x[ridx] - x) / (y - y[ridx])
     turn = np.where(valid, np.abs(s_right - s_left), 0.0)
     flat = np.minimum(np.abs(s_left), np.abs(s_right)) < CORNER_FLAT_SLOPE
-    corner = valid & flat & (turn > CORNER_TURN)
+    # the turn of slopes over `span` either side: sqrt(6) sigma / span of depth noise
+    sigma = np.zeros(n) if noise is None else noise[start:stop]
+    corner = valid & flat & (turn > np.maximum(CORNER_TURN, NOISE_SIGMAS * 2.45 * sigma / span))
     if not corner.any():
         return [(start, stop)]
     cut = int(np.argmax(np.where(corner, turn, -1.0)))
     if cut < 2 or cut > n - 3:
         return [(start, stop)]
-    return split_corners(points, start, start + cut) + split_corners(points, start + cut, stop)
+    return split_corners(points, start, start + cut, noise) + split_corners(
+        points, start + cut, stop, noise
+    )
 
 
-def split_grooves(points: FloatArray, start: int, stop: int) -> list[tuple[int, int]]:
+def split_grooves(
+    points: FloatArray, start: int, stop: int, noise: FloatArray | None = None
+) -> list[tuple[int, int]]:
     """Split a continuous surface where a groove (touching rounded edges) dents its depth."""
     y, x = points[start:stop, 1], points[start:stop, 0]
     n = stop - start
@@ -126,7 +159,9 @@ def split_grooves(points: FloatArray, start: int, stop: int) -> list[tuple[int, 
     ridx = np.clip(ridx, 0, n - 1)
     lidx = np.clip(lidx, 0, n - 1)
     bump = x - 0.5 * (x[ridx] + x[lidx])
-    groove = valid & (bump > GROOVE_DEPTH_M)
+    sigma = np.zeros(n) if noise is None else noise[start:stop]
+    # a point's bump over the mean of two others: sqrt(1.5) sigma of depth noise
+    groove = valid & (bump > np.maximum(GROOVE_DEPTH_M, NOISE_SIGMAS * 1.22 * sigma))
     if not groove.any():
         return [(start, stop)]
     cuts: list[int] = []

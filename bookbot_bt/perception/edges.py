@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from bookbot_bt.perception.boundaries import BOUNDARY_GAP_M, Face, fit_face
 from bookbot_bt.perception.fit_cache import FitCache
-from bookbot_bt.perception.inclination import EdgeFit, paper_edge_slopes
+from bookbot_bt.perception.inclination import EdgeFit, edge_signs, paper_edge_slopes
 from bookbot_bt.perception.sensor import SensorModel
 
 FloatArray = NDArray[np.float64]
@@ -218,12 +218,10 @@ def fit_edges(
     first_r = np.where(np.isnan(fix_r), y_r - off_r, fix_r)
     a_l = anchors(sensor, faces, first_l)
     a_r = anchors(sensor, faces, first_r)
-    fits = cache.edge_slopes(
-        grad,
-        np.concatenate([a_l[:, 0], a_r[:, 0]]),
-        np.concatenate([a_l[:, 1], a_r[:, 1]]),
-        np.concatenate([np.ones(n), -np.ones(n)]),
-    )
+    anchor_cols = np.concatenate([a_l[:, 0], a_r[:, 0]])
+    anchor_rows = np.concatenate([a_l[:, 1], a_r[:, 1]])
+    signs = edge_signs(grad, anchor_cols, anchor_rows, np.concatenate([np.ones(n), -np.ones(n)]))
+    fits = cache.edge_slopes(grad, anchor_cols, anchor_rows, signs)
     rows = np.concatenate([a_l[:, 1], a_r[:, 1]])
     tilt = frame_tilt(sensor, fits, rows, n)
     points_3d = np.vstack(

@@ -76,6 +76,43 @@ def _rows() -> FloatArray:
     return r[np.abs(r) > SKIP_ROWS]
 
 
+#: Columns either side of an edge and rows above and below the stripe (the nearest
+#: SIGN_SKIP_ROWS left out) over which an edge's contrast is read.
+SIGN_HALF_COLS = 5
+SIGN_HALF_ROWS = 30
+SIGN_SKIP_ROWS = 6
+#: A book darker than what lies beyond its edge by this many grey levels there has that
+#: edge's gradient reversed (a dark spine beside a brighter one).
+SIGN_MIN_CONTRAST = 4.0
+
+
+def edge_signs(
+    grad: NDArray[np.float32], cols: FloatArray, rows: FloatArray, inside: FloatArray
+) -> FloatArray:
+    """The sign of each edge's horizontal gradient: +1 where the image brightens from
+    left to right across it, -1 where it darkens. ``inside`` is +1 for a book's left edge
+    (the book lies to its right) and -1 for a right edge; the sign is that of a book
+    brighter than its surroundings (``inside``) unless the book is clearly darker there.
+
+    The sum of a Sobel x response over 2 w + 1 columns telescopes to 8 times the mean
+    intensity step across them, so the rows' sums over the window give the step."""
+    cols = np.asarray(cols, np.float64)
+    inside = np.asarray(inside, np.float64)
+    if len(cols) == 0:
+        empty: FloatArray = inside.copy()
+        return empty
+    r = np.arange(-SIGN_HALF_ROWS, SIGN_HALF_ROWS + 1)
+    r = r[np.abs(r) > SIGN_SKIP_ROWS]
+    c = np.arange(-SIGN_HALF_COLS, SIGN_HALF_COLS + 1)
+    rr = np.rint(rows).astype(np.intp)[:, None, None] + r[None, :, None]
+    cc = np.rint(cols).astype(np.intp)[:, None, None] + c[None, None, :]
+    samples = _gather_int(grad, rr, np.broadcast_to(cc, (len(cols), len(r), len(c))))
+    step = samples.sum(axis=2).mean(axis=1) / 8.0  # right side minus left side
+    reversed_ = step * inside < -SIGN_MIN_CONTRAST
+    out: FloatArray = np.where(reversed_, -inside, inside)
+    return out
+
+
 def fit_edge_slopes(
     grad: NDArray[np.float32], cols: FloatArray, rows: FloatArray, signs: FloatArray
 ) -> EdgeFit:

@@ -18,26 +18,38 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from bookbot_bt.perception.boundaries import Face, spine_faces, split_surfaces
-from bookbot_bt.perception.edges import fit_edges, join_unsupported, paper_edges, plane_z
+from bookbot_bt.perception.boundaries import DEPTH_STEP_M, Face, spine_faces, split_surfaces
+from bookbot_bt.perception.edges import (
+    MIN_EDGE_ROWS,
+    Edges,
+    anchors,
+    fit_edges,
+    join_unsupported,
+    paper_edges,
+    plane_z,
+)
 from bookbot_bt.perception.fit_cache import FitCache
 from bookbot_bt.perception.frames_check import check_frame
-from bookbot_bt.perception.fuse import resolve
+from bookbot_bt.perception.fuse import Ends, resolve
 from bookbot_bt.perception.inclination import HALF_ROWS, SKIP_ROWS
 from bookbot_bt.perception.pose import BookPose
 from bookbot_bt.perception.seams import ROWS_DOWN, find_seams
 from bookbot_bt.perception.sensor import SensorModel
-from bookbot_bt.perception.stripe import Stripe, extract_stripe
+from bookbot_bt.perception.stripe import MIN_CONTRAST, Stripe, extract_stripe
 
 FloatArray = NDArray[np.float64]
 METHODS = ("fit", "paper")
 BORDER_PX = 4
 STRIPE_BORDER_PX = 12
-#: A stripe column counts when the laser frame exceeds the cover by this many grey levels.
-MIN_CONTRAST = 20
 #: Rows undistorted above and below the spines' stripe: the seams' lines and the edge
 #: fits read no further.
 BAND_ROWS = 96
+#: A faint stripe ends abruptly when its last END_POINTS points keep ABRUPT_SHARE of its
+#: median prominence.
+END_POINTS = 3
+ABRUPT_SHARE = 0.6
+#: Stripe points past a face's end (off its depth line) that show the end is real.
+MIN_BEYOND = 3
 
 
 @dataclass(frozen=True)
@@ -61,6 +73,71 @@ class Perception:
     edge_lines: tuple[tuple[tuple[float, float, float], tuple[float, float, float]], ...] = field(
         default=()
     )
+
+
+def surface_order(points: FloatArray, pixels: FloatArray) -> NDArray[np.intp]:
+    """The order of the stripe's points: along y within each run of image columns that
+    lies at one depth, the runs left to right in the image. Sorting all points along y
+    would interleave a far surface (the back wall through a wide gap, whose y at twice the
+    depth is twice as far out) with the spines in front of it and cut them to pieces."""
+    by_col = np.argsort(pixels[:, 0], kind="stable")
+    x = points[by_col, 0]
+    cuts = np.nonzero(np.abs(np.diff(x)) >= DEPTH_STEP_M)[0] + 1
+    runs = np.zeros(len(x), np.intp)
+    runs[cuts] = 1
+    run_id = np.cumsum(runs)
+    # within a run, along y descending (ties keep the column order)
+    order = np.lexsort((-points[by_col, 1], run_id))
+    out: NDArray[np.intp] = by_col[order]
+    return out
+
+
+def abrupt_ends(snr: FloatArray) -> tuple[bool, bool]:
+    """Whether a faint face's stripe ends abruptly at its left and right ends: its last
+    END_POINTS points still reach ABRUPT_SHARE of the face's median prominence (the
+    surface ended there), rather than fading out toward the noise (a rounded edge turning
+    away, where the edge lies further out by an unknown amount)."""
+    if len(snr) < 2 * END_POINTS:
+        return False, False
+    middle = float(np.median(snr))
+    left = float(np.mean(snr[:END_POINTS]))
+    right = float(np.mean(snr[-END_POINTS:]))
+    return left >= ABRUPT_SHARE * middle, right >= ABRUPT_SHARE * middle
+
+
+def faint_edges(
+    edges: Edges, left: NDArray[np.bool_], right: NDArray[np.bool_]
+) -> tuple[FloatArray, FloatArray]:
+    """The edges' y with the ends marked in ``left`` / ``right`` moved to where the image
+    shows the edge (the edge line's crossing of the laser line): a faint stripe fades out
+    on a rounded edge well before the edge, so its end and rounding say little there."""
+    y_left, y_right = edges.y_left.copy(), edges.y_right.copy()
+    if edges.image_left is not None and edges.image_right is not None:
+        use_l = left & np.isfinite(edges.image_left) & (edges.support_left >= MIN_EDGE_ROWS)
+        use_r = right & np.isfinite(edges.image_right) & (edges.support_right >= MIN_EDGE_ROWS)
+        y_left[use_l] = edges.image_left[use_l]
+        y_right[use_r] = edges.image_right[use_r]
+    return y_left, y_right
+
+
+def ends_seen(
+    points: FloatArray, cols: FloatArray, faces: list[Face], ends: Ends
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """Per face, whether its left and right ends are seen to be ends: a seam or a groove
+    is there, or the stripe goes on past the end (toward the border) on another surface,
+    at least MIN_BEYOND points off the face's depth line by a depth step."""
+    seen_l = np.array([k != "gap" for k in ends.kind_left], bool)
+    seen_r = np.array([k != "gap" for k in ends.kind_right], bool)
+    for i, face in enumerate(faces):
+        for side, past in ((0, cols < cols[face.start]), (1, cols > cols[face.stop - 1])):
+            if not past.any():
+                continue
+            off = np.abs(
+                points[past, 0] - (face.x0_m + face.slope * (points[past, 1] - face.y_mid_m))
+            )
+            if int((off >= DEPTH_STEP_M).sum()) >= MIN_BEYOND:
+                (seen_l if side == 0 else seen_r)[i] = True
+    return seen_l, seen_r
 
 
 def analyse(
@@ -94,13 +171,18 @@ def analyse(
     points = sensor.triangulate(pixels)
     ok = np.isfinite(points[:, 0]) & (points[:, 0] > 0.03) & (points[:, 0] < 3.0)
     # a stripe too faint against its cover, or on a burnt-out cover, is no measurement
-    usable = (stripe.contrast >= MIN_CONTRAST) & ~stripe.burnt
+    strong = stripe.contrast >= MIN_CONTRAST
+    if len(stripe.faint):
+        strong |= stripe.faint
+    usable = strong & ~stripe.burnt
     dropped_cols = stripe.cols[~usable]
     dropped_burnt = stripe.burnt[~usable]
     ok &= usable
-    order = np.argsort(-points[ok, 1], kind="stable")
+    order = surface_order(points[ok], pixels[ok])
     points, pixels = points[ok][order], pixels[ok][order]
     stripe_cols = stripe.cols[ok][order]
+    faint_pts = stripe.faint[ok][order] if len(stripe.faint) else np.zeros(len(points), bool)
+    snr_pts = stripe.snr[ok][order] if len(stripe.snr) else np.zeros(len(points))
     pixels.setflags(write=False)
     points.setflags(write=False)
     faces = spine_faces(points, split_surfaces(points), merge=method == "fit")
@@ -144,6 +226,12 @@ def analyse(
     n = len(faces)
     y_left, y_right, lean = edges.y_left, edges.y_right, edges.lean
     a_l, a_r = edges.anchors_left, edges.anchors_right
+    faint_face = np.array([bool(faint_pts[f.start : f.stop].mean() > 0.5) for f in faces])
+    gap_l = np.array([k == "gap" for k in ends.kind_left])
+    gap_r = np.array([k == "gap" for k in ends.kind_right])
+    if method == "fit" and faint_face.any():
+        y_left, y_right = faint_edges(edges, faint_face & gap_l, faint_face & gap_r)
+        a_l, a_r = anchors(sensor, faces, y_left), anchors(sensor, faces, y_right)
     # cut by the border: the stripe reaches it, or an edge lies within BORDER_PX of it
     # (the stripe often fades in the frame's corners: within STRIPE_BORDER_PX of the
     # border, more of the book may lie beyond its end)
@@ -151,26 +239,38 @@ def analyse(
     stops = np.array([f.stop for f in faces]) - 1
     edge_cols = sensor.distort_pixels(np.vstack([a_l, a_r]))[:, 0]
     stripe_ends = np.concatenate([stripe_cols[starts], stripe_cols[stops]])
+    faded = (stripe_ends < STRIPE_BORDER_PX) | (stripe_ends > sensor.width - 1 - STRIPE_BORDER_PX)
+    # a stripe end that the stripe is seen past (on another surface) is the face's end
+    faded &= ~np.concatenate(ends_seen(points, stripe_cols, faces, ends))
     near = np.concatenate(
-        [
-            (edge_cols < BORDER_PX) | (edge_cols > sensor.width - 1 - BORDER_PX),
-            (stripe_ends < STRIPE_BORDER_PX) | (stripe_ends > sensor.width - 1 - STRIPE_BORDER_PX),
-        ]
+        [(edge_cols < BORDER_PX) | (edge_cols > sensor.width - 1 - BORDER_PX), faded]
     ) | ~np.isfinite(np.concatenate([edge_cols, stripe_ends]))
     cut_l = near[:n] | near[2 * n : 3 * n]
     cut_r = near[n : 2 * n] | near[3 * n :]
     rows_total = 2 * (HALF_ROWS - SKIP_ROWS)
     support_l = np.clip(edges.support_left / rows_total, 0.0, 1.0)
     support_r = np.clip(edges.support_right / rows_total, 0.0, 1.0)
-    gap_l = np.array([k == "gap" for k in ends.kind_left])
-    gap_r = np.array([k == "gap" for k in ends.kind_right])
     conf_l = np.where(gap_l, support_l if method == "fit" else 1.0, ends.confidence_left)
     conf_r = np.where(gap_r, support_r if method == "fit" else 1.0, ends.confidence_right)
     flags = []
+    keep = np.ones(n, bool)
     for i in range(n):
         lo, hi = stripe_cols[starts[i]], stripe_cols[stops[i]]
         near_face = (dropped_cols >= lo - 3) & (dropped_cols <= hi + 3)
-        if not near_face.any():
+        if faint_face[i]:
+            # a faint stripe fades out on a rounded edge before the edge: its ends are
+            # measured only where the image shows the edge (or a seam or groove is there)
+            abrupt = abrupt_ends(snr_pts[faces[i].start : faces[i].stop])
+            seen = [
+                not gap or support >= MIN_EDGE_ROWS or sharp
+                for gap, support, sharp in (
+                    (gap_l[i], edges.support_left[i], abrupt[0]),
+                    (gap_r[i], edges.support_right[i], abrupt[1]),
+                )
+            ]
+            keep[i] = all(seen) or method != "fit"
+            flags.append("weak")
+        elif not near_face.any():
             flags.append("ok")
         else:
             flags.append("saturated" if dropped_burnt[near_face].any() else "weak")
@@ -180,7 +280,7 @@ def analyse(
         np.column_stack([x_mids, y_mids, plane_z(sensor, x_mids, y_mids)])
     )[:, 1]
     books = []
-    for i in range(n):
+    for i in map(int, np.nonzero(keep)[0]):
         x_mid = float(x_mids[i])
         books.append(
             BookPose(
@@ -202,7 +302,8 @@ def analyse(
                 stripe=flags[i],
             )
         )
-    return Perception(tuple(books), stripe, pixels, points, tuple(faces), edges.lines)
+    lines = tuple(edges.lines[i] for i in np.nonzero(keep)[0])
+    return Perception(tuple(books), stripe, pixels, points, tuple(faces), lines)
 
 
 def locate_books(

@@ -31,6 +31,9 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from bookbot_bt.perception.matched import stripe_snr
+from bookbot_bt.perception.saturated import saturated_centres
+
 ESTIMATORS = ("cog", "gauss", "parabola", "peak")
 HALF_WINDOW = 4
 #: The flat top of a wide stripe: rows within PLATEAU_ROWS of the peak whose summed signal
@@ -47,8 +50,22 @@ MIN_RATIO = 0.8
 TRACK_COLS = 9
 TRACK_ROWS = 3
 TRACK_SHARE = 0.5
+#: A stripe column counts when the laser frame exceeds the cover by this many grey levels
+#: (or it is faint, below).
+MIN_CONTRAST = 20
 #: A cover at this grey level in the laser-off frame is burnt out: no stripe on it counts.
 BURNT_LEVEL = 250
+#: With a laser-off frame, a column also has a stripe where the matched filter's
+#: prominence reaches FAINT_SNR noise sigmas (a faint stripe on a dark cover).
+FAINT_SNR = 6.0
+#: A faint stripe counts in runs of at least MIN_FAINT_RUN columns (about 4 mm at
+#: 0.25 m): one or two faint columns beyond a brighter stripe's end are that stripe
+#: fading on its edge or blurred past it, not a surface of their own.
+MIN_FAINT_RUN = 8
+#: Within a faint run, columns down to FAINT_LOW sigmas count (hysteresis) and gaps of up
+#: to FAINT_BRIDGE columns do not end the run (the stripe is continuous on one surface).
+FAINT_LOW = 3.5
+FAINT_BRIDGE = 4
 
 
 @dataclass(frozen=True)
@@ -63,6 +80,10 @@ class Stripe:
             laser-off frame, or the flanks beside the stripe), grey levels.
         burnt: the cover itself is at full scale there (laser-off frame), so the stripe
             cannot be told from it.
+        snr: the matched filter's prominence over the noise there
+            (:mod:`bookbot_bt.perception.matched`; zeros without the laser-off frame).
+        faint: found only by the matched filter (a faint stripe's run of at least
+            MIN_FAINT_RUN columns), not by the fixed levels.
     """
 
     cols: NDArray[np.float64]
@@ -70,6 +91,8 @@ class Stripe:
     peak: NDArray[np.float64]
     contrast: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     burnt: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, bool))
+    snr: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    faint: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, bool))
 
     def __len__(self) -> int:
         return len(self.cols)
@@ -78,6 +101,28 @@ class Stripe:
 def _read_only(array: NDArray[np.float64]) -> NDArray[np.float64]:
     array.setflags(write=False)
     return array
+
+
+def _read_only_bool(array: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    out = np.array(array, bool)
+    out.setflags(write=False)
+    return out
+
+
+def faint_runs(snr: NDArray[np.float64], candidate: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """The faint stripe's columns: ``candidate`` columns with a prominence of at least
+    FAINT_LOW sigmas, in runs (gaps of up to FAINT_BRIDGE columns bridged) of at least
+    MIN_FAINT_RUN such columns whose median reaches FAINT_SNR sigmas."""
+    mask = candidate & (snr >= FAINT_LOW)
+    idx = np.nonzero(mask)[0]
+    out = np.zeros(len(mask), bool)
+    if len(idx) == 0:
+        return out
+    breaks = np.nonzero(np.diff(idx) > FAINT_BRIDGE + 1)[0] + 1
+    for run in np.split(idx, breaks):
+        if len(run) >= MIN_FAINT_RUN and float(np.median(snr[run])) >= FAINT_SNR:
+            out[run] = True
+    return out
 
 
 def _strongest_track(
@@ -142,6 +187,9 @@ def extract_stripe(
         win_all = ratio
         contrast = diff.max(axis=0)
         burnt = plain[idx, cols[None, :]].max(axis=0) >= BURNT_LEVEL
+        snr = stripe_snr(laser, plain, peak_rows, cols)
+        faint = faint_runs(snr, ~(found & (contrast >= MIN_CONTRAST)))
+        found |= faint
     else:
         # no laser-off frame: the cover's level beside the stripe in the same column
         flank = np.arange(HALF_WINDOW + 2, HALF_WINDOW + 6)
@@ -155,6 +203,8 @@ def extract_stripe(
         win_all = diff
         contrast = diff.max(axis=0)
         burnt = background >= BURNT_LEVEL
+        snr = np.zeros(width)
+        faint = np.zeros(width, bool)
     if not found.any():
         empty = np.zeros(0)
         return Stripe(_read_only(empty), _read_only(empty.copy()), _read_only(empty.copy()))
@@ -181,6 +231,10 @@ def extract_stripe(
             shift = np.clip(shift, -1.0, 1.0)
         centre = k + shift
     rows = base + centre
+    if estimator == "cog":
+        # a stripe clipped over many rows (a white cover, blooming): the run's middle
+        clipped = saturated_centres(laser, rows, cols[found])
+        rows = np.where(np.isfinite(clipped), clipped, rows)
     burnt_found = np.asarray(burnt[found], bool)
     burnt_found.setflags(write=False)
     return Stripe(
@@ -189,4 +243,6 @@ def extract_stripe(
         _read_only(peak[found]),
         _read_only(np.asarray(contrast[found], np.float64)),
         burnt_found,
+        _read_only(np.asarray(snr[found], np.float64)),
+        _read_only_bool(faint[found]),
     )

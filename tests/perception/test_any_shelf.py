@@ -81,10 +81,13 @@ def test_a_burnt_out_cover_gives_no_wrong_number(sensor: SensorModel) -> None:
     assert any(abs(b.thickness - 0.035) < 0.002 for b in books)  # the grey book is measured
 
 
-def test_a_black_spine_is_skipped_and_its_neighbours_kept(sensor: SensorModel) -> None:
+@pytest.mark.parametrize("albedo", [0.0, 0.02])
+def test_a_black_spine_is_skipped_or_measured_and_its_neighbours_kept(
+    sensor: SensorModel, albedo: float
+) -> None:
     books = (
         BookBox(translation(0.0, 0.04, 0.0), 0.03, 0.25, 0.18, albedo=0.4, title_seed=1),
-        BookBox(translation(0.0, 0.0, 0.0), 0.03, 0.25, 0.18, albedo=0.02, title_seed=2),
+        BookBox(translation(0.0, 0.0, 0.0), 0.03, 0.25, 0.18, albedo=albedo, title_seed=2),
         BookBox(translation(0.0, -0.04, 0.0), 0.03, 0.25, 0.18, albedo=0.4, title_seed=3),
     )
     scene, T = ShelfScene(books), scan_pose(0.0)
@@ -92,10 +95,14 @@ def test_a_black_spine_is_skipped_and_its_neighbours_kept(sensor: SensorModel) -
     truths = ground_truth(scene, T, sensor)
     assert stripe_seen(truths, laser, plain) == [True, False, True]
     found = locate_books(laser, sensor, plain)
-    assert len(found) == 2
-    for book, truth in zip(found, (truths[0], truths[2]), strict=True):
+    # no stripe at all (albedo 0): skipped; a stripe of a few grey levels (albedo 0.02,
+    # under the fixed levels, found by the matched filter): measured and flagged weak
+    assert len(found) == (2 if albedo == 0.0 else 3)
+    for book in found:
+        truth = min(truths, key=lambda t: abs(t.y_left + t.y_right - 2 * book.y_center))
         assert abs(book.thickness - 0.03) < 0.0015
         assert abs(book.y_center - 0.5 * (truth.y_left + truth.y_right)) < 0.0015
+        assert book.stripe == ("weak" if truth is truths[1] else "ok")
 
 
 def test_poses_carry_boundary_kinds_confidences_and_radii(sensor: SensorModel) -> None:

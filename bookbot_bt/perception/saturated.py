@@ -1,0 +1,59 @@
+"""The centre of a clipped stripe: the middle of its run of saturated rows.
+
+Where the laser drives the sensor past full scale (a white cover, a strong laser,
+blooming that spills charge along the column), the laser frame is flat at 255 over many
+rows; the difference from the laser-off frame there is only the cover's noise, and no
+estimator on it finds the centre. The profile across the sheet is symmetric (the laser's
+own profile, the blur and the bloom all are), so its centre is the middle of the run of
+saturated rows, with each end refined by how far its first unsaturated neighbour
+reaches toward full scale (linear interpolation of the level crossing).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+#: A pixel at or above this level is saturated.
+FULL_SCALE = 254
+#: Runs of at least SAT_RUN saturated rows take their middle as the centre (narrower
+#: clipped tops are handled by the centre of gravity).
+SAT_RUN = 4
+#: Rows searched above and below the estimate for the run's ends.
+SAT_REACH = 20
+
+
+def saturated_centres(
+    laser: NDArray[np.uint8], rows: FloatArray, cols: NDArray[np.intp]
+) -> FloatArray:
+    """Per column, the middle of the run of saturated rows that holds the estimated
+    stripe row ``rows`` (or a row next to it); NaN where there is no run of SAT_RUN."""
+    height = laser.shape[0]
+    start = np.clip(np.rint(rows).astype(np.intp), 0, height - 1)
+    reach = np.arange(SAT_REACH + 1)
+    sat = laser >= FULL_SCALE
+    out = np.full(len(cols), np.nan)
+    for shift in (0, -1, 1, -2, 2):
+        seed = np.clip(start + shift, 0, height - 1)
+        todo = np.isnan(out) & sat[seed, cols]
+        if not todo.any():
+            continue
+        s, c = seed[todo], cols[todo]
+        up_rows = np.clip(s[None, :] - reach[:, None], 0, height - 1)
+        down_rows = np.clip(s[None, :] + reach[:, None], 0, height - 1)
+        up = np.cumprod(sat[up_rows, c[None, :]], axis=0).sum(axis=0) - 1
+        down = np.cumprod(sat[down_rows, c[None, :]], axis=0).sum(axis=0) - 1
+        first, last = s - up, s + down
+        run = last - first + 1
+        # each end moves out by the share of full scale its unsaturated neighbour reaches
+        above = laser[np.clip(first - 1, 0, height - 1), c].astype(np.float64)
+        below = laser[np.clip(last + 1, 0, height - 1), c].astype(np.float64)
+        floor = np.minimum(above, below)
+        span = np.maximum(FULL_SCALE - floor, 1.0)
+        top = first - np.clip((above - floor) / span, 0.0, 1.0)
+        bottom = last + np.clip((below - floor) / span, 0.0, 1.0)
+        centre = np.where(run >= SAT_RUN, 0.5 * (top + bottom), np.nan)
+        out[np.nonzero(todo)[0]] = centre
+    return out
