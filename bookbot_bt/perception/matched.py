@@ -24,6 +24,8 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from bookbot_bt.perception.seams import row_median
+
 FloatArray = NDArray[np.float64]
 
 MATCH_ROWS = 5
@@ -39,19 +41,37 @@ FLANK_ROWS = 8
 #: matched filter's prominence there.
 OWN_SNR = 3.0
 OWN_SHARE = 0.5
+#: With a laser-off frame, a column also has a stripe where the matched filter's
+#: prominence reaches FAINT_SNR noise sigmas (a faint stripe on a dark cover).
+FAINT_SNR = 6.0
+#: A faint stripe counts in runs of at least MIN_FAINT_RUN columns (about 4 mm at
+#: 0.25 m): one or two faint columns beyond a brighter stripe's end are that stripe
+#: fading on its edge or blurred past it, not a surface of their own.
+MIN_FAINT_RUN = 8
+#: Within a faint run, columns down to FAINT_LOW sigmas count (hysteresis) and gaps of up
+#: to FAINT_BRIDGE columns do not end the run (the stripe is continuous on one surface).
+FAINT_LOW = 3.5
+FAINT_BRIDGE = 4
+#: A faint column next to brighter stripe columns (within LOCAL_COLS) counts when its
+#: contrast is at least LOCAL_SHARE of theirs (their median): the same cover, its stripe
+#: dipping under the fixed levels in noise, not a brighter stripe fading on its edge.
+LOCAL_COLS = 8
+LOCAL_SHARE = 0.4
 #: Median absolute value to standard deviation, for normally distributed noise.
 MAD_TO_SIGMA = 1.4826
 #: A floor on the noise (grey levels): a frame without noise (synthetic, or clipped at
 #: black) must not make every rounding residue a stripe.
 MIN_SIGMA = 0.25
+#: Rows filtered beyond the band of the rows where the fixed levels find the stripe.
+BAND_MARGIN = 40
 
 
 def matched_response(
-    laser: NDArray[np.uint8], plain: NDArray[np.uint8], rows: int = MATCH_ROWS
+    diff: NDArray[np.int16], rows: int = MATCH_ROWS
 ) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
-    """The signed difference laser - laser-off averaged over ``rows`` rows (one column's
-    own response) and over ``rows`` x MATCH_COLS (the matched filter), grey levels."""
-    diff = cv2.subtract(laser, plain, dtype=cv2.CV_16S)
+    """The signed difference laser - laser-off (``diff``) averaged over ``rows`` rows (one
+    column's own response) and over ``rows`` x MATCH_COLS (the matched filter), grey
+    levels."""
     own = np.asarray(
         cv2.boxFilter(diff, cv2.CV_32F, (1, rows), borderType=cv2.BORDER_REFLECT), np.float32
     )
@@ -62,19 +82,29 @@ def matched_response(
     return own, wide
 
 
+def difference(laser: NDArray[np.uint8], plain: NDArray[np.uint8]) -> NDArray[np.int16]:
+    """laser - laser-off, signed (grey levels)."""
+    out: NDArray[np.int16] = cv2.subtract(laser, plain, dtype=cv2.CV_16S)
+    return out
+
+
 def response_noise(response: NDArray[np.float32]) -> FloatArray:
     """Per column, the robust standard deviation of the response (grey levels): the median
-    absolute value over sampled rows of its block of NOISE_BLOCK_COLS columns."""
+    absolute value over sampled rows of its block of NOISE_BLOCK_COLS columns (the last
+    block takes the columns left over)."""
     width = response.shape[1]
     sampled = np.abs(response[::NOISE_ROW_STEP])
-    blocks = -(-width // NOISE_BLOCK_COLS)
-    padded = np.full((sampled.shape[0], blocks * NOISE_BLOCK_COLS), np.nan, np.float32)
-    padded[:, :width] = sampled
-    per_block = padded.reshape(sampled.shape[0], blocks, NOISE_BLOCK_COLS).transpose(1, 0, 2)
-    sigma = np.nanmedian(per_block.reshape(blocks, -1), axis=1) * MAD_TO_SIGMA
-    out: FloatArray = np.maximum(np.repeat(sigma, NOISE_BLOCK_COLS)[:width], MIN_SIGMA).astype(
-        np.float64
-    )
+    blocks = max(width // NOISE_BLOCK_COLS, 1)
+    size = min(NOISE_BLOCK_COLS, width)
+    regular = sampled[:, : blocks * size].reshape(len(sampled), blocks, size)
+    sigma = np.median(regular.transpose(1, 0, 2).reshape(blocks, -1), axis=1)
+    per_col = np.repeat(sigma, size)
+    if width > blocks * size:  # the columns left over join the last block's estimate
+        rest = np.median(sampled[:, (blocks - 1) * size :])
+        per_col = np.concatenate(
+            [per_col[: (blocks - 1) * size], np.full(width - (blocks - 1) * size, rest)]
+        )
+    out: FloatArray = np.maximum(per_col * MAD_TO_SIGMA, MIN_SIGMA).astype(np.float64)
     return out
 
 
@@ -97,19 +127,71 @@ def stripe_snr(
     plain: NDArray[np.uint8],
     rows: NDArray[np.intp],
     cols: NDArray[np.intp],
+    band: tuple[int, int] | None = None,
 ) -> FloatArray:
     """Per column, the matched filter's prominence at the stripe's row over its noise,
     the better of the filter bank's widths (MATCH_WIDTHS); 0 where the column's own
     prominence is under OWN_SNR of its own noise or under OWN_SHARE of the filter's
     (beyond the end of a brighter stripe, the filter still averages in that stripe's last
-    columns: the column itself shows none)."""
+    columns: the column itself shows none). Only the rows of ``band`` (first, last + 1;
+    default all) are filtered: rows outside it give 0."""
+    height = laser.shape[0]
+    lo, hi = (0, height) if band is None else (max(band[0], 0), min(band[1], height))
+    if hi - lo < 4 * FLANK_ROWS:
+        lo, hi = 0, height
+    inside = (rows >= lo + FLANK_ROWS) & (rows < hi - FLANK_ROWS)
+    diff = difference(laser[lo:hi], plain[lo:hi])
+    rows = np.clip(rows - lo, 0, hi - lo - 1)
     best = np.zeros(len(cols))
     for width in MATCH_WIDTHS:
-        own, wide = matched_response(laser, plain, width)
+        own, wide = matched_response(diff, width)
         own_prom = prominence(own, rows, cols)
         wide_prom = prominence(wide, rows, cols)
         snr = wide_prom / response_noise(wide)[cols]
         alone = own_prom >= OWN_SNR * response_noise(own)[cols]
         alone &= own_prom >= OWN_SHARE * wide_prom
-        best = np.maximum(best, np.where(alone, snr, 0.0))
+        best = np.maximum(best, np.where(alone & inside, snr, 0.0))
     return best
+
+
+def _runs(mask: NDArray[np.bool_]) -> list[NDArray[np.intp]]:
+    """The columns of ``mask`` in runs, gaps of up to FAINT_BRIDGE columns bridged."""
+    idx = np.nonzero(mask)[0]
+    if len(idx) == 0:
+        return []
+    breaks = np.nonzero(np.diff(idx) > FAINT_BRIDGE + 1)[0] + 1
+    return list(np.split(idx, breaks))
+
+
+def faint_runs(snr: FloatArray, candidate: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """The faint stripe's columns: ``candidate`` columns with a prominence of at least
+    FAINT_LOW sigmas, in runs (gaps of up to FAINT_BRIDGE columns bridged) of at least
+    MIN_FAINT_RUN such columns whose median reaches FAINT_SNR sigmas."""
+    out = np.zeros(len(candidate), bool)
+    for run in _runs(candidate & (snr >= FAINT_LOW)):
+        if len(run) >= MIN_FAINT_RUN and float(np.median(snr[run])) >= FAINT_SNR:
+            out[run] = True
+    return out
+
+
+def faint_columns(
+    snr: FloatArray, contrast: FloatArray, strong: NDArray[np.bool_]
+) -> NDArray[np.bool_]:
+    """The columns found only by the matched filter: runs of faint columns of their own
+    (:func:`faint_runs`), and faint columns among ``strong`` ones (found by the fixed
+    levels) of about their own contrast, in runs of at least MIN_FAINT_RUN columns of
+    both (a dark cover whose stripe dips in and out of the fixed levels)."""
+    candidate = ~strong
+    out = faint_runs(snr, candidate)
+    low = candidate & (snr >= FAINT_LOW)
+    ref = np.where(strong, contrast, np.nan)
+    half = LOCAL_COLS
+    windows = np.lib.stride_tricks.sliding_window_view(
+        np.pad(ref, half, constant_values=np.nan), 2 * half + 1
+    )
+    local = np.where(np.isfinite(windows).any(axis=1), row_median(windows), np.inf)
+    similar = low & (contrast >= LOCAL_SHARE * local)
+    for run in _runs(strong | similar):
+        if len(run) >= MIN_FAINT_RUN:
+            out[run] |= similar[run]
+    return out

@@ -31,7 +31,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from bookbot_bt.perception.matched import stripe_snr
+from bookbot_bt.perception.matched import BAND_MARGIN, faint_columns, stripe_snr
 from bookbot_bt.perception.saturated import saturated_centres
 
 ESTIMATORS = ("cog", "gauss", "parabola", "peak")
@@ -55,17 +55,6 @@ TRACK_SHARE = 0.5
 MIN_CONTRAST = 20
 #: A cover at this grey level in the laser-off frame is burnt out: no stripe on it counts.
 BURNT_LEVEL = 250
-#: With a laser-off frame, a column also has a stripe where the matched filter's
-#: prominence reaches FAINT_SNR noise sigmas (a faint stripe on a dark cover).
-FAINT_SNR = 6.0
-#: A faint stripe counts in runs of at least MIN_FAINT_RUN columns (about 4 mm at
-#: 0.25 m): one or two faint columns beyond a brighter stripe's end are that stripe
-#: fading on its edge or blurred past it, not a surface of their own.
-MIN_FAINT_RUN = 8
-#: Within a faint run, columns down to FAINT_LOW sigmas count (hysteresis) and gaps of up
-#: to FAINT_BRIDGE columns do not end the run (the stripe is continuous on one surface).
-FAINT_LOW = 3.5
-FAINT_BRIDGE = 4
 
 
 @dataclass(frozen=True)
@@ -106,22 +95,6 @@ def _read_only(array: NDArray[np.float64]) -> NDArray[np.float64]:
 def _read_only_bool(array: NDArray[np.bool_]) -> NDArray[np.bool_]:
     out = np.array(array, bool)
     out.setflags(write=False)
-    return out
-
-
-def faint_runs(snr: NDArray[np.float64], candidate: NDArray[np.bool_]) -> NDArray[np.bool_]:
-    """The faint stripe's columns: ``candidate`` columns with a prominence of at least
-    FAINT_LOW sigmas, in runs (gaps of up to FAINT_BRIDGE columns bridged) of at least
-    MIN_FAINT_RUN such columns whose median reaches FAINT_SNR sigmas."""
-    mask = candidate & (snr >= FAINT_LOW)
-    idx = np.nonzero(mask)[0]
-    out = np.zeros(len(mask), bool)
-    if len(idx) == 0:
-        return out
-    breaks = np.nonzero(np.diff(idx) > FAINT_BRIDGE + 1)[0] + 1
-    for run in np.split(idx, breaks):
-        if len(run) >= MIN_FAINT_RUN and float(np.median(snr[run])) >= FAINT_SNR:
-            out[run] = True
     return out
 
 
@@ -187,8 +160,14 @@ def extract_stripe(
         win_all = ratio
         contrast = diff.max(axis=0)
         burnt = plain[idx, cols[None, :]].max(axis=0) >= BURNT_LEVEL
-        snr = stripe_snr(laser, plain, peak_rows, cols)
-        faint = faint_runs(snr, ~(found & (contrast >= MIN_CONTRAST)))
+        strong_rows = peak_rows[found]
+        band = (
+            (int(strong_rows.min()) - BAND_MARGIN, int(strong_rows.max()) + BAND_MARGIN + 1)
+            if len(strong_rows)
+            else None
+        )
+        snr = stripe_snr(laser, plain, peak_rows, cols, band)
+        faint = faint_columns(snr, contrast, found & (contrast >= MIN_CONTRAST))
         found |= faint
     else:
         # no laser-off frame: the cover's level beside the stripe in the same column

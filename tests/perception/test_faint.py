@@ -10,9 +10,15 @@ from numpy.typing import NDArray
 
 from bookbot_bt.perception.inclination import edge_signs
 from bookbot_bt.perception.locate import surface_order
-from bookbot_bt.perception.matched import matched_response, response_noise, stripe_snr
+from bookbot_bt.perception.matched import (
+    difference,
+    faint_runs,
+    matched_response,
+    response_noise,
+    stripe_snr,
+)
 from bookbot_bt.perception.saturated import saturated_centres
-from bookbot_bt.perception.stripe import MIN_DIFF, extract_stripe, faint_runs
+from bookbot_bt.perception.stripe import MIN_DIFF, extract_stripe
 
 H, W = 440, 512
 
@@ -39,7 +45,7 @@ def _faint(
 
 def test_the_noise_is_measured_on_the_difference_itself() -> None:
     laser, plain, _ = _faint(20.0, 1.2, 5.0)
-    own, wide = matched_response(laser, plain)
+    own, wide = matched_response(difference(laser, plain))
     # five rows average sqrt(2) x 5 grey levels of noise down by sqrt(5); five columns more
     assert np.median(response_noise(own)) == pytest.approx(5.0 * np.sqrt(2 / 5), rel=0.15)
     assert np.median(response_noise(wide)) == pytest.approx(5.0 * np.sqrt(2 / 25), rel=0.15)
