@@ -84,7 +84,7 @@ def matched_response(
 
 def difference(laser: NDArray[np.uint8], plain: NDArray[np.uint8]) -> NDArray[np.int16]:
     """laser - laser-off, signed (grey levels)."""
-    out: NDArray[np.int16] = cv2.subtract(laser, plain, dtype=cv2.CV_16S)
+    out = np.asarray(cv2.subtract(laser, plain, dtype=cv2.CV_16S), np.int16)
     return out
 
 
