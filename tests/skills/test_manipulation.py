@@ -285,6 +285,35 @@ def test_verify_fails_on_an_empty_or_wrong_grip_without_looking(
     assert blackboard("/fetch/verify") == root.children[0].feedback_message
 
 
+def _seen_before() -> None:
+    """What the close look saw around the target: the scan's books."""
+    put("/target/around", tuple(blackboard("/shelf/books")))
+
+
+def test_verify_fails_when_a_neighbour_came_out_with_the_target(
+    rig: Rig, target: ShelfBook
+) -> None:
+    _seen_before()
+    taken(rig, target)
+    rig.books = [b for b in rig.books if not -0.053 < b.y_right_m < -0.019]  # and book 3
+    root = rig.tree(VerifyTaken("verify", {}))
+    assert rig.run(root)[-1] == Status.FAILURE
+    assert "two books were taken" in root.children[0].feedback_message
+    assert blackboard("/fetch/cause") == "wrong_width"
+
+
+def test_verify_draws_no_stack_from_a_shelf_disturbed_around_the_gap(
+    rig: Rig, target: ShelfBook
+) -> None:
+    _seen_before()
+    taken(rig, target)
+    rig.books = [b for b in rig.books if not -0.053 < b.y_right_m < -0.019]
+    # the left neighbour fell into the gap: it no longer stands where it stood
+    rig.books = [Book(0.05, 0.015) if b.y_left_m == 0.07 else b for b in rig.books]
+    root = rig.tree(VerifyTaken("verify", {}))
+    assert rig.run(root)[-1] == Status.SUCCESS
+
+
 def test_verify_preempted_stops_the_arm_and_laser(rig: Rig, target: ShelfBook) -> None:
     taken(rig, target)
     rig.arm.script.next = [RUNNING]

@@ -229,3 +229,44 @@ def test_a_scan_around_where_the_base_stands_does_not_move_it(rig: Rig) -> None:
     statuses = scanned(rig, views=1, around=True, position_m=0.03)
     assert statuses[-1] == Status.SUCCESS
     assert [cmd for cmd, _ in rig.base.script.commands] == []
+
+
+def test_by_catalogue_row_tells_the_target_from_books_of_its_thickness(
+    rig: Rig, shelf: tuple[ShelfBook, ...]
+) -> None:
+    # Books 1, 4 and 7 are all 43 mm; the catalogue's row (40 43 46 40 [43] 46 40 43) fits
+    # only book 4's neighbours to the end, though the position is nearer book 7.
+    whole_books = [b for b in shelf if not b.partial]
+    fours = [b for b in whole_books if round(b.thickness_m * 1e3) == 43]
+    assert len(fours) >= 3
+    target = whole_books[4]
+    given = 0.5 * (target.y_center_m + whole_books[7].y_center_m) - 0.01
+    row = [0.040, 0.043, 0.046, 0.040, 0.043, 0.046, 0.040, 0.043]
+    status, node = locate(rig, by="position", position_m=given, thickness_m=0.043, follow=False)
+    assert status == Status.SUCCESS and blackboard("/target/book") is whole_books[7]
+    put("/target/first", None)
+    status, node = locate(
+        rig,
+        by="position",
+        position_m=given,
+        thickness_m=0.043,
+        row_m=row,
+        row_index=4,
+        follow=False,
+    )
+    assert status == Status.SUCCESS, node.feedback_message
+    assert blackboard("/target/book") is target
+    assert "row fit" in node.feedback_message
+    assert blackboard("/target/row_m") == tuple(row)
+
+
+def test_by_catalogue_row_refuses_a_window_where_nothing_fits(
+    rig: Rig, shelf: tuple[ShelfBook, ...]
+) -> None:
+    row = [0.012, 0.060, 0.043, 0.009, 0.055]
+    status, node = locate(
+        rig, by="position", position_m=0.0, thickness_m=0.043, row_m=row, row_index=2
+    )
+    assert status == Status.FAILURE
+    assert "fits the catalogue's row" in node.feedback_message
+    assert blackboard("/fetch/cause") == "lost"
