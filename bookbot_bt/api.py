@@ -28,6 +28,7 @@ from typing import Any
 
 import py_trees
 
+from bookbot_bt import lockstep
 from bookbot_bt.clock import Clock, WallClock
 from bookbot_bt.config import RobotConfig, load_config
 from bookbot_bt.errors import BookbotError
@@ -119,6 +120,7 @@ class Executive:
         self.node_timer = NodeTimer()
         self.bt.visitors.append(self.node_timer)
         self.ticks = 0
+        self.lockstep_s = 0.0  # wall time spent waiting for held work between ticks
         self._set_up = False
         self._closed = False
 
@@ -149,6 +151,9 @@ class Executive:
         if self._closed:
             raise BookbotError(f"tree {self.tree.name}: tick after close()")
         self.setup()
+        # Lockstep, between ticks: under a simulated clock, wait (clock stopped) for the
+        # work and frames due by now, so that the tick below only polls (lockstep.py).
+        self.lockstep_s += lockstep.settle(self.clock)
         if self.drivers is not None:
             self.drivers.step(self.clock.now())
         start = time.perf_counter()

@@ -11,7 +11,9 @@ from __future__ import annotations
 import enum
 import math
 from abc import ABC, abstractmethod
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from concurrent.futures import CancelledError, Future
+from concurrent.futures import TimeoutError as FutureTimeout
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -217,14 +219,91 @@ class Gripper(Device):
         """Whether the fingers are stopped on an object (from the motor current)."""
 
 
+class FrameRequest:
+    """A frame asked of a camera, delivered later: poll `done()`, then take `result()`.
+
+    A camera exposes and delivers frames in its own time (a real one at its frame rate,
+    the simulated one rendering in its own thread), so a skill asks for a frame with
+    `Camera.request` and polls on the following ticks instead of waiting inside one.
+    ``due_s`` is the clock time by which a simulated camera's frame counts as delivered
+    (the exposure instant): under the simulated clock the world does not move past it
+    until the frame is ready (`bookbot_bt.lockstep`). None for a real device.
+    """
+
+    def __init__(self, future: Future[Frame], *, due_s: float | None = None) -> None:
+        self.future = future
+        self.due_s = due_s
+        self._hooks: list[Callable[[Frame], None]] = []
+        self._delivered = False
+
+    @classmethod
+    def ready(cls, frame: Frame) -> FrameRequest:
+        """A request already answered (a driver that can only grab on the spot)."""
+        future: Future[Frame] = Future()
+        future.set_result(frame)
+        return cls(future)
+
+    def done(self) -> bool:
+        """Whether the frame (or the camera's error) is there, or the request was cancelled."""
+        return self.future.done()
+
+    def cancelled(self) -> bool:
+        return self.future.cancelled()
+
+    def cancel(self) -> None:
+        """Nobody waits for the frame any more: it is dropped when it comes."""
+        self.future.cancel()
+
+    def on_result(self, hook: Callable[[Frame], None]) -> None:
+        """Call ``hook(frame)`` once, in the thread that takes the result (a recording tap)."""
+        self._hooks.append(hook)
+
+    def result(self, timeout_s: float | None = None) -> Frame:
+        """The frame; waits up to ``timeout_s`` (None: for ever) when it is not there yet.
+
+        Raises:
+            DriverError: the camera failed, the request was cancelled, or it timed out.
+        """
+        from bookbot_bt.drivers.errors import DriverError
+
+        try:
+            frame = self.future.result(timeout=timeout_s)
+        except CancelledError:
+            raise DriverError("the frame request was cancelled", device="camera") from None
+        except FutureTimeout:
+            raise DriverError(
+                f"no frame within {timeout_s:g} s of the request", device="camera"
+            ) from None
+        if not self._delivered:
+            self._delivered = True
+            for hook in self._hooks:
+                hook(frame)
+        return frame
+
+
 class Camera(Device):
-    """The hand camera; grey frames with their clock time."""
+    """The hand camera; grey frames with their clock time.
+
+    Skills use `request` (returns at once) and poll the request; `capture` waits for the
+    frame and is for tools and tests outside the tick.
+    """
 
     name = "camera"
+
+    #: How long `capture` waits for a requested frame (s).
+    capture_timeout_s: float = 10.0
 
     @abstractmethod
     def capture(self) -> Frame:
         """The newest frame (8-bit grey). Raises DriverError when none can be had."""
+
+    def request(self) -> FrameRequest:
+        """Ask for the next frame exposed from now on; returns at once (see `FrameRequest`).
+
+        The default grabs on the spot with `capture` (a driver with nothing faster);
+        drivers that expose in their own thread override it.
+        """
+        return FrameRequest.ready(self.capture())
 
     def status(self) -> GoalStatus:
         return IDLE

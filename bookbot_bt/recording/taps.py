@@ -7,7 +7,7 @@ import logging
 from collections.abc import Callable
 from typing import Any
 
-from bookbot_bt.drivers.interfaces import Camera, DriverSet, Frame, GoalStatus
+from bookbot_bt.drivers.interfaces import Camera, DriverSet, Frame, FrameRequest, GoalStatus
 
 LOGGER = logging.getLogger("bookbot.recording")
 
@@ -22,11 +22,21 @@ class TappedCamera(Camera):
 
     def capture(self) -> Frame:
         frame = self.inner.capture()
+        self.tap(frame)
+        return frame
+
+    def request(self) -> FrameRequest:
+        """The inner camera's request; its frame is tapped when the skill takes it (in the
+        tick's thread, in the order the skills took them)."""
+        request = self.inner.request()
+        request.on_result(self.tap)
+        return request
+
+    def tap(self, frame: Frame) -> None:
         try:
             self.on_frame(frame)
         except Exception as error:  # a recording problem must not fail the skill
             LOGGER.warning("recording: a camera frame was not recorded: %s", error)
-        return frame
 
     def status(self) -> GoalStatus:
         return self.inner.status()

@@ -62,14 +62,13 @@ def test_a_scan_records_readings_frames_and_overlays(
 ) -> None:
     record = tmp_path / "scan.mcap"
     frames: list[Frame] = []
-    capture = TappedCamera.capture
+    tap = TappedCamera.tap
 
-    def keep(self: TappedCamera) -> Frame:
-        frame = capture(self)
+    def keep(self: TappedCamera, frame: Frame) -> None:
         frames.append(frame)
-        return frame
+        tap(self, frame)
 
-    monkeypatch.setattr(TappedCamera, "capture", keep)
+    monkeypatch.setattr(TappedCamera, "tap", keep)
     options = RunOptions(display="quiet", stream=io.StringIO(), record=record, timeout_s=13.0)
     run_tree("scan_shelf", options=options)
     found = messages(record)

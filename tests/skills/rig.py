@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from concurrent.futures import Future
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -10,17 +11,30 @@ import numpy as np
 import py_trees
 import pytest
 
+from bookbot_bt import lockstep
 from bookbot_bt.clock import SimClock
 from bookbot_bt.drivers.interfaces import DriverSet
 from bookbot_bt.perception.pose import BookPose
 from bookbot_bt.skills.base import Skill
-from bookbot_bt.skills.support import scan
+from bookbot_bt.skills.support import scan, work
 from tests.skills.stubs import StubArm, StubBase, StubGripper, StubLaser, StubPlanner, stub_drivers
 
 Status = py_trees.common.Status
 
 #: Half the camera's field of view across the shelf at 0.25 m (m).
 HALF_VIEW_M = 0.13
+
+
+class InlinePool:
+    """An executor that runs each job when it is submitted (a scripted rig's worker)."""
+
+    def submit(self, fn: Callable[..., Any], *args: Any) -> Future[Any]:
+        future: Future[Any] = Future()
+        try:
+            future.set_result(fn(*args))
+        except Exception as error:
+            future.set_exception(error)
+        return future
 
 
 @dataclass
@@ -93,6 +107,10 @@ class Rig:
 
     def install(self, monkeypatch: pytest.MonkeyPatch) -> None:
         monkeypatch.setattr(scan, "locate", self.locate)
+        # A scripted stand-in has no world to keep in step: its offloaded work (stub
+        # planning, the fake perception) runs at submission, so a test counts the ticks
+        # of the skill's own steps. tests/skills/test_work.py tests the real pool.
+        monkeypatch.setattr(work, "pool", lambda: InlinePool())
 
     def tree(self, *skills: Skill) -> py_trees.behaviour.Behaviour:
         """A sequence of ``skills``, set up with the rig's clock, drivers and planner."""
@@ -102,6 +120,7 @@ class Rig:
         return root
 
     def tick(self, root: py_trees.behaviour.Behaviour, dt_s: float = 0.05) -> Status:
+        lockstep.settle(self.clock)  # as the executive does between ticks
         root.tick_once()
         self.clock.advance(dt_s)
         return root.status

@@ -46,6 +46,11 @@ class ArmSkill(StepSkill):
             self._planner = planner_for(self.robot)
         return self._planner
 
+    def preload(self) -> None:
+        super().preload()
+        if self.robot is not None:
+            self.planner()
+
     def terminate(self, new_status: py_trees.common.Status) -> None:
         cancel_jobs(self)
         super().terminate(new_status)

@@ -18,7 +18,7 @@ from bookbot_bt.skills.support.arm import ArmSkill
 from bookbot_bt.skills.support.books import ShelfBook, View, to_shelf
 from bookbot_bt.skills.support.context import library_map, sensor_model
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
-from bookbot_bt.skills.support.work import offload
+from bookbot_bt.skills.support.work import await_frame, offload
 
 #: Clock time a look's perception (one frame pair) is charged under the simulation (s):
 #: the order of its measured cost on one core (docs/skills.md, Long work off the tick).
@@ -99,14 +99,15 @@ class ScanningSkill(ArmSkill):
         )
 
     def capture(self, laser_on: bool, settle_s: float) -> Generator[None, None, Frame]:
-        """Switch the laser, wait ``settle_s``, and take a frame exposed after the switch."""
+        """Switch the laser, wait ``settle_s``, and take a frame exposed after the switch
+        (asked of the camera and polled: the tick never waits for it)."""
         self.drivers.laser.set(laser_on)
         switched_s = self.clock.now()
         yield from self.wait_s(settle_s)
-        frame: Frame = self.drivers.camera.capture()
+        frame: Frame = yield from await_frame(self, self.drivers.camera)
         if frame.laser_on != laser_on or frame.stamp_s < switched_s - 1e-9:
             yield from self.wait_s(settle_s)
-            frame = self.drivers.camera.capture()
+            frame = yield from await_frame(self, self.drivers.camera)
             if frame.laser_on != laser_on:
                 state = "on" if laser_on else "off"
                 raise SkillFailed(f"the camera gives no frame with the laser {state}")

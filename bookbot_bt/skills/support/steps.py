@@ -40,6 +40,23 @@ class StepSkill(Skill):
     The class defines no ``spec``, so the registry does not list it.
     """
 
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        if self.drivers is not None:
+            self.preload()
+
+    def preload(self) -> None:
+        """Load, at setup, the run's read-only data the first tick would otherwise load
+        (the library map and the sensor: a YAML parse each, tens of ms); a problem is left
+        to the tick that needs the data, which reports it."""
+        from bookbot_bt.skills.support.context import library_map, sensor_model
+
+        for load in (library_map, sensor_model):
+            try:
+                load(self.config)
+            except Exception:  # noqa: S112 - reported by the tick that needs it
+                continue
+
     def initialise(self) -> None:
         self._active: list[Device] = []
         self._steps: Steps | None = self.steps()

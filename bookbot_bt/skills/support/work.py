@@ -7,16 +7,22 @@ until its result arrives; when the skill is halted, the job is cancelled (a job 
 started never starts; a running one is told to stop through its `Cancelled` flag when it
 checks it, and its result is dropped).
 
-Time. On a wall clock the skill just polls. Under the simulated clock (the runner steps
-it as fast as the machine allows, deterministic for a seed) the world must not depend on
-how fast this machine computes, so a job holds the skill for a fixed, declared clock time
-(``charge_s``: the cost the work is charged on the simulated clock), each tick meanwhile
-waiting at most ``WAIT_BUDGET_S`` for the worker; if it is still not done by then, the
-tick waits for it (lockstep: the simulated world does not move while
-the computer thinks). Skills run on scripted stand-ins (no simulated config) are charged
-nothing. Every job's measured wall time and its charge go on the blackboard
-(``/work/last``, ``/work/total_s``, ``/work/charged_s``) so a benchmark can charge the
-measured cost instead.
+Frames too: `await_frame` asks the camera for a frame (`Camera.request`) and yields
+until it is delivered; a halted skill cancels the request.
+
+Time. A tick never waits: it polls. On a wall clock a job's result is taken on the first
+tick after it is done. Under the simulated clock (the runner steps it as fast as the
+machine allows, deterministic for a seed) the world must not depend on how fast this
+machine computes, so a job holds the skill for a fixed, declared clock time (``charge_s``:
+what the work is charged on the simulated clock) and is held on the clock's ledger
+(`bookbot_bt.lockstep`) until then: if the worker is not done when the charge runs out,
+the executive waits for it *between* ticks, before the next tick, with the clock stopped
+(the simulated world does not move while the computer thinks). So the result is taken on
+the first tick at or after the charge, whatever this machine's speed. A sim frame is
+held the same way, due at its exposure instant. Skills run on scripted stand-ins (no
+simulated config) are charged nothing. Every job's measured wall time and its charge go
+on the blackboard (``/work/last``, ``/work/total_s``, ``/work/charged_s``) so that a
+benchmark can charge the larger of the two.
 """
 
 from __future__ import annotations
@@ -24,11 +30,13 @@ from __future__ import annotations
 import threading
 import time
 from collections.abc import Callable, Generator
-from concurrent.futures import Future, ThreadPoolExecutor, wait
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any, TypeVar
 
+from bookbot_bt import lockstep
 from bookbot_bt.clock import SimClock
+from bookbot_bt.drivers.interfaces import Camera, Frame, FrameRequest
 
 T = TypeVar("T")
 
@@ -38,11 +46,6 @@ WORKERS = 2
 
 #: Clock time planning an extraction or a return is charged under the simulation (s).
 PLAN_CHARGE_S = 0.15
-
-#: Under the simulated clock, how long a tick may wait for the worker while the charge
-#: runs (s): the simulation is paced to the computer in slices no longer than this, so a
-#: tick stays short even when the runner steps the clock as fast as it can.
-WAIT_BUDGET_S = 0.005
 
 #: Blackboard keys of the work report.
 LAST_KEY = "/work/last"
@@ -127,30 +130,26 @@ def offload(
     a halted skill cancels its jobs). Exceptions of ``fn`` are raised here, in the tick.
     """
     job = Job(what, fn, args)
-    jobs: list[Job] = skill.__dict__.setdefault("_jobs", [])
+    jobs: list[Any] = skill.__dict__.setdefault("_jobs", [])
     jobs.append(job)
     clock = skill.clock
     started_s = float(clock.now())
     simulated = isinstance(clock, SimClock)
     if not getattr(skill.config, "simulated", False):
         charge_s = 0.0  # a scripted test rig: no world to keep in step
+    due_s = started_s + charge_s
+    if simulated:
+        lockstep.hold(clock, due_s, job.future)
     try:
-        if simulated:
-            while clock.now() < started_s + charge_s - 1e-9:
-                if not job.done():
-                    wait([job.future], timeout=WAIT_BUDGET_S)
-                yield
-            if not job.done():
-                job.future.result()  # lockstep: the simulated world waits for the computer
-        else:
-            while not job.done():
-                yield
+        while not job.done() or (simulated and clock.now() < due_s - lockstep.EPSILON_S):
+            yield  # a poll: the lockstep wait, if any, is the executive's, between ticks
         result: T = job.future.result()
     finally:
         if job in jobs:
             jobs.remove(job)
         if not job.done():
             job.cancel()
+            lockstep.release(clock, job.future)
     charged = float(clock.now()) - started_s if simulated else 0.0
     report = WorkReport(what, job.wall_s, charged, started_s)
     skill.write(LAST_KEY, report)
@@ -159,7 +158,32 @@ def offload(
     return result
 
 
+def await_frame(skill: Any, camera: Camera) -> Generator[None, None, Frame]:
+    """Ask ``camera`` for a frame exposed from now on; yield until it comes; return it.
+
+    Under the simulated clock the request is held on the clock until its due time (the
+    exposure), so the frame is taken on the next tick whatever the render's wall time.
+    A halted skill (or a closed generator) cancels the request. A camera's error is
+    raised here, in the tick (a `DriverError`: the skill fails with it).
+    """
+    request: FrameRequest = camera.request()
+    pending: list[Any] = skill.__dict__.setdefault("_jobs", [])
+    pending.append(request)
+    lockstep.hold(skill.clock, request.due_s, request.future)
+    try:
+        while not request.done():
+            yield
+        return request.result()
+    finally:
+        if request in pending:
+            pending.remove(request)
+        if not request.done():
+            request.cancel()
+            lockstep.release(skill.clock, request.future)
+
+
 def cancel_jobs(skill: Any) -> None:
-    """Cancel every job a halted skill still waits for."""
+    """Cancel every job and frame request a halted skill still waits for."""
     for job in skill.__dict__.pop("_jobs", []):
         job.cancel()
+        lockstep.release(getattr(skill, "clock", None), job.future)
