@@ -95,6 +95,9 @@ class RunResult:
     blackboard: Mapping[str, Any] = field(default_factory=dict)
     parameters: Mapping[str, Any] = field(default_factory=dict)
     tick_stats: TickStats | None = None  # wall time of the tree's ticks
+    #: Wall time the simulated world waited, between ticks, for work and frames due
+    #: (bookbot_bt.lockstep; 0 on a wall clock).
+    lockstep_s: float = 0.0
 
     @property
     def outcome(self) -> str:
@@ -130,6 +133,7 @@ class RunResult:
             "parameters": to_json(self.parameters),
             "summary": extra if isinstance(extra, str) else "",
             "tick_ms": self.tick_stats.as_json() if self.tick_stats is not None else None,
+            "lockstep_wait_s": round(self.lockstep_s, 6),
         }
 
 
@@ -279,6 +283,7 @@ class _Run:
             blackboard=blackboard,
             parameters=dict(self.tree.file.values),
             tick_stats=executive.tick_stats(),
+            lockstep_s=executive.lockstep_s,
         )
         observer.end(result)
         return result
