@@ -21,7 +21,7 @@ from __future__ import annotations
 import threading
 import time
 import weakref
-from concurrent.futures import Future
+from concurrent.futures import Future, wait
 from typing import Any
 
 from bookbot_bt.clock import SimClock
@@ -59,11 +59,7 @@ class Ledger:
         if not due:
             return 0.0
         start = time.perf_counter()
-        for future in due:
-            try:
-                future.exception()  # waits; the work's own error is the waiter's business
-            except BaseException:  # noqa: S110 - cancelled: nothing to wait for
-                pass
+        wait(due)  # done, failed or cancelled alike: the work's error is the waiter's business
         waited = time.perf_counter() - start
         with self._lock:
             self.waited_s += waited

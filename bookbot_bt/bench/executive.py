@@ -6,8 +6,11 @@
 - start-up of `bookbot --help` and `bookbot validate` in fresh processes, and whether
   OpenCV or Pinocchio got imported on the way;
 - the wall time of each tick of `fetch_book` on the simulation at 20 Hz (the tree's tick
-  only, not the simulated world's step), over several seeds: percentiles per run. Work
-  done inside a tick (perception, planning) shows here; the target is p99 < 10 ms.
+  only, not the simulated world's step nor the lockstep wait between ticks), over several
+  seeds, stepped as fast as the machine allows and paced to the wall clock
+  (``--realtime``): percentiles per run, and the wall time the world waited between ticks
+  for work and frames due (``lockstep_wait_s``). Work done inside a tick (perception,
+  planning, rendering) shows here; the target is p99 < 10 ms.
 """
 
 from __future__ import annotations
@@ -30,6 +33,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--repeats", type=int, default=5, help="interleaved repetitions")
     parser.add_argument(
         "--fetch-runs", type=int, default=5, help="fetch_book runs (seeds 0..N-1) for tick times"
+    )
+    parser.add_argument(
+        "--realtime-runs",
+        type=int,
+        default=1,
+        help="of those, how many also run paced to the wall clock (about 40 s each)",
     )
 
 
@@ -87,7 +96,7 @@ def _startup(args: list[str], repeats: int) -> tuple[float, list[str]]:
     return statistics.median(times), [m for m in heavy.split(",") if m]
 
 
-def _fetch_tick_times(runs: int) -> list[dict[str, Any]]:
+def _fetch_tick_times(runs: int, realtime: bool = False) -> list[dict[str, Any]]:
     """Tick-time percentiles of `fetch_book` on the simulation at 20 Hz, one entry per seed."""
     import io
 
@@ -95,11 +104,21 @@ def _fetch_tick_times(runs: int) -> list[dict[str, Any]]:
 
     found = []
     for seed in range(runs):
-        options = RunOptions(seed=seed, rate_hz=20.0, display="quiet", stream=io.StringIO())
+        options = RunOptions(
+            seed=seed, rate_hz=20.0, display="quiet", stream=io.StringIO(), realtime=realtime
+        )
         result = run_tree("fetch_book", {}, options)
         stats = result.tick_stats
         assert stats is not None
-        found.append({"seed": seed, "result": result.outcome, **stats.as_json()})
+        found.append(
+            {
+                "seed": seed,
+                "realtime": realtime,
+                "result": result.outcome,
+                "lockstep_wait_s": round(result.lockstep_s, 4),
+                **stats.as_json(),
+            }
+        )
     return found
 
 
@@ -127,6 +146,7 @@ def run(args: argparse.Namespace) -> int:
     help_s, _ = _startup(["--help"], args.repeats)
     validate_s, heavy = _startup(["validate"], args.repeats)
     fetch = _fetch_tick_times(args.fetch_runs)
+    fetch += _fetch_tick_times(min(args.realtime_runs, args.fetch_runs), realtime=True)
     p99s = [float(run["p99_ms"]) for run in fetch]
     figures = {
         "nodes": 100,
@@ -139,7 +159,7 @@ def run(args: argparse.Namespace) -> int:
         "startup_help_s": help_s,
         "startup_validate_s": validate_s,
         "heavy_imports_at_startup": heavy,
-        "fetch_book_ticks": fetch,
+        "fetch_book_ticks": fetch,  # stepped runs first, then the --realtime ones
         "fetch_book_tick_p99_ms_median": statistics.median(p99s) if p99s else None,
         "fetch_book_tick_p99_ms_worst": max(p99s) if p99s else None,
         "targets": {
@@ -166,10 +186,12 @@ def run(args: argparse.Namespace) -> int:
     if fetch:
         print(f"fetch_book ticks at 20 Hz on the simulation, {len(fetch)} seeds (wall ms):")
         for entry in fetch:
+            paced = "realtime" if entry["realtime"] else "stepped "
             print(
-                f"  seed {entry['seed']}: {entry['result']:<7} {entry['count']:5d} ticks  "
+                f"  seed {entry['seed']} {paced}: {entry['result']:<7} {entry['count']:5d} ticks  "
                 f"p50 {entry['p50_ms']:7.3f}  p90 {entry['p90_ms']:7.3f}  "
-                f"p99 {entry['p99_ms']:8.3f}  max {entry['max_ms']:8.3f}"
+                f"p99 {entry['p99_ms']:8.3f}  max {entry['max_ms']:8.3f}  "
+                f"lockstep {entry['lockstep_wait_s']:6.2f} s"
             )
         print(
             f"  p99: median {statistics.median(p99s):.3f} ms, worst {max(p99s):.3f} ms"

@@ -23,7 +23,7 @@ class GatedCapture:
         self.reading = threading.Semaphore(0)
         self.count = 0
 
-    def isOpened(self) -> bool:  # noqa: N802 - OpenCV's name
+    def isOpened(self) -> bool:
         return True
 
     def set(self, prop: int, value: float) -> bool:

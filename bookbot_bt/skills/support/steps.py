@@ -54,7 +54,7 @@ class StepSkill(Skill):
         for load in (library_map, sensor_model):
             try:
                 load(self.config)
-            except Exception:  # noqa: S112 - reported by the tick that needs it
+            except Exception:
                 continue
 
     def initialise(self) -> None:
