@@ -145,6 +145,10 @@ class Executive:
     def tick(self) -> Status:
         """Step the drivers to the clock's time, tick the tree once, return its status.
 
+        Under a `SimClock` it first waits, clock stopped, for the offloaded work and camera
+        frames due by now (`bookbot_bt.lockstep`; the wall time is added to `lockstep_s`),
+        so that the tree's tick only polls and a run repeats for a seed.
+
         `on_halted` hooks queued by nodes halted are ticked after the tree; once the tree has
         stopped (halted or finished) while hooks still run, only the hooks are ticked.
         """

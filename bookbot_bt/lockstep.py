@@ -18,6 +18,7 @@ waited_s = settle(clock)        # done by `bookbot_bt.api.Executive.tick` before
 
 from __future__ import annotations
 
+import logging
 import threading
 import time
 import weakref
@@ -28,6 +29,12 @@ from bookbot_bt.clock import SimClock
 
 #: Due times within this of the clock's present time count as due (float round-off).
 EPSILON_S = 1e-9
+
+#: The longest `settle` waits (wall s) before it warns and lets the world go on: work hung
+#: for that long must not hang the run (its skill keeps polling; a halt cancels it).
+SETTLE_LIMIT_S = 60.0
+
+LOGGER = logging.getLogger("bookbot.lockstep")
 
 
 class Ledger:
@@ -59,7 +66,17 @@ class Ledger:
         if not due:
             return 0.0
         start = time.perf_counter()
-        wait(due)  # done, failed or cancelled alike: the work's error is the waiter's business
+        # Done, failed or cancelled alike: the work's error is its waiter's business.
+        _, late = wait(due, timeout=SETTLE_LIMIT_S)
+        if late:
+            LOGGER.warning(
+                "%d piece(s) of work still running after %g s; the simulated world goes on "
+                "without them (this run may not repeat for its seed)",
+                len(late),
+                SETTLE_LIMIT_S,
+            )
+            with self._lock:
+                self._held = [(when, f) for when, f in self._held if f not in late]
         waited = time.perf_counter() - start
         with self._lock:
             self.waited_s += waited

@@ -40,6 +40,12 @@ class FrameTap:
         self.frames.append(frame)
         return frame
 
+    def request(self) -> Any:
+        """The camera's frame request; its frame is kept when the skill takes it."""
+        request = self.camera.request()
+        request.on_result(self.frames.append)
+        return request
+
     def scene_after(self, stamp_s: float) -> Any:
         """The first laser-off frame taken at or after ``stamp_s`` (None when none is kept)."""
         for frame in self.frames:
