@@ -42,6 +42,14 @@ class VerifyTaken(ScanningSkill):
                 description="held width against the catalogue's thickness, when it gives one",
             ),
             "look": Param(bool, True, description="look at the shelf again (check 2)"),
+            "upright_rad": Param(
+                float,
+                0.026,
+                unit="rad",
+                low=0.0,
+                high=0.5,
+                description="a neighbour leaning toward the target by more than this rested on it",
+            ),
             "shift_m": Param(
                 float,
                 0.006,
@@ -138,7 +146,8 @@ class VerifyTaken(ScanningSkill):
         from this same place, so each of them should be found again where it stood. The
         attempt fails when a neighbour is not, while the book beyond it and the neighbour
         on the target's other side are (the shelf around was not disturbed: books that
-        fell into the gap, or that perception missed beside a fallen one, are no evidence).
+        fell into the gap, or that perception missed beside a fallen one, and a neighbour
+        that leaned on the target, are no evidence).
         """
         before = sorted(around, key=lambda b: -b.y_center_m)
         t = min(range(len(before)), key=lambda i: abs(before[i].y_center_m - book.y_center_m))
@@ -156,9 +165,13 @@ class VerifyTaken(ScanningSkill):
                 for post in after
             )
 
+        upright = float(self.params["upright_rad"])
         for step, side in ((-1, "left"), (1, "right")):
             neighbour, beyond, other = found(t + step), found(t + 2 * step), found(t - step)
-            if neighbour is False and beyond is True and other is not False:
+            # a neighbour that leaned on the target (top toward it: + lean for the right
+            # one) lost its prop and fell when the target came out: no evidence
+            leaned = neighbour is False and step * before[t + step].lean > upright
+            if neighbour is False and not leaned and beyond is True and other is not False:
                 gone = before[t + step]
                 self._report(
                     "wrong_width",
