@@ -154,7 +154,9 @@ class LocateSpine(Skill):
         self.write(ROW_KEY, row)
         self.write(ROW_INDEX_KEY, int(self.params["row_index"]) if row else 0)
         chosen: ShelfBook | None = None
-        if bool(self.params["follow"]) and isinstance(previous, ShelfBook):
+        # with the catalogue's row, a retry finds the book again by its neighbours on the
+        # fresh scan (a push moves books, it does not reorder the row)
+        if bool(self.params["follow"]) and isinstance(previous, ShelfBook) and not row:
             # a retry: the book that overlaps the earlier target most (of the catalogue's
             # thickness, when it gives one)
             near = self._matching(books) if catalogue else books

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import WORK_WRITES
 from bookbot_bt.skills.support.books import ShelfBook, same_book, whole
@@ -49,6 +51,14 @@ class VerifyTaken(ScanningSkill):
                 low=0.0,
                 high=0.5,
                 description="a neighbour leaning toward the target by more than this rested on it",
+            ),
+            "pushed_m": Param(
+                float,
+                0.012,
+                unit="m",
+                low=0.0,
+                high=0.05,
+                description="a neighbour may have been pushed this far aside by a finger",
             ),
             "shift_m": Param(
                 float,
@@ -135,11 +145,15 @@ class VerifyTaken(ScanningSkill):
                 )
             around = tuple(self.read(AROUND_KEY, ()) or ())
             if len(around) >= 2:
-                self._check_around(shot.books, book, around)
+                self._check_around(shot.books, book, around, width_m)
         self._done(book, width_m, f"holding {width_m * 1e3:.1f} mm; the place is empty")
 
     def _check_around(
-        self, seen: tuple[ShelfBook, ...], book: ShelfBook, around: tuple[ShelfBook, ...]
+        self,
+        seen: tuple[ShelfBook, ...],
+        book: ShelfBook,
+        around: tuple[ShelfBook, ...],
+        width_m: float,
     ) -> None:
         """A neighbour that came out with the target (a stack), or was taken instead of it
         (the target moved into its place): the close look saw the books around the target
@@ -155,23 +169,70 @@ class VerifyTaken(ScanningSkill):
         shift = float(self.params["shift_m"])
         slack = float(self.params["tolerance_m"])
 
-        def found(i: int) -> bool | None:
+        def fits(pre: ShelfBook, post: ShelfBook) -> bool:
+            return abs(post.thickness_m - pre.thickness_m) <= slack + 0.05 * pre.thickness_m
+
+        # The two views were taken seconds apart by a wavering hand: register them by the
+        # median displacement of the books that match (the target's excluded)
+        moves = []
+        for i, pre in enumerate(before):
+            near = [p for p in after if fits(pre, p) and abs(p.y_center_m - pre.y_center_m) < 0.02]
+            if i != t and near:
+                nearest = min(near, key=lambda p: abs(p.y_center_m - pre.y_center_m))
+                moves.append(nearest.y_center_m - pre.y_center_m)
+        offset = float(np.median(moves)) if moves else 0.0
+        away = float(self.params["pushed_m"])
+
+        def covered(low: float, high: float) -> float:
+            """The share of [low, high] (shelf y) that books seen now cover."""
+            spans = sorted((max(low, p.y_right_m), min(high, p.y_left_m)) for p in after)
+            total, reach = 0.0, low
+            for a, b in spans:
+                a = max(a, reach)
+                if b > a:
+                    total, reach = total + b - a, b
+            return total / max(high - low, 1e-6)
+
+        def found(i: int, toward_m: float = 0.0, *, strict: bool) -> bool | None:
+            """Book ``i`` seen before is seen again, where it stood (pushed aside by up to
+            ``pushed_m``) or moved by up to ``toward_m`` toward the target's place: as a
+            book of its thickness (``strict``), or as books filling its span (perception may
+            split or merge spines)."""
             if not 0 <= i < len(before):
                 return None  # not seen before: no evidence
             pre = before[i]
-            return any(
-                abs(post.y_center_m - pre.y_center_m) <= shift
-                and abs(post.thickness_m - pre.thickness_m) <= slack + 0.05 * pre.thickness_m
-                for post in after
-            )
+            toward = 1.0 if i > t else -1.0  # the target's place is toward +y of a right one
+            low, high = -shift - away, shift + toward_m
+            if strict:
+                return any(
+                    fits(pre, p)
+                    and low <= (p.y_center_m - offset - pre.y_center_m) * toward <= high
+                    for p in after
+                )
+            for moved in np.arange(low, high + 1e-9, 0.002):
+                dy = offset + toward * float(moved)
+                if covered(pre.y_right_m + dy, pre.y_left_m + dy) >= 0.7:
+                    return True
+            return False
 
         upright = float(self.params["upright_rad"])
         for step, side in ((-1, "left"), (1, "right")):
-            neighbour, beyond, other = found(t + step), found(t + 2 * step), found(t - step)
+            if not 0 <= t + step < len(before):
+                continue
             # a neighbour that leaned on the target (top toward it: + lean for the right
-            # one) lost its prop and fell when the target came out: no evidence
-            leaned = neighbour is False and step * before[t + step].lean > upright
-            if neighbour is False and not leaned and beyond is True and other is not False:
+            # one) lost its prop when the target came out and fell into the gap: its spine
+            # is seen up to the target's thickness nearer the place
+            leaned = step * before[t + step].lean > upright
+            # the fingers held the target and that neighbour's span together: perception
+            # had split one book in two
+            pair = (before[t], before[t + step])
+            span_m = max(b.y_left_m for b in pair) - min(b.y_right_m for b in pair)
+            if abs(span_m - width_m) <= slack:
+                continue
+            fall_m = book.thickness_m if leaned else 0.0
+            neighbour = found(t + step, fall_m, strict=False)
+            beyond, other = found(t + 2 * step, strict=True), found(t - step, strict=True)
+            if neighbour is False and beyond is True and other is not False:
                 gone = before[t + step]
                 self._report(
                     "wrong_width",
