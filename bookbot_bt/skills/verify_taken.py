@@ -158,10 +158,10 @@ class VerifyTaken(ScanningSkill):
         """A neighbour that came out with the target (a stack), or was taken instead of it
         (the target moved into its place): the close look saw the books around the target
         from this same place, so each of them should be found again where it stood. The
-        attempt fails when a neighbour is not, while the book beyond it and the neighbour
-        on the target's other side are (the shelf around was not disturbed: books that
-        fell into the gap, or that perception missed beside a fallen one, and a neighbour
-        that leaned on the target, are no evidence).
+        attempt fails when a neighbour is not, while the neighbour on the target's other
+        side is, and the book beyond it when one was seen (the shelf around was not
+        disturbed: books that fell into the gap, or that perception missed beside a fallen
+        one, and a neighbour that leaned on the target, are no evidence).
         """
         before = sorted(around, key=lambda b: -b.y_center_m)
         t = min(range(len(before)), key=lambda i: abs(before[i].y_center_m - book.y_center_m))
@@ -232,7 +232,7 @@ class VerifyTaken(ScanningSkill):
             fall_m = book.thickness_m if leaned else 0.0
             neighbour = found(t + step, fall_m, strict=False)
             beyond, other = found(t + 2 * step, strict=True), found(t - step, strict=True)
-            if neighbour is False and beyond is True and other is not False:
+            if neighbour is False and beyond is not False and other is True:
                 gone = before[t + step]
                 self._report(
                     "wrong_width",
