@@ -85,6 +85,15 @@ class SimCamera(Camera):
         self.captures = 0
         self._renderer: ThreadPoolExecutor | None = None
         self._lock = threading.Lock()
+        self._start_renderer()
+
+    def _start_renderer(self) -> ThreadPoolExecutor:
+        """The render thread, started now (not on the tick of the first request)."""
+        with self._lock:
+            if self._renderer is None:
+                self._renderer = ThreadPoolExecutor(1, thread_name_prefix="bookbot-sim-camera")
+                self._renderer.submit(int).result()
+            return self._renderer
 
     def request(self) -> FrameRequest:
         world = self.world
@@ -94,10 +103,7 @@ class SimCamera(Camera):
         shot = self.snapshot(T_world_camera, stamp_s, world.laser.is_on())
         self.captures += 1
         world.mark("capture")
-        with self._lock:
-            if self._renderer is None:
-                self._renderer = ThreadPoolExecutor(1, thread_name_prefix="bookbot-sim-camera")
-            rendered = self._renderer.submit(self._frame, shot)
+        rendered = self._start_renderer().submit(self._frame, shot)
         delivered: Future[Frame] = Future()
 
         def deliver(done: Future[Frame]) -> None:

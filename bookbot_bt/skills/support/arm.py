@@ -17,7 +17,7 @@ from bookbot_bt.drivers.interfaces import FloatArray, JointTrajectory, Pose2D
 from bookbot_bt.skills.support.planner import ArmPlan, Planner, planner_for
 from bookbot_bt.skills.support.steps import SkillFailed, Steps, StepSkill
 from bookbot_bt.skills.support.trajectories import reverse_from, start_from
-from bookbot_bt.skills.support.work import CHARGED_KEY, LAST_KEY, TOTAL_KEY, cancel_jobs
+from bookbot_bt.skills.support.work import CHARGED_KEY, LAST_KEY, TOTAL_KEY, cancel_jobs, pool
 
 #: The keys every skill that offloads work writes (bookbot_bt.skills.support.work); specs add them.
 WORK_WRITES = {
@@ -50,6 +50,7 @@ class ArmSkill(StepSkill):
         super().preload()
         if self.robot is not None:
             self.planner()
+        pool()  # the workers' threads start now, not on the first job's tick
 
     def terminate(self, new_status: py_trees.common.Status) -> None:
         cancel_jobs(self)

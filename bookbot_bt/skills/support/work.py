@@ -57,11 +57,16 @@ _pool_lock = threading.Lock()
 
 
 def pool() -> ThreadPoolExecutor:
-    """The process's worker pool (created on first use; threads are daemons)."""
+    """The process's worker pool, its threads started when it is made (at a skill's setup:
+    starting a thread takes milliseconds, which the first job would add to its tick)."""
     global _pool
     with _pool_lock:
         if _pool is None:
             _pool = ThreadPoolExecutor(max_workers=WORKERS, thread_name_prefix="bookbot-work")
+            started = threading.Barrier(WORKERS + 1)
+            for _ in range(WORKERS):  # each waits for the others: one thread per worker
+                _pool.submit(started.wait, 10.0)
+            started.wait(10.0)
         return _pool
 
 
