@@ -48,6 +48,10 @@ BAND_ROWS = 96
 #: median prominence.
 END_POINTS = 3
 ABRUPT_SHARE = 0.6
+#: No book is thinner (the thinnest are about 6 mm).
+MIN_THICKNESS_M = 0.003
+#: An edge this far inside the border whose stripe is seen to end is not cut by it.
+SEEN_BORDER_PX = 7
 #: Stripe points past a face's end (off its depth line) that show the end is real.
 MIN_BEYOND = 3
 
@@ -240,8 +244,10 @@ def analyse(
     edge_cols = sensor.distort_pixels(np.vstack([a_l, a_r]))[:, 0]
     stripe_ends = np.concatenate([stripe_cols[starts], stripe_cols[stops]])
     faded = (stripe_ends < STRIPE_BORDER_PX) | (stripe_ends > sensor.width - 1 - STRIPE_BORDER_PX)
-    # a stripe end that the stripe is seen past (on another surface) is the face's end
-    faded &= ~np.concatenate(ends_seen(points, stripe_cols, faces, ends))
+    # a stripe end that the stripe is seen past (on another surface) is the face's end,
+    # if its edge is clear of the border by more than the edges' errors
+    clear = (edge_cols >= SEEN_BORDER_PX) & (edge_cols <= sensor.width - 1 - SEEN_BORDER_PX)
+    faded &= ~(np.concatenate(ends_seen(points, stripe_cols, faces, ends)) & clear)
     near = np.concatenate(
         [(edge_cols < BORDER_PX) | (edge_cols > sensor.width - 1 - BORDER_PX), faded]
     ) | ~np.isfinite(np.concatenate([edge_cols, stripe_ends]))
@@ -253,7 +259,8 @@ def analyse(
     conf_l = np.where(gap_l, support_l if method == "fit" else 1.0, ends.confidence_left)
     conf_r = np.where(gap_r, support_r if method == "fit" else 1.0, ends.confidence_right)
     flags = []
-    keep = np.ones(n, bool)
+    # a sliver (a seam next to a face's end) or an inverted span is no book
+    keep = (y_left - y_right) * np.cos(lean) >= MIN_THICKNESS_M
     for i in range(n):
         lo, hi = stripe_cols[starts[i]], stripe_cols[stops[i]]
         near_face = (dropped_cols >= lo - 3) & (dropped_cols <= hi + 3)
@@ -268,7 +275,7 @@ def analyse(
                     (gap_r[i], edges.support_right[i], abrupt[1]),
                 )
             ]
-            keep[i] = all(seen) or method != "fit"
+            keep[i] &= all(seen) or method != "fit"
             flags.append("weak")
         elif not near_face.any():
             flags.append("ok")

@@ -33,9 +33,10 @@ MATCH_ROWS = 5
 MATCH_WIDTHS = (3, 5)
 MATCH_COLS = 5
 NOISE_BLOCK_COLS = 32
-#: Rows sampled for the noise (every NOISE_ROW_STEP-th): the filtered rows are correlated
-#: over MATCH_ROWS anyway.
-NOISE_ROW_STEP = 4
+#: Rows and columns sampled for the noise (every NOISE_ROW_STEP-th row and
+#: NOISE_COL_STEP-th column): the filtered pixels are correlated over the boxes anyway.
+NOISE_ROW_STEP = 5
+NOISE_COL_STEP = 3
 FLANK_ROWS = 8
 #: A column's own prominence must reach OWN_SNR of its own noise and OWN_SHARE of the
 #: matched filter's prominence there.
@@ -97,7 +98,10 @@ def response_noise(response: NDArray[np.float32]) -> FloatArray:
     blocks = max(width // NOISE_BLOCK_COLS, 1)
     size = min(NOISE_BLOCK_COLS, width)
     regular = sampled[:, : blocks * size].reshape(len(sampled), blocks, size)
-    sigma = np.median(regular.transpose(1, 0, 2).reshape(blocks, -1), axis=1)
+    # every NOISE_COL_STEP-th column of each block: neighbours share the box's rows
+    picked = regular[:, :, ::NOISE_COL_STEP].transpose(1, 0, 2).reshape(blocks, -1)
+    middle = picked.shape[1] // 2  # the median by one partition (numpy's median costs 5x)
+    sigma = np.partition(picked, middle, axis=1)[:, middle]
     per_col = np.repeat(sigma, size)
     if width > blocks * size:  # the columns left over join the last block's estimate
         rest = np.median(sampled[:, (blocks - 1) * size :])
@@ -189,7 +193,11 @@ def faint_columns(
     windows = np.lib.stride_tricks.sliding_window_view(
         np.pad(ref, half, constant_values=np.nan), 2 * half + 1
     )
-    local = np.where(np.isfinite(windows).any(axis=1), row_median(windows), np.inf)
+    local = np.full(len(ref), np.inf)
+    ask = np.nonzero(low)[0]
+    if len(ask):
+        near = windows[ask]
+        local[ask] = np.where(np.isfinite(near).any(axis=1), row_median(near), np.inf)
     similar = low & (contrast >= LOCAL_SHARE * local)
     for run in _runs(strong | similar):
         if len(run) >= MIN_FAINT_RUN:

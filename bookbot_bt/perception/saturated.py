@@ -35,9 +35,12 @@ def saturated_centres(
     reach = np.arange(SAT_REACH + 1)
     sat = laser >= FULL_SCALE
     out = np.full(len(cols), np.nan)
+    any_sat = np.asarray(sat.any(axis=0), bool)[cols]
+    if not any_sat.any():
+        return out
     for shift in (0, -1, 1, -2, 2):
         seed = np.clip(start + shift, 0, height - 1)
-        todo = np.isnan(out) & sat[seed, cols]
+        todo = np.isnan(out) & any_sat & sat[seed, cols]
         if not todo.any():
             continue
         s, c = seed[todo], cols[todo]

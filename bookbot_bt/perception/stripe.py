@@ -98,6 +98,14 @@ def _read_only_bool(array: NDArray[np.bool_]) -> NDArray[np.bool_]:
     return out
 
 
+def column_argmax(image: NDArray[Any]) -> NDArray[np.intp]:
+    """Per column, the row of the first maximum: ``np.argmax(image, axis=0)``, on the
+    transposed image (numpy's reduction down the columns of a C-ordered image is
+    several times slower)."""
+    out: NDArray[np.intp] = np.argmax(cv2.transpose(image), axis=1)
+    return out
+
+
 def _strongest_track(
     signal: NDArray[Any], summed: NDArray[Any], cols: NDArray[np.intp]
 ) -> NDArray[np.intp]:
@@ -108,10 +116,10 @@ def _strongest_track(
     and saturation can make the two equal; at a depth step, the neighbours' row holds no
     comparable peak of the column's own and its own peak stays."""
     height = summed.shape[0]
-    own = np.argmax(summed, axis=0)
+    own = column_argmax(summed)
     # integer sums (at most 9 x 5 x 255) are exact in 16 bits and cheaper than floats
     wide = cv2.boxFilter(signal, cv2.CV_16U, (TRACK_COLS, 5), normalize=False)
-    centre = np.argmax(wide, axis=0)
+    centre = column_argmax(wide)
     reach = np.arange(-TRACK_ROWS, TRACK_ROWS + 1)
     near = np.clip(centre[None, :] + reach[:, None], 0, height - 1)
     local = near[np.argmax(summed[near, cols[None, :]], axis=0), cols]
