@@ -28,6 +28,7 @@ from typing import Any
 
 import py_trees
 
+from bookbot_bt import lockstep
 from bookbot_bt.clock import Clock, WallClock
 from bookbot_bt.config import RobotConfig, load_config
 from bookbot_bt.errors import BookbotError
@@ -119,6 +120,7 @@ class Executive:
         self.node_timer = NodeTimer()
         self.bt.visitors.append(self.node_timer)
         self.ticks = 0
+        self.lockstep_s = 0.0  # wall time spent waiting for held work between ticks
         self._set_up = False
         self._closed = False
 
@@ -143,12 +145,19 @@ class Executive:
     def tick(self) -> Status:
         """Step the drivers to the clock's time, tick the tree once, return its status.
 
+        Under a `SimClock` it first waits, clock stopped, for the offloaded work and camera
+        frames due by now (`bookbot_bt.lockstep`; the wall time is added to `lockstep_s`),
+        so that the tree's tick only polls and a run repeats for a seed.
+
         `on_halted` hooks queued by nodes halted are ticked after the tree; once the tree has
         stopped (halted or finished) while hooks still run, only the hooks are ticked.
         """
         if self._closed:
             raise BookbotError(f"tree {self.tree.name}: tick after close()")
         self.setup()
+        # Lockstep, between ticks: under a simulated clock, wait (clock stopped) for the
+        # work and frames due by now, so that the tick below only polls (lockstep.py).
+        self.lockstep_s += lockstep.settle(self.clock)
         if self.drivers is not None:
             self.drivers.step(self.clock.now())
         start = time.perf_counter()
