@@ -8,6 +8,9 @@ over about a centimetre of depth.
 Placement is geometric: each book, leaning or not, is slid from the left (+y) until its
 cross-section touches what already stands there (book or side panel), then moved right by
 its gap; a leaning book rests on its neighbour with no gap at the contact.
+Generated rows are rows that can stand (MuJoCo showed the first generator's could not):
+no lean below a book's self-standing angle ``atan(t/h)`` (it would right itself), and no
+lean its props cannot hold (`bookbot_bt.drivers.sim.tipping`: it would push them over).
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bookbot_bt.drivers.sim import tipping
 from bookbot_bt.drivers.sim.geometry import FloatArray, book_pose, extent_at, section
 from bookbot_bt.drivers.sim.settings import SimSettings
 from bookbot_bt.library import BookSpec, Shelf
@@ -114,7 +118,8 @@ def generate_specs(
             gap = settings.gap_max_m * float(rng.uniform(0.02, 1.0)) ** 2
         lean = 0.0
         if rng.uniform() < settings.lean_fraction and settings.lean_max > math.radians(3.0):
-            lean = float(rng.uniform(math.radians(3.0), settings.lean_max))
+            drawn = float(rng.uniform(math.radians(3.0), settings.lean_max))
+            lean = _possible_lean(drawn, settings.lean_max, height, thickness)
             if rng.uniform() < 0.3:
                 lean = -lean
         spine_x = float(rng.uniform(-0.5, 0.5)) * settings.spine_spread_m
@@ -157,14 +162,61 @@ def _clearance(left: FloatArray, new: FloatArray) -> float:
     return float(np.min(left_low[both] - new_high[both]))
 
 
-def place_books(specs: list[BookSpec], shelf: Shelf, board: int, first_seed: int) -> list[SimBook]:
-    """Stand ``specs`` on a board from left to right; books that do not fit are left out."""
+def place_books(
+    specs: list[BookSpec],
+    shelf: Shelf,
+    board: int,
+    first_seed: int,
+    friction: float | None = None,
+) -> list[SimBook]:
+    """Stand ``specs`` on a board from left to right; books that do not fit are left out.
+
+    With ``friction`` (the covers' coefficient; generated rows), every lean is made one
+    that can stand (`bookbot_bt.drivers.sim.tipping`): a lean below the book's
+    self-standing angle ``atan(t/h)`` (its centre of mass over its base: it would right
+    itself) is never drawn (`generate_specs`), and a lean whose props cannot hold it is
+    lowered, 1 deg at a time, until they do, or the book stands upright (a lowered lean
+    ends upright once below that angle, so this ends)."""
+    out = list(_consistent(specs))
+    half = shelf.length_m / 2
+    while True:
+        books = _place(out, shelf, board, first_seed)
+        if friction is None:
+            return books
+        weak = next((b for b in books if not tipping.stands(books, b.index, half, friction)), None)
+        if weak is None:
+            return books
+        out[weak.index] = _lower_lean(out[weak.index])
+
+
+def _possible_lean(drawn: float, lean_max: float, height_m: float, thickness_m: float) -> float:
+    """A drawn lean (from 3 deg to ``lean_max``) spread over the leans the book can rest
+    at: from its self-standing angle (+1 deg) to ``lean_max``; 0 if there are none."""
+    least = tipping.self_standing_rad(height_m, thickness_m) + math.radians(1.0)
+    if least >= lean_max:
+        return 0.0
+    low = math.radians(3.0)
+    if lean_max - low < 1e-9:
+        return least
+    return least + (drawn - low) / (lean_max - low) * (lean_max - least)
+
+
+def _lower_lean(spec: BookSpec) -> BookSpec:
+    """A lean 1 deg smaller, or upright once below the self-standing angle."""
+    lower = abs(spec.lean) - math.radians(1.0)
+    if lower <= tipping.self_standing_rad(spec.height_m, spec.thickness_m):
+        return _replace(spec, lean=0.0)
+    return _replace(spec, lean=math.copysign(lower, spec.lean))
+
+
+def _place(specs: list[BookSpec], shelf: Shelf, board: int, first_seed: int) -> list[SimBook]:
+    """Stand consistent ``specs`` on a board from left to right (see `place_books`)."""
     half = shelf.length_m / 2.0
     clearance = shelf.board(board).clearance_m
     placed: list[FloatArray] = []  # cross-sections of the books already standing
     books: list[SimBook] = []
     T_world_shelf = shelf.T_world_shelf(board)
-    for spec in _consistent(specs):
+    for spec in specs:
         T0 = book_pose(0.0, 0.0, spec.lean, spec.thickness_m)
         poly0 = section(T0, spec.thickness_m, spec.height_m)
         shift = half - float(poly0[:, 0].max())  # against the left panel
@@ -210,5 +262,6 @@ def board_books(shelf: Shelf, board: int, settings: SimSettings) -> list[SimBook
     if not listed and settings.books == "generate":
         key = zlib.crc32(f"{shelf.id}/{board}".encode())
         rng = np.random.default_rng([settings.seed, key])
-        listed = generate_specs(rng, shelf.length_m, settings)
+        specs = generate_specs(rng, shelf.length_m, settings)
+        return place_books(specs, shelf, board, settings.seed, settings.paper_friction)
     return place_books(listed, shelf, board, settings.seed)

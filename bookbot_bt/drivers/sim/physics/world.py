@@ -43,9 +43,10 @@ from bookbot_bt.drivers.sim.truth import BookTruth, WorldTruth, book_truth
 from bookbot_bt.library import LibraryMap, Shelf
 
 #: How long the generated shelves may settle before time 0, s (simulated), in steps of
-#: SETTLE_STEP_S (twice the world's: the contacts' time constant is then twice the step).
+#: SETTLE_STEP_S (the world's own: at twice it, the contacts' time constant, clamped to
+#: twice the step, softens and let rows fall that stand at the world's step).
 SETTLE_S = 4.0
-SETTLE_STEP_S = 0.004
+SETTLE_STEP_S = TIMESTEP_S
 #: Far from every shelf (fingertips, m) the robot moves kinematically in steps of
 #: QUIET_STEP_S; nearer, in steps of CLEAR_STEP_S while nothing is within its margins.
 QUIET_M = 0.3
