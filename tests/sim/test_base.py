@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import pytest
@@ -71,3 +72,20 @@ def test_too_fast_is_refused(make_world: WorldFactory) -> None:
     world = make_world()
     with pytest.raises(LimitError):
         world.base.move_to(Pose2D(1.0, 0.0, 0.0), speed_mps=0.5)
+
+
+def test_turns_start_and_end_within_the_angular_acceleration_limit(
+    make_world: WorldFactory,
+) -> None:
+    world = make_world(seed=5)
+    world.base.move_to(Pose2D(0.0, 0.0, math.radians(170.0)))  # a turn on the spot
+    rates = [0.0]
+    dt = 0.01
+    while world.base.status().running and world.now_s < 20.0:
+        run(world, dt, tick_s=dt)
+        rates.append(world.base.velocity()[1])
+    assert world.base.status().done
+    steps = [abs(b - a) / dt for a, b in itertools.pairwise(rates)]
+    assert max(steps) <= world.settings.turn_accel + 1e-6  # 2 rad/s^2
+    assert max(abs(r) for r in rates) == pytest.approx(world.settings.turn_rate, rel=0.01)
+    assert abs(math.remainder(world.base.true_pose.yaw - math.radians(170.0), math.tau)) < 0.01

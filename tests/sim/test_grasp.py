@@ -8,6 +8,7 @@ import numpy as np
 
 from bookbot_bt.drivers.sim.books import SimBook
 from bookbot_bt.drivers.sim.geometry import lean_of
+from bookbot_bt.drivers.sim.grip import carries
 from tests.sim.conftest import GraspRig, WorldFactory, run
 
 
@@ -164,3 +165,15 @@ def test_two_books_squeezed_together_come_out_as_a_stack(make_world: WorldFactor
     assert sorted(b.id for b in truth.in_gripper) == sorted(b.id for b in pair)
     assert truth.holding and truth.grasp_clean
     assert abs(world.gripper.width() - width) < 1e-3
+
+
+def test_the_grasp_carries_the_weight_and_the_inertia_together() -> None:
+    # 0.4 kg in two pads of friction 0.6 at 10 N: 12 N against 3.9 N of weight...
+    assert carries(0.4, 10.0, 0.6)
+    # ... and against 0.4 |a + g| N: a 1 m lever turning at 1 rad/s^2 is 1 m/s^2, nothing;
+    assert carries(0.4, 10.0, 0.6, np.array([1.0, 1.0, 0.0]))
+    # the same hand jerked to full rate within a 5 ms step is 200 m/s^2
+    assert not carries(0.4, 10.0, 0.6, np.array([0.0, 200.0, 0.0]))
+    # a 4 N grip (4.8 N of friction) drops it beyond 6.9 m/s^2 sideways: |a + g| > 12
+    assert carries(0.4, 4.0, 0.6, np.array([6.0, 0.0, 0.0]))
+    assert not carries(0.4, 4.0, 0.6, np.array([8.0, 0.0, 0.0]))

@@ -2,13 +2,16 @@
 
 Controller: at each waypoint the base turns on the spot toward the next one, drives
 straight with a trapezoidal speed profile (``accel_mps2``, at most ``speed_mps``) while
-steering onto the line, and at the last one turns to the goal's yaw. It steers by what it
-believes (``odometry()``), which integrates the true wheel motion with a distance-scale
-error and a yaw drift per metre. At every waypoint reached the base gets a map-based fix
-(its belief snaps to the truth plus ``localisation_noise_m``), as the paper's robot
-localises on its map between line segments. The true pose, which the world uses, thus ends
-within the tolerance plus the drift of the last segment. A base that would enter a shelf's
-footprint stops with FAILED.
+steering onto the line, and at the last one turns to the goal's yaw. Its turn rate (at
+most ``turn_rate``) changes at most at ``turn_accel`` (2 rad/s^2 by default), starting and
+ending every turn: a real base's wheels and motors limit its acceleration, and a held
+book feels it (a hand 1 m from the axis jerked to 1 rad/s within a step throws it out of
+the grip). It steers by what it believes (``odometry()``), which integrates the true
+wheel motion with a distance-scale error and a yaw drift per metre. At every waypoint
+reached the base gets a map-based fix (its belief snaps to the truth plus
+``localisation_noise_m``), as the paper's robot localises on its map between line
+segments. The true pose, which the world uses, thus ends within the tolerance plus the
+drift of the last segment. A base that would enter a shelf's footprint stops with FAILED.
 """
 
 from __future__ import annotations
@@ -55,6 +58,7 @@ class SimBase(MobileBase):
         self.max_speed_mps = settings.max_speed_mps
         self.turn_rate = settings.turn_rate
         self.accel_mps2 = settings.accel_mps2
+        self.turn_accel = settings.turn_accel
         self.true_pose = start
         self.belief = start
         # a fixed odometry bias for this robot, drawn once from the seed
@@ -140,11 +144,13 @@ class SimBase(MobileBase):
         error = _wrap(goal.yaw - here.yaw)
         if abs(error) > YAW_TOLERANCE:
             return 0.0, self._turn_toward(error, dt_s)
+        if abs(self._turning) > self.turn_accel * dt_s + 1e-9:
+            return 0.0, 0.0  # within the tolerance: the turn slows to a stop first
         self._arrived()
         return 0.0, 0.0
 
     def _turn_toward(self, error: float, dt_s: float) -> float:
-        rate = min(self.turn_rate, abs(error) / dt_s, math.sqrt(2.0 * 2.0 * abs(error)))
+        rate = min(self.turn_rate, abs(error) / dt_s, math.sqrt(2.0 * self.turn_accel * abs(error)))
         return math.copysign(rate, error)
 
     def _arrived(self) -> None:
@@ -162,6 +168,8 @@ class SimBase(MobileBase):
             self.world.mark("base_done", f"{true.x:.3f},{true.y:.3f}")
 
     def _move(self, v: float, w: float, dt_s: float) -> None:
+        step = self.turn_accel * dt_s  # the turn rate changes at most at turn_accel
+        w = min(max(w, self._turning - step), self._turning + step)
         self._turning = w
         true = self.true_pose
         yaw_mid = true.yaw + 0.5 * w * dt_s

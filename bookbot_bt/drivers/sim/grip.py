@@ -123,6 +123,14 @@ def close_on(
     return GripResult(tuple(between), width, travel_left, travel_right, patch_left, patch_right)
 
 
-def carries(mass_kg: float, force_n: float, friction: float) -> bool:
-    """Whether two pads squeezing with ``force_n`` carry a book of ``mass_kg``."""
-    return 2.0 * friction * force_n >= mass_kg * GRAVITY
+def carries(
+    mass_kg: float, force_n: float, friction: float, accel_mps2: FloatArray | None = None
+) -> bool:
+    """Whether two pads squeezing with ``force_n`` carry a book of ``mass_kg`` while the
+    hand accelerates by ``accel_mps2`` (world frame): their friction ``2 friction force``
+    must beat the book's weight and its inertia together, ``m |a + g z|`` (a turn's
+    centripetal and tangential loads, a start or a stop)."""
+    load = np.array([0.0, 0.0, GRAVITY])
+    if accel_mps2 is not None:
+        load = load + accel_mps2
+    return 2.0 * friction * force_n >= mass_kg * float(np.linalg.norm(load))

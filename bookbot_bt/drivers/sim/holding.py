@@ -2,7 +2,9 @@
 
 See `bookbot_bt.drivers.sim.grip` for the closing and the clean/off-centre rule. A held book moves
 rigidly with the gripper; an off-centre grasp loses it once the board no longer carries
-it; a book let go away from its board falls to the floor and lies there for good.
+it, and any grasp loses it when the hand's acceleration asks more of the pads' friction
+than they give (`grip.carries`: the weight and the inertia together); a book let go away
+from its board falls to the floor and lies there for good.
 """
 
 from __future__ import annotations
@@ -27,6 +29,9 @@ if TYPE_CHECKING:
 SETTLE_OUT_M = 0.03
 #: A held book still rests on the board while its bottom is this close to it, m.
 RESTING_M = 0.01
+#: The hand's acceleration is measured over steps at least this long, s (the world's
+#: steps are 5 to 50 ms; shorter differences would only measure the stepping).
+ACCEL_EVERY_S = 0.02
 
 
 class Holding:
@@ -41,6 +46,8 @@ class Holding:
         self._pending: GripResult | None = None
         self.force_n = 10.0
         self._settled_s = -1.0
+        #: the gripper's recent positions (time, world point), for its acceleration
+        self._track: list[tuple[float, FloatArray]] = []
 
     def contact_width(self, opening_m: float) -> float | None:
         """The opening at which closing fingers would touch books now (None: nothing)."""
@@ -81,6 +88,7 @@ class Holding:
             and carries(sum(b.mass_kg for b in self.held), force_n, self.world.settings.friction)
         )
         self._T_gripper_book = {}
+        self._track = []
         for book in self.held:
             shelf = self.world.library.shelf(book.shelf)
             # the first finger to touch slides the books until the second one touches
@@ -122,6 +130,8 @@ class Holding:
         if not friction.pull(self.world, self.held, dx, self.force_n) and resting:
             self._slip_off()
             return
+        if not resting and self._thrown(g[:3, 3]):
+            return
         self._settle()
         if faults.in_carry(self.world):
             unsupported, self.clean = True, False
@@ -136,6 +146,39 @@ class Holding:
             self.world.gripper.lost_grip()
             for key in boards:
                 settle(self.world, *key)
+
+    def _thrown(self, point: FloatArray) -> bool:
+        """Whether the hand's acceleration now throws the held books out of the grasp
+        (`grip.carries` with the inertial load); if so they fall."""
+        now = self.world.now_s
+        if self._track and now - self._track[-1][0] < ACCEL_EVERY_S:
+            return False
+        self._track = [*self._track[-2:], (now, np.array(point))]
+        if len(self._track) < 3:
+            return False
+        (t0, p0), (t1, p1), (t2, p2) = self._track
+        if min(t1 - t0, t2 - t1) < 1e-6:
+            return False
+        accel = ((p2 - p1) / (t2 - t1) - (p1 - p0) / (t1 - t0)) / (0.5 * (t2 - t0))
+        mass = sum(b.mass_kg for b in self.held)
+        if carries(mass, self.force_n, self.world.settings.friction, accel):
+            return False
+        names = ", ".join(b.id for b in self.held)
+        self.world.log(
+            now,
+            f"{names} thrown out of the fingers: the hand accelerates at"
+            f" {float(np.linalg.norm(accel)):.1f} m/s^2",
+        )
+        boards = {(b.shelf, b.board) for b in self.held}
+        for book in self.held:
+            self.drop(book)
+        self.held = []
+        self.grip = None
+        self.clean = False
+        self.world.gripper.lost_grip()
+        for key in boards:
+            settle(self.world, *key)
+        return True
 
     def _settle(self, every_s: float = 0.02) -> None:
         """Let leaning books whose prop moved away fall (at most every ``every_s``, and

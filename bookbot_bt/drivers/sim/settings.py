@@ -20,6 +20,7 @@ NUMBERS: dict[str, tuple[float, float, float]] = {
     "max_speed_mps": (0.3, 0.05, 1.0),
     "turn_rate_dps": (60.0, 5.0, 360.0),
     "accel_mps2": (0.5, 0.05, 5.0),
+    "turn_accel_dps2": (115.0, 5.0, 3600.0),
     "odometry_scale_error": (0.005, 0.0, 0.1),
     "odometry_yaw_drift_dpm": (0.3, 0.0, 10.0),
     "localisation_noise_mm": (2.0, 0.0, 50.0),
@@ -71,6 +72,8 @@ class SimSettings:
             "listed" (only the map's listed books; other boards stay empty).
         step_s: the longest internal integration step.
         max_speed_mps, turn_rate, accel_mps2: the base's limits (turn rate in rad/s).
+        turn_accel: the base's angular acceleration limit (rad/s^2; 2 rad/s^2, the rate
+            at which it already slowed its turns): its turn rate changes no faster.
         odometry_scale_error, odometry_yaw_drift: wheel odometry errors: relative error of
             the distance, and yaw error per metre driven (rad/m).
         localisation_noise_m: error of the map-based fix the base gets at each waypoint.
@@ -122,6 +125,7 @@ class SimSettings:
     max_speed_mps: float = 0.3
     turn_rate: float = math.radians(60.0)
     accel_mps2: float = 0.5
+    turn_accel: float = 2.0
     odometry_scale_error: float = 0.005
     odometry_yaw_drift: float = math.radians(0.3)
     localisation_noise_m: float = 0.002
@@ -205,6 +209,7 @@ class SimSettings:
             max_speed_mps=value["max_speed_mps"],
             turn_rate=math.radians(value["turn_rate_dps"]),
             accel_mps2=value["accel_mps2"],
+            turn_accel=math.radians(value["turn_accel_dps2"]),
             odometry_scale_error=value["odometry_scale_error"],
             odometry_yaw_drift=math.radians(value["odometry_yaw_drift_dpm"]),
             localisation_noise_m=value["localisation_noise_mm"] / 1000.0,

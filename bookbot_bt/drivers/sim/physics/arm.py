@@ -7,8 +7,9 @@ URDF's effort limit, `drivers.sim.physics.materials`) then move the joints again
 links' inertia and whatever the arm touches.
 
 Wavering: the hand's slow wander (`drivers.sim.arm.Waver`, the same settings and seed as the
-geometric world) is turned into joint offsets by the hand's Jacobian (damped least squares)
-and added to the servo goals; the encoders report the joint angles less those offsets, as
+geometric world) is turned into joint offsets by the hand's Jacobian (damped least squares;
+with ``waver_rot`` its rotation too, through the full 6-row Jacobian) and added to the
+servo goals; the encoders report the joint angles less those offsets, as
 the paper's arm wavers without its encoders seeing it.
 
 A goal is done when its reference has ended and every joint has settled within
@@ -67,12 +68,16 @@ class JointWaver:
             q = np.zeros(self.model.nq)
             q[self.base] = base
             q[self.arm] = q_arm
+            rows = 6 if self.waver.rotation_rad > 0.0 else 3
             J = pin.computeFrameJacobian(
                 self.model, self.data, q, self.frame, pin.LOCAL_WORLD_ALIGNED
-            )[:3, self.arm]
-            self._pinv = J.T @ np.linalg.inv(J @ J.T + WAVER_DAMPING_M2 * np.eye(3))
+            )[:rows, self.arm]
+            self._pinv = J.T @ np.linalg.inv(J @ J.T + WAVER_DAMPING_M2 * np.eye(rows))
         self._count += 1
-        out: FloatArray = self._pinv @ self.waver.offset(t_s)
+        twist = self.waver.offset(t_s)
+        if self.waver.rotation_rad > 0.0:
+            twist = np.concatenate([twist, self.waver.rotation(t_s)])
+        out: FloatArray = self._pinv @ twist
         return out
 
 

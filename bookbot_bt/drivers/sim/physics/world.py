@@ -29,12 +29,12 @@ import numpy as np
 
 from bookbot_bt.drivers.interfaces import Pose2D
 from bookbot_bt.drivers.sim.arm import Waver
+from bookbot_bt.drivers.sim.base import SimBase
 from bookbot_bt.drivers.sim.books import Place, SimBook, board_books
 from bookbot_bt.drivers.sim.geometry import FloatArray, frozen, invert, lean_of
 from bookbot_bt.drivers.sim.hand import HandModel, HandPoses
 from bookbot_bt.drivers.sim.physics import scene
 from bookbot_bt.drivers.sim.physics.arm import JointWaver, PhysicsArm
-from bookbot_bt.drivers.sim.physics.base import PhysicsBase
 from bookbot_bt.drivers.sim.physics.contacts import ContactSets, contact_sets
 from bookbot_bt.drivers.sim.physics.gripper import PhysicsGripper
 from bookbot_bt.drivers.sim.physics.materials import CLEAR_STEP_S, CLEARANCE_M, TIMESTEP_S
@@ -107,9 +107,12 @@ class PhysicsWorld:
         self.data = mujoco.MjData(self.model)
         self._index()
         pose = start if start is not None else self._start_pose()
-        self.base = PhysicsBase(cast(Any, self), pose, np.random.default_rng(seeds[0]))
+        self.base = SimBase(cast(Any, self), pose, np.random.default_rng(seeds[0]))
         self.waver = Waver(
-            np.random.default_rng(seeds[1]), settings.waver_m, settings.waver_period_s
+            np.random.default_rng(seeds[1]),
+            settings.waver_m,
+            settings.waver_period_s,
+            settings.waver_rot,
         )
         arm0 = np.array(start_arm if start_arm is not None else _home_arm(), dtype=np.float64)
         self.arm = PhysicsArm(
