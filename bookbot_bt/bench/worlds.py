@@ -69,13 +69,14 @@ def timed_trial(item: tuple[Suite, int, bool, str, str]) -> Timed:
 def work_both(
     suites: Sequence[Suite], trials: int, seed: int, modes: Sequence[bool]
 ) -> list[tuple[Suite, int, bool, str, str]]:
-    """The trials to run on both worlds: clean seeds of each suite and mode (faults are the
-    geometric world's: the physics world does not inject them)."""
+    """The trials to run on both worlds: the clean seeds and the fault trials of each suite
+    and mode, as `bookbot bench fetch_book` runs them on one world (both worlds inject
+    the faults, so verification's catch rate is measured in each)."""
+    from bookbot_bt.bench.fetch_book import work_of
+
     return [
-        (suite, seed + i, verify, "", world)
-        for suite in suites
-        for verify in modes
-        for i in range(trials)
+        (suite, trial_seed, verify, fault, world)
+        for (suite, trial_seed, verify, fault, _) in work_of(suites, trials, seed, modes, None)
         for world in WORLDS
     ]
 
@@ -172,7 +173,7 @@ def render_comparison(figures: Mapping[str, Any]) -> str:
         rows = [
             (
                 d["suite"],
-                "verify" if d["verify"] else "once",
+                ("verify" if d["verify"] else "once") + (f" {d['fault']}" if d["fault"] else ""),
                 str(d["seed"]),
                 d["target"],
                 d["geometric"],

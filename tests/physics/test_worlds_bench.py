@@ -74,7 +74,10 @@ def test_the_comparison_reports_agreement_speed_and_the_table() -> None:
 
 def test_every_trial_runs_on_both_worlds_with_the_same_seed() -> None:
     suite = load_suite("easy")
-    work = work_both([suite], 3, 10, [True, False])
-    assert len(work) == 3 * 2 * 2
+    work = work_both([suite], 4, 10, [True, False])
+    # 4 clean trials and one fault trial (a quarter of 4) per mode, on each world
+    assert len(work) == (4 + 1) * 2 * 2
     for world in ("geometric", "physics"):
-        assert sorted(w[1] for w in work if w[4] == world) == [10, 10, 11, 11, 12, 12]
+        mine = [w for w in work if w[4] == world]
+        assert sorted(w[1] for w in mine if not w[3]) == [10, 10, 11, 11, 12, 12, 13, 13]
+        assert [(w[1], w[3]) for w in mine if w[3]] == [(14, "stack"), (14, "stack")]

@@ -70,7 +70,9 @@ def test_a_scan_records_readings_frames_and_overlays(
         return frame
 
     monkeypatch.setattr(TappedCamera, "capture", keep)
-    options = RunOptions(display="quiet", stream=io.StringIO(), record=record, timeout_s=13.0)
+    # the first frames come at about 13.9 s of the clock (the base's turns are
+    # acceleration-limited): stop soon after them
+    options = RunOptions(display="quiet", stream=io.StringIO(), record=record, timeout_s=15.0)
     run_tree("scan_shelf", options=options)
     found = messages(record)
     schemas = {channel.topic: schema.name for schema, channel, _ in found}

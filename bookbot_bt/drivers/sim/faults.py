@@ -13,19 +13,39 @@ Each fires at most once, on the first grasp that holds the named book:
   on their way out.
 
 Nothing a skill can read says that a fault fired; the world logs it for the judge.
+The physics world fires the same faults by its own means
+(`bookbot_bt.drivers.sim.physics.faults`), with `neighbours`, `swap` and `fire` from here.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from bookbot_bt.drivers.sim.books import Place, SimBook
-from bookbot_bt.drivers.sim.geometry import extent_at
+from bookbot_bt.drivers.sim.geometry import FloatArray, extent_at
+from bookbot_bt.library import LibraryMap, Shelf
 
 if TYPE_CHECKING:
     from bookbot_bt.drivers.sim.world import SimWorld
+
+
+class FaultWorld(Protocol):
+    """What the faults need of a world (the geometric one or the physics one)."""
+
+    library: LibraryMap
+    boards: dict[tuple[str, int], list[SimBook]]
+    fault: tuple[str, str] | None
+    fault_fired: str
+    now_s: float
+
+    def set_pose(self, book: SimBook, T: FloatArray, shelf: Shelf, board: int) -> None: ...
+
+    def log(self, t: float, text: str) -> None: ...
+
+    def mark(self, kind: str, detail: str = "") -> None: ...
+
 
 #: A dropped-in-carry fault fires this far in front of the board's front edge, m.
 DROP_CLEAR_M = 0.05
@@ -33,9 +53,9 @@ DROP_CLEAR_M = 0.05
 _SEAM_LEVELS = np.array([0.01, 0.05, 0.1])
 
 
-def neighbours(world: SimWorld, book: SimBook) -> list[tuple[float, SimBook]]:
+def neighbours(world: FaultWorld, book: SimBook) -> list[tuple[float, SimBook]]:
     """The book's neighbours on its board with the seam to each (m), narrowest first."""
-    row = [b for b in world.boards[(book.shelf, book.board)] if b.place is Place.SHELF]
+    row = [b for b in world.boards[(book.shelf, book.board)] if b.place is Place.SHELF or b is book]
     row.sort(key=lambda b: -float(b.T_shelf_book[1, 3]))
     if book not in row:
         return []
@@ -67,14 +87,14 @@ def at_attach(world: SimWorld, books: list[SimBook], opening_m: float) -> list[S
     near = neighbours(world, target)
     if kind == "stack" and near:
         _, other = near[0]
-        _fire(world, f"stack: {other.id} comes out stuck to {target.id}")
+        fire(world, f"stack: {other.id} comes out stuck to {target.id}")
         return [*books, other]
     if kind == "neighbour":
         fitting = [n for _, n in near if n.thickness_m <= opening_m]
         if fitting:
             other = fitting[0]
-            _swap(world, target, other)
-            _fire(world, f"neighbour: the fingers hold {other.id} instead of {target.id}")
+            swap(world, target, other)
+            fire(world, f"neighbour: the fingers hold {other.id} instead of {target.id}")
             return [other if b is target else b for b in books]
     return books
 
@@ -89,11 +109,11 @@ def in_carry(world: SimWorld) -> bool:
     front = target.T_shelf_book @ np.array([target.depth_m, 0.0, 0.0, 1.0])
     if float(front[0]) > -DROP_CLEAR_M:
         return False
-    _fire(world, f"drop: {target.id} slips out on its way from the shelf")
+    fire(world, f"drop: {target.id} slips out on its way from the shelf")
     return True
 
 
-def _swap(world: SimWorld, target: SimBook, other: SimBook) -> None:
+def swap(world: FaultWorld, target: SimBook, other: SimBook) -> None:
     """Swap two neighbours in the row, keeping the span they fill together."""
     shelf = world.library.shelf(target.shelf)
     left, right = (
@@ -116,7 +136,8 @@ def _swap(world: SimWorld, target: SimBook, other: SimBook) -> None:
     world.set_pose(left, T_left, shelf, left.board)
 
 
-def _fire(world: SimWorld, text: str) -> None:
+def fire(world: FaultWorld, text: str) -> None:
+    """Note that the fault fired: logged and marked for the judge."""
     world.fault_fired = text
     world.log(world.now_s, f"injected fault: {text}")
     world.mark("fault", text)

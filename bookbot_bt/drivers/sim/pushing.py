@@ -26,6 +26,10 @@ if TYPE_CHECKING:
 GRAVITY = 9.81
 #: How many times the books may give way to the plates within one step.
 MAX_PUSH_ROUNDS = 4
+#: A book of a pushed chain leaning toward its pusher by more than this turns back, rad.
+TIP_BACK_MIN_RAD = math.radians(1.0)
+#: Rounds of turning it back until it clears the pusher.
+TIP_BACK_ROUNDS = 6
 
 
 class Pushing:
@@ -115,8 +119,12 @@ class Pushing:
     def _slide(self, book: SimBook, dy: float, shelf: Shelf) -> str:
         """Slide ``book`` sideways by ``dy`` and push the books it meets along (a chain).
 
-        Nothing moves when the chain would press a book into a side panel, or when the
-        board's friction under the chain is more than the finger can push
+        A book of the chain that leans toward the book pushing it is turned back toward
+        upright first (about the corner it rests on): lifting its centre of mass that way
+        takes about ``m g (h/2 sin - t/2 cos) / h``, a fraction of a newton, against the
+        board's friction under it to slide it, a newton or more; as MuJoCo's rows do. Nothing
+        moves when the chain would press a book into a side panel, or when the board's
+        friction under the books that slide is more than the finger can push
         (``push_force_n``): the finger stalls instead.
         """
         direction = 1.0 if dy > 0 else -1.0
@@ -130,18 +138,23 @@ class Pushing:
         T[1, 3] += dy
         book.T_shelf_book = T  # tentative: set for real (or undone) below
         pusher = book
+        sliding = [book]
         for other in chain[1:]:
             need = overlap_y(pusher, other, direction)
             if need <= 0.0:
                 break
-            T = np.array(other.T_shelf_book)
-            T[1, 3] += direction * need
-            other.T_shelf_book = T
             moved.append(other)
+            if _tip_back(pusher, other, direction):
+                need = overlap_y(pusher, other, direction)
+            if need > 0.0:
+                T = np.array(other.T_shelf_book)
+                T[1, 3] += direction * need
+                other.T_shelf_book = T
+                sliding.append(other)
             pusher = other
         edge = pusher.section()[:, 0]
         settings = self.world.settings
-        load_n = sum(settings.board_friction * b.mass_kg * GRAVITY for b in moved)
+        load_n = sum(settings.board_friction * b.mass_kg * GRAVITY for b in sliding)
         reason = ""
         if edge.max() > shelf.length_m / 2 + 1e-6 or edge.min() < -shelf.length_m / 2 - 1e-6:
             reason = f"stalled on book {book.id} (the row is pressed against the side panel)"
@@ -155,6 +168,24 @@ class Pushing:
             if not reason:
                 self.world.set_pose(b, T, shelf, b.board)
         return reason
+
+
+def _tip_back(pusher: SimBook, other: SimBook, direction: float) -> bool:
+    """Turn ``other``, if it leans toward ``pusher``, back toward upright until it clears
+    it (tentatively, as `Pushing._slide` moves the chain); whether it turned."""
+    lean = lean_of(other.T_shelf_book)
+    if lean * direction > -TIP_BACK_MIN_RAD:
+        return False
+    for _ in range(TIP_BACK_ROUNDS):
+        need = overlap_y(pusher, other, direction)
+        lean = lean_of(other.T_shelf_book)
+        if need <= 0.0 or abs(lean) < 1e-9:
+            break
+        top = float(pusher.section()[:, 1].max())
+        lever = max(0.05, min(top, other.height_m * math.cos(lean)))
+        angle = min(abs(lean), need / lever + 1e-4)
+        other.T_shelf_book = tilted(other, direction * angle)
+    return True
 
 
 def _near(book: SimBook, low: FloatArray, high: FloatArray, margin_m: float = 0.01) -> bool:

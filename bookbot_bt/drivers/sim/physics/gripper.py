@@ -62,6 +62,8 @@ class PhysicsGripper(Gripper):
         if self.holding():
             self._status = DONE
             return
+        self.world.mark("grasp")
+        self.world.faults.on_close()
         self._start(0.0, min(force_n, FINGER_FORCE_N))
 
     def _start(self, width_m: float, force_n: float) -> None:

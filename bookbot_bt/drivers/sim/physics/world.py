@@ -36,6 +36,8 @@ from bookbot_bt.drivers.sim.hand import HandModel, HandPoses
 from bookbot_bt.drivers.sim.physics import scene
 from bookbot_bt.drivers.sim.physics.arm import JointWaver, PhysicsArm
 from bookbot_bt.drivers.sim.physics.contacts import ContactSets, contact_sets
+from bookbot_bt.drivers.sim.physics.faults import PhysicsFaults
+from bookbot_bt.drivers.sim.physics.faults import add_welds as fault_welds
 from bookbot_bt.drivers.sim.physics.gripper import PhysicsGripper
 from bookbot_bt.drivers.sim.physics.materials import CLEAR_STEP_S, CLEARANCE_M, TIMESTEP_S
 from bookbot_bt.drivers.sim.settings import SimSettings
@@ -103,6 +105,7 @@ class PhysicsWorld:
             limits,
             scene.Frictions(settings.friction, settings.paper_friction, settings.board_friction),
         )
+        fault_welds(self.spec, settings.fault, list(self.boards.values()))
         self.model = self.spec.compile()
         self.data = mujoco.MjData(self.model)
         self._index()
@@ -124,8 +127,9 @@ class PhysicsWorld:
         self.events: list[str] = []
         #: (clock time, kind, detail) of device events, as the geometric world keeps them.
         self.timeline: list[tuple[float, str, str]] = []
-        self.fault = settings.fault  # injected faults are the geometric world's (not fired)
+        self.fault = settings.fault  # an injected fault (kind, book id), for benchmarks
         self.fault_fired = ""
+        self.faults = PhysicsFaults(self)
         self.version = 0
         self.approach_s = 0.0
         self._hand: HandPoses | None = None
@@ -295,6 +299,7 @@ class PhysicsWorld:
         pose = self.base.true_pose
         d.ctrl[self._arm_act] = self.arm.command(t, dt, (pose.x, pose.y, pose.yaw))
         goal_m, force_n = self.gripper.command(dt)
+        force_n = self.faults.finger_force_n(force_n)
         d.ctrl[self._finger_act] = 0.5 * goal_m
         self.model.actuator_forcerange[self._finger_act] = (-force_n, force_n)
         mujoco.mj_step(self.model, d)
@@ -309,6 +314,7 @@ class PhysicsWorld:
         self._remember_camera()
         if self.steps % SYNC_EVERY == 0:
             self._sync()  # the books' places, and their changes logged, every few steps
+            self.faults.after_step()
 
     def _kinematic_step(self, dt: float) -> None:
         """Nothing to touch: the base and the joints follow their goals exactly."""
@@ -477,6 +483,21 @@ class PhysicsWorld:
                 book.place = place
         if np.any(moved):
             self.version += 1
+
+    def set_pose(self, book: SimBook, T: FloatArray, shelf: Shelf, board: int) -> None:
+        """Put a book of a board at ``T`` (shelf frame) at once, at rest (injected faults)."""
+        T_world = shelf.T_world_shelf(board) @ T
+        joint = self.model.body(scene.book_body_name(book.id)).jntadr[0]
+        q, v = self.model.jnt_qposadr[joint], self.model.jnt_dofadr[joint]
+        self.data.qpos[q : q + 3] = T_world[:3, 3]
+        self.data.qpos[q + 3 : q + 7] = scene.quat_of(T_world[:3, :3])
+        self.data.qvel[v : v + 6] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+        book.T_shelf_book = frozen(T)
+        book.T_world_book = frozen(T_world)
+        self._hand = None
+        self._contacts = None
+        self.version += 1
 
     def _place_of(self, book: SimBook, body: int, contacts: ContactSets) -> Place:
         """On the floor (once it touched it, for good), held, on a shelf, or else loose in
