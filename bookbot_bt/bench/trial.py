@@ -88,9 +88,20 @@ def run_trial(
     suite: Suite, seed: int, *, verify: bool, fault: str = "", world: str | None = None
 ) -> TrialRecord:
     """Run one trial on a world made from ``seed`` and judge it by the world."""
+    log = logging.getLogger("bookbot")
+    level = log.level
+    log.setLevel(logging.CRITICAL)  # a trial is quiet; the caller's level comes back after
+    try:
+        return _run_trial(suite, seed, verify=verify, fault=fault, world=world)
+    finally:
+        log.setLevel(level)
+
+
+def _run_trial(
+    suite: Suite, seed: int, *, verify: bool, fault: str, world: str | None
+) -> TrialRecord:
     from bookbot_bt.runner import RunOptions, run_tree
 
-    logging.getLogger("bookbot").setLevel(logging.CRITICAL)
     entry = choose_target(suite, seed, fault)
     config = world_config(suite, seed, world)
     if fault:
