@@ -11,7 +11,6 @@ tests and benchmarks what really happened.
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from typing import Any
 
@@ -22,6 +21,7 @@ from bookbot_bt.drivers.sim.arm import SimArm, Waver
 from bookbot_bt.drivers.sim.base import SimBase
 from bookbot_bt.drivers.sim.books import Place, SimBook, board_books
 from bookbot_bt.drivers.sim.calibration import camera_error, offset_library
+from bookbot_bt.drivers.sim.common import QUIET_STEP_S, WorldCommon
 from bookbot_bt.drivers.sim.contact import PlateSamples, plate_samples
 from bookbot_bt.drivers.sim.geometry import FloatArray, frozen, invert
 from bookbot_bt.drivers.sim.gripper import SimGripper
@@ -32,15 +32,8 @@ from bookbot_bt.drivers.sim.settings import SimSettings
 from bookbot_bt.drivers.sim.truth import BookTruth, WorldTruth, book_truth
 from bookbot_bt.library import LibraryMap, Shelf
 
-#: How far outside its front edge a shelf still counts as the hand's workplace, m.
-NEAR_SHELF_M = 0.15
-#: Far from every shelf the world steps this long at once, s.
-QUIET_STEP_S = 0.05
-#: "Far": the fingertips are at least this far from every shelf, m.
-QUIET_M = 0.3
 
-
-class SimWorld:
+class SimWorld(WorldCommon):
     """The library, its books and the robot's devices, in one deterministic state."""
 
     def __init__(
@@ -79,7 +72,7 @@ class SimWorld:
                 for book in books:
                     self.books[book.id] = book
         self.initial = {book.id: frozen(book.T_shelf_book) for book in self.books.values()}
-        pose = start if start is not None else self._start_pose()
+        pose = start if start is not None else self.start_pose()
         self.base = SimBase(self, pose, np.random.default_rng(seeds[0]))
         arm0 = start_arm if start_arm is not None else _home_arm()
         self.arm = SimArm(self, np.asarray(arm0, dtype=np.float64), np.random.default_rng(seeds[3]))
@@ -125,31 +118,13 @@ class SimWorld:
         self._hand = None
         self._cameras.clear()
 
-    def _start_pose(self) -> Pose2D:
-        start = self.settings.start
-        if isinstance(start, tuple):
-            return Pose2D(*start)
-        return self.library.pose(start)
-
     # --- time ----------------------------------------------------------------------
     def step_to(self, now_s: float) -> None:
         """Advance the whole world to clock time ``now_s`` (earlier times are ignored)."""
         while self.now_s < now_s - 1e-12:
-            step = QUIET_STEP_S if self._quiet(self.hand()) else self.settings.step_s
+            quiet = self.far_from_shelves(self.tips(self.hand()))
+            step = QUIET_STEP_S if quiet else self.settings.step_s
             self._substep(min(step, now_s - self.now_s))
-
-    def _quiet(self, hand: HandPoses) -> bool:
-        """Whether nothing can touch anything for a while: the fingertips more than
-        ``QUIET_M`` from every shelf (then the world takes longer steps; a held book is
-        carried along all the same)."""
-        tips = self.tips(hand)
-        for shelf in self.library.shelves.values():
-            sx, sy = shelf.to_shelf(float(tips[0]), float(tips[1]))
-            dx = max(-NEAR_SHELF_M - sx, 0.0, sx - shelf.depth_m)
-            dy = max(abs(sy) - shelf.length_m / 2 - 0.05, 0.0)
-            if math.hypot(dx, dy) < QUIET_M:
-                return False
-        return True
 
     def _substep(self, dt: float) -> None:
         t = self.now_s + dt
@@ -168,23 +143,11 @@ class SimWorld:
             self.arm.commit(proposal, t, dt)
         self.now_s = t
         self._hand = hand
-        if self.settings.latency_s > 0:
-            self._cameras.append((t, hand["camera"]))
-            while (
-                len(self._cameras) > 2 and self._cameras[1][0] < t - self.settings.latency_s - 0.1
-            ):
-                self._cameras.popleft()
+        self.remember_camera(hand["camera"])
         self.gripper.step(dt)
         if self.gripper.opening_m != opening:
             self._hand = None
         self.holding.carry(self.hand())
-
-    def log(self, t: float, text: str) -> None:
-        self.events.append(f"{t:8.3f} s  {text}")
-
-    def mark(self, kind: str, detail: str = "") -> None:
-        """Note a device event on the timeline (benchmarks charge and judge by it)."""
-        self.timeline.append((self.now_s, kind, detail))
 
     # --- the hand --------------------------------------------------------------------
     def _poses(self, arm: FloatArray, opening: float, t: float) -> HandPoses:
@@ -196,44 +159,11 @@ class SimWorld:
             self.waver.rotation(t),
         )
 
-    def camera_pose_at(self, t_s: float) -> tuple[float, FloatArray]:
-        """The camera's true pose at (about) ``t_s``, not later than now: (time, pose)."""
-        if t_s >= self.now_s - 1e-9 or not self._cameras:
-            return self.now_s, self.hand()["camera"]
-        for when, pose in reversed(self._cameras):
-            if when <= t_s + 1e-9:
-                return when, pose
-        return self._cameras[0]
-
     def hand(self) -> HandPoses:
         """The true poses of the hand's frames now."""
         if self._hand is None:
             self._hand = self._poses(self.arm.q, self.gripper.opening_m, self.now_s)
         return self._hand
-
-    def shelf_at(self, x_m: float, y_m: float, margin_m: float) -> str:
-        """The id of a shelf whose footprint grown by ``margin_m`` holds the point, or ""."""
-        for shelf in self.library.shelves.values():
-            if shelf.contains(x_m, y_m, margin_m):
-                return shelf.id
-        return ""
-
-    def workplace(self, point_world: FloatArray) -> tuple[Shelf, int] | None:
-        """The shelf and board a point of the hand is at (None: in the aisle)."""
-        for shelf in self.library.shelves.values():
-            sx, sy = shelf.to_shelf(float(point_world[0]), float(point_world[1]))
-            if -NEAR_SHELF_M <= sx <= shelf.depth_m and abs(sy) <= shelf.length_m / 2 + 0.05:
-                board = shelf.board_at_height(float(point_world[2]) + 0.005)
-                return shelf, board.index
-        return None
-
-    def tips(self, hand: HandPoses) -> FloatArray:
-        """The middle between the two fingertips, world frame."""
-        half = 0.5 * self.hand_model.geometry.length_m
-        left = hand.plate_left[:3, 3] + half * hand.plate_left[:3, 0]
-        right = hand.plate_right[:3, 3] + half * hand.plate_right[:3, 0]
-        out: FloatArray = 0.5 * (left + right)
-        return out
 
     def plates(
         self, hand: HandPoses, T_world_shelf: FloatArray, inner_step_m: float | None = None
