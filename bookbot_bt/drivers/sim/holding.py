@@ -1,10 +1,11 @@
 """What the fingers hold: closing on books, carrying them, letting go, dropping them.
 
-See `bookbot_bt.drivers.sim.grip` for the closing and the clean/off-centre rule. A held book moves
-rigidly with the gripper; an off-centre grasp loses it once the board no longer carries
-it, and any grasp loses it when the hand's acceleration asks more of the pads' friction
-than they give (`grip.carries`: the weight and the inertia together); a book let go away
-from its board falls to the floor and lies there for good.
+See `bookbot_bt.drivers.sim.grip` for the closing and the clean/off-centre rule. A held
+book moves rigidly with the gripper, except that it slips in the grip rather than enter
+the shelf's wood (`bookbot_bt.drivers.sim.carry`); an off-centre grasp loses it once the
+board no longer carries it, and any grasp loses it when the hand's acceleration asks more
+of the pads' friction than they give (`grip.carries`: the weight and the inertia
+together); a book let go away from its board falls to the floor and lies there for good.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 
 from bookbot_bt.drivers.sim import faults, friction
 from bookbot_bt.drivers.sim.books import Place, SimBook
+from bookbot_bt.drivers.sim.carry import push_out
 from bookbot_bt.drivers.sim.geometry import FloatArray, frozen, invert, transform
 from bookbot_bt.drivers.sim.grip import GripResult, carries, close_on
 from bookbot_bt.drivers.sim.hand import HandPoses
@@ -32,6 +34,8 @@ RESTING_M = 0.01
 #: The hand's acceleration is measured over steps at least this long, s (the world's
 #: steps are 5 to 50 ms; shorter differences would only measure the stepping).
 ACCEL_EVERY_S = 0.02
+#: A held book's slip in the grip is logged every this much, m.
+SLIP_LOG_M = 0.005
 
 
 class Holding:
@@ -48,6 +52,8 @@ class Holding:
         self._settled_s = -1.0
         #: the gripper's recent positions (time, world point), for its acceleration
         self._track: list[tuple[float, FloatArray]] = []
+        #: how far each held book has slipped in the grip against the shelf, m
+        self._slipped_m: dict[str, float] = {}
 
     def contact_width(self, opening_m: float) -> float | None:
         """The opening at which closing fingers would touch books now (None: nothing)."""
@@ -89,6 +95,7 @@ class Holding:
         )
         self._T_gripper_book = {}
         self._track = []
+        self._slipped_m = {}
         for book in self.held:
             shelf = self.world.library.shelf(book.shelf)
             # the first finger to touch slides the books until the second one touches
@@ -119,6 +126,12 @@ class Holding:
             shelf = self.world.library.shelf(book.shelf)
             T_world = g @ self._T_gripper_book[book.id]
             T_shelf = invert(shelf.T_world_shelf(book.board)) @ T_world
+            shift = push_out(book, T_shelf, shelf, book.board)
+            if np.any(shift != 0.0):  # pressed into the wood: it slips in the fingers
+                T_shelf[:3, 3] += shift
+                T_world = shelf.T_world_shelf(book.board) @ T_shelf
+                self._T_gripper_book[book.id] = invert(g) @ T_world
+                self._note_slip(book, shift)
             dx[book.id] = float(T_shelf[0, 3] - book.T_shelf_book[0, 3])
             book.T_shelf_book = frozen(T_shelf)
             book.T_world_book = frozen(T_world)
@@ -146,6 +159,17 @@ class Holding:
             self.world.gripper.lost_grip()
             for key in boards:
                 settle(self.world, *key)
+
+    def _note_slip(self, book: SimBook, shift: FloatArray) -> None:
+        """Log a held book's slip in the grip against the shelf (once per 5 mm)."""
+        before = self._slipped_m.get(book.id, 0.0)
+        total = before + float(np.linalg.norm(shift))
+        self._slipped_m[book.id] = total
+        if int(total / SLIP_LOG_M) > int(before / SLIP_LOG_M):
+            self.world.log(
+                self.world.now_s,
+                f"{book.id} slipped {total * 1e3:.0f} mm in the fingers against the shelf",
+            )
 
     def _thrown(self, point: FloatArray) -> bool:
         """Whether the hand's acceleration now throws the held books out of the grasp

@@ -85,26 +85,6 @@ def _gap_m(book: Standing, other: Standing | None, side: float, panel_y_m: float
     return max(0.0, gap) if math.isfinite(gap) else 0.0
 
 
-def chain_load_kgm(
-    row: Sequence[Standing],
-    index: int,
-    half_length_m: float,
-    friction: float = 0.0,
-    safety: float = SAFETY,
-) -> float:
-    """The moment (per g, kg m) left over where the chain of props of ``row[index]`` ends.
-
-    ``row`` is the board's standing books from left (+y) to right; ``row[index]`` leans
-    and pushes its props with ``safety`` times its moment. ``friction`` is the covers'
-    coefficient (paper on paper): at each contact it carries part of the pushing book's
-    weight and presses the pushed book's near face down, which helps it stand. The result
-    is 0 when a prop (or the panel) holds where it stands, positive (what is not resisted)
-    when a prop must tip: it cannot resist and its next support is more than
-    `SETTLE_TILT_RAD` of tilt away.
-    """
-    return _chain(row, index, half_length_m, friction, safety)[0]
-
-
 def falling_prop(
     row: Sequence[Standing],
     index: int,
@@ -112,7 +92,16 @@ def falling_prop(
     friction: float = 0.0,
     safety: float = SAFETY,
 ) -> int | None:
-    """The index in ``row`` of the prop ``row[index]``'s lean pushes over (None: held)."""
+    """The index in ``row`` of the prop that ``row[index]``'s lean pushes over (None: the
+    props, or the panel, hold it where they stand).
+
+    ``row`` is the board's standing books from left (+y) to right; ``row[index]`` leans
+    and pushes its props with ``safety`` times its moment. ``friction`` is the covers'
+    coefficient (paper on paper): at each contact it carries part of the pushing book's
+    weight and presses the pushed book's near face down, which helps it stand. A prop
+    falls when it cannot resist and its next support is more than `SETTLE_TILT_RAD` of
+    tilt away.
+    """
     load, k = _chain(row, index, half_length_m, friction, safety)
     return k if load > 0.0 else None
 
@@ -120,7 +109,8 @@ def falling_prop(
 def _chain(
     row: Sequence[Standing], index: int, half_length_m: float, friction: float, safety: float
 ) -> tuple[float, int]:
-    """`chain_load_kgm`'s moment, and the index of the prop where the chain ended."""
+    """The moment (per g, kg m) the chain leaves unresisted (0: it stands), and the index
+    of the prop where it ended."""
     book = row[index]
     lean = abs(lean_of(book.T_shelf_book))
     side = 1.0 if lean_of(book.T_shelf_book) > 0 else -1.0
@@ -163,4 +153,4 @@ def stands(
     """Whether ``row[index]``'s props hold its lean (an upright book always stands)."""
     if abs(lean_of(row[index].T_shelf_book)) < math.radians(1.0):
         return True
-    return chain_load_kgm(row, index, half_length_m, friction, safety) <= 0.0
+    return _chain(row, index, half_length_m, friction, safety)[0] <= 0.0
