@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import WORK_WRITES
-from bookbot_bt.skills.support.books import ShelfBook, same_book
+from bookbot_bt.skills.support.books import ShelfBook, same_book, whole
 from bookbot_bt.skills.support.causes import CAUSE_WRITES, REJECTED_KEY, fail, reject
 from bookbot_bt.skills.support.held import EXPECTED_KEY, held_mismatch
+from bookbot_bt.skills.support.row import AROUND_KEY
 from bookbot_bt.skills.support.scan import ScanningSkill
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
 
@@ -41,6 +42,14 @@ class VerifyTaken(ScanningSkill):
                 description="held width against the catalogue's thickness, when it gives one",
             ),
             "look": Param(bool, True, description="look at the shelf again (check 2)"),
+            "shift_m": Param(
+                float,
+                0.006,
+                unit="m",
+                low=0.0,
+                high=0.05,
+                description="a book seen before is found again within this of where it stood",
+            ),
             "check": Param(
                 bool, True, description="false: check nothing, only report (a baseline's run)"
             ),
@@ -54,6 +63,7 @@ class VerifyTaken(ScanningSkill):
         reads={
             "/target/book": "the target's pose-feature",
             EXPECTED_KEY: "the catalogue's thickness (m; 0 = none)",
+            AROUND_KEY: "the books seen around the target before the extraction",
             "/shelf/id": "the shelf scanned",
             "/shelf/board": "the board scanned",
             "/target/index": "the target's index from the left",
@@ -115,7 +125,46 @@ class VerifyTaken(ScanningSkill):
                 self._report(
                     "still_there", f"the book is still on the shelf ({still[0].describe()})"
                 )
+            around = tuple(self.read(AROUND_KEY, ()) or ())
+            if len(around) >= 2:
+                self._check_around(shot.books, book, around)
         self._done(book, width_m, f"holding {width_m * 1e3:.1f} mm; the place is empty")
+
+    def _check_around(
+        self, seen: tuple[ShelfBook, ...], book: ShelfBook, around: tuple[ShelfBook, ...]
+    ) -> None:
+        """A neighbour that came out with the target (a stack), or was taken instead of it
+        (the target moved into its place): the close look saw the books around the target
+        from this same place, so each of them should be found again where it stood. The
+        attempt fails when a neighbour is not, while the book beyond it and the neighbour
+        on the target's other side are (the shelf around was not disturbed: books that
+        fell into the gap, or that perception missed beside a fallen one, are no evidence).
+        """
+        before = sorted(around, key=lambda b: -b.y_center_m)
+        t = min(range(len(before)), key=lambda i: abs(before[i].y_center_m - book.y_center_m))
+        after = whole(seen)
+        shift = float(self.params["shift_m"])
+        slack = float(self.params["tolerance_m"])
+
+        def found(i: int) -> bool | None:
+            if not 0 <= i < len(before):
+                return None  # not seen before: no evidence
+            pre = before[i]
+            return any(
+                abs(post.y_center_m - pre.y_center_m) <= shift
+                and abs(post.thickness_m - pre.thickness_m) <= slack + 0.05 * pre.thickness_m
+                for post in after
+            )
+
+        for step, side in ((-1, "left"), (1, "right")):
+            neighbour, beyond, other = found(t + step), found(t + 2 * step), found(t - step)
+            if neighbour is False and beyond is True and other is not False:
+                gone = before[t + step]
+                self._report(
+                    "wrong_width",
+                    f"the {side} neighbour ({gone.describe()}) left the shelf too, while the"
+                    " books around stand where they stood: two books were taken",
+                )
 
     def _done(self, book: ShelfBook, width_m: float, found: str) -> None:
         shelf, board = self.read("/shelf/id"), self.read("/shelf/board")
