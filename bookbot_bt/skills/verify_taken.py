@@ -44,6 +44,12 @@ class VerifyTaken(ScanningSkill):
                 description="held width against the catalogue's thickness, when it gives one",
             ),
             "look": Param(bool, True, description="look at the shelf again (check 2)"),
+            "neighbours": Param(
+                bool,
+                False,
+                description="also check that the target's neighbours still stand (a stack);"
+                " off: books that tip over when the target leaves look like a stack",
+            ),
             "upright_rad": Param(
                 float,
                 0.026,
@@ -144,7 +150,7 @@ class VerifyTaken(ScanningSkill):
                     "still_there", f"the book is still on the shelf ({still[0].describe()})"
                 )
             around = tuple(self.read(AROUND_KEY, ()) or ())
-            if len(around) >= 2:
+            if len(around) >= 2 and bool(self.params["neighbours"]):
                 self._check_around(shot.books, book, around, width_m)
         self._done(book, width_m, f"holding {width_m * 1e3:.1f} mm; the place is empty")
 

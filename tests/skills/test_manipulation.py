@@ -296,7 +296,9 @@ def test_verify_fails_when_a_neighbour_came_out_with_the_target(
     _seen_before()
     taken(rig, target)
     rig.books = [b for b in rig.books if not -0.053 < b.y_right_m < -0.019]  # and book 3
-    root = rig.tree(VerifyTaken("verify", {}))
+    assert rig.run(rig.tree(VerifyTaken("verify", {})))[-1] == Status.SUCCESS  # unchecked
+    _seen_before()
+    root = rig.tree(VerifyTaken("verify", {"neighbours": True}))
     assert rig.run(root)[-1] == Status.FAILURE
     assert "two books were taken" in root.children[0].feedback_message
     assert blackboard("/fetch/cause") == "wrong_width"
@@ -310,7 +312,7 @@ def test_verify_draws_no_stack_from_a_shelf_disturbed_around_the_gap(
     rig.books = [b for b in rig.books if not -0.053 < b.y_right_m < -0.019]
     # the left neighbour fell into the gap: it no longer stands where it stood
     rig.books = [Book(0.05, 0.015) if b.y_left_m == 0.07 else b for b in rig.books]
-    root = rig.tree(VerifyTaken("verify", {}))
+    root = rig.tree(VerifyTaken("verify", {"neighbours": True}))
     assert rig.run(root)[-1] == Status.SUCCESS
 
 
