@@ -63,17 +63,23 @@ class Seam:
 
 
 def _profiles(
-    rect: NDArray[np.float32], row0: int, cols: FloatArray, rows: FloatArray, slope: float
+    rect: NDArray[np.float32],
+    row0: int,
+    cols: FloatArray,
+    rows: FloatArray,
+    slope: FloatArray | float,
 ) -> FloatArray:
-    """Mean grey level along lines of ``slope`` through (cols, rows), per stretch of rows;
-    (SEGMENTS, len(cols)); NaN where a stretch is off the image."""
+    """Mean grey level along lines of ``slope`` (one, or one per column) through (cols,
+    rows), per stretch of rows; (SEGMENTS, len(cols)); NaN where a stretch is off the
+    image. All faces of a frame go through one call (one remap)."""
     offsets = np.concatenate(
         [
             np.arange(-ROWS_UP, -SKIP_ROWS + 1, ROW_STEP),
             np.arange(SKIP_ROWS, ROWS_DOWN + 1, ROW_STEP),
         ]
     ).astype(np.float32)
-    mapx = (cols[None, :] + slope * offsets[:, None]).astype(np.float32)
+    slopes = np.broadcast_to(np.asarray(slope, np.float64), cols.shape)
+    mapx = (cols[None, :] + slopes[None, :] * offsets[:, None]).astype(np.float32)
     mapy = (rows[None, :] + offsets[:, None] - row0).astype(np.float32)
     values = cv2.remap(
         rect, mapx, mapy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=-1.0
@@ -142,6 +148,7 @@ def find_seams(
     row is image row ``row0``), the stripe's points and rectified pixels (sorted along y),
     and each face's image slope d col / d row."""
     out: list[Seam] = []
+    todo: list[tuple[int, FloatArray, FloatArray, FloatArray, FloatArray]] = []
     for i, face in enumerate(faces):
         pc = pixels[face.start : face.stop, 0]
         pr = pixels[face.start : face.stop, 1]
@@ -156,8 +163,18 @@ def find_seams(
         if c1 - c0 < 1:
             continue
         cols = np.arange(math.floor(c0) - WIDTH_PX, math.ceil(c1) + WIDTH_PX + 1, dtype=np.float64)
-        rows = np.interp(cols, pc, pr)
-        prof = _profiles(rect, row0, cols, rows, float(slopes[i]))
+        todo.append((i, pc, pr, py, cols))
+    if not todo:
+        return out
+    # every face's lines in one remap
+    all_cols = np.concatenate([t[4] for t in todo])
+    all_rows = np.concatenate([np.interp(t[4], t[1], t[2]) for t in todo])
+    all_slopes = np.concatenate([np.full(len(t[4]), float(slopes[t[0]])) for t in todo])
+    profiles = _profiles(rect, row0, all_cols, all_rows, all_slopes)
+    bounds = np.cumsum([0] + [len(t[4]) for t in todo])
+    for (i, pc, _, py, cols), a, b in zip(todo, bounds[:-1], bounds[1:], strict=True):
+        face = faces[i]
+        prof = profiles[:, a:b]
         w = WIDTH_PX
         valley = 0.5 * (prof[:, : -2 * w] + prof[:, 2 * w :]) - prof[:, w:-w]
         step = prof[:, 2 * w :] - prof[:, : -2 * w]
