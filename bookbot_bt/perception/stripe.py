@@ -20,6 +20,10 @@ When the laser-off frame is given, the signal is (laser - laser-off) / laser-off
 laser's share of the light, which the cover's albedo and its title do not change: dark
 inks neither break the stripe nor pull its centre, and a column also has a stripe where
 that share is strong (dark covers keep the laser frame alone below the threshold).
+A stripe fainter than those fixed levels is found by its shape
+(:mod:`bookbot_bt.perception.matched`: ``Stripe.faint``), and with the default estimator
+a stripe clipped at full scale over many rows is centred on the middle of that run
+(:mod:`bookbot_bt.perception.saturated`).
 """
 
 from __future__ import annotations
