@@ -28,15 +28,33 @@ from typing import Any
 GROUPS, PER_GROUP = 11, 8  # 1 root + 11 sequences + 88 leaves = 100 nodes
 
 
+def _at_least(low: int) -> Any:
+    """An argparse type: an integer >= ``low`` (else a usage error, exit status 2)."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"must be >= {low}, got {value}")
+        return value
+
+    return parse
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--ticks", type=int, default=10_000, help="ticks per measurement")
-    parser.add_argument("--repeats", type=int, default=5, help="interleaved repetitions")
+    parser.add_argument("--ticks", type=_at_least(1), default=10_000, help="ticks per measurement")
+    parser.add_argument("--repeats", type=_at_least(1), default=5, help="interleaved repetitions")
     parser.add_argument(
-        "--fetch-runs", type=int, default=5, help="fetch_book runs (seeds 0..N-1) for tick times"
+        "--fetch-runs",
+        type=_at_least(0),
+        default=5,
+        help="fetch_book runs (seeds 0..N-1) for tick times",
     )
     parser.add_argument(
         "--realtime-runs",
-        type=int,
+        type=_at_least(0),
         default=1,
         help="of those, how many also run paced to the wall clock (about 40 s each)",
     )
