@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bookbot_bt.perception.boundaries import Face, fit_face
+from bookbot_bt.perception.order_stats import median
 from bookbot_bt.perception.seams import Seam
 
 FloatArray = NDArray[np.float64]
@@ -110,7 +111,7 @@ def resolve(points: FloatArray, faces: list[Face], seams: list[Seam]) -> tuple[l
         resid = points[left.start : left.stop, 0] - np.array(
             [left.depth_at(v) for v in points[left.start : left.stop, 1]]
         )
-        sigma = max(1.4826 * float(np.median(np.abs(resid - np.median(resid)))), 2e-5)
+        sigma = max(1.4826 * float(median(np.abs(resid - median(resid)))), 2e-5)
         conf = float(1.0 - math.exp(-behind / (4 * sigma)))
         fr[i] = fl[i + 1] = y_b
         kr[i] = kl[i + 1] = "groove"

@@ -20,6 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from bookbot_bt.perception.order_stats import median
+
 FloatArray = NDArray[np.float64]
 
 COARSE_ANGLES = np.radians(np.arange(-45.0, 45.1, 3.0))
@@ -162,7 +164,7 @@ def fit_edge_slopes(
             shift = np.where(denom < -1e-9, 0.5 * (left - right) / denom, 0.0)
         edge_col = cc[e, j, k] + np.clip(shift, -0.5, 0.5)
         peak = mid
-        strong = peak > 0.3 * np.maximum(np.median(np.maximum(peak, 0), axis=1, keepdims=True), 1)
+        strong = peak > 0.3 * np.maximum(median(np.maximum(peak, 0), axis=1, keepdims=True), 1)
         use = strong & (peak > 8.0)
         for _ in range(2):
             w = use.astype(np.float64)

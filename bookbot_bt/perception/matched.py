@@ -24,6 +24,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from bookbot_bt.perception.order_stats import median
 from bookbot_bt.perception.seams import row_median
 
 FloatArray = NDArray[np.float64]
@@ -173,7 +174,7 @@ def faint_runs(snr: FloatArray, candidate: NDArray[np.bool_]) -> NDArray[np.bool
     MIN_FAINT_RUN such columns whose median reaches FAINT_SNR sigmas."""
     out = np.zeros(len(candidate), bool)
     for run in _runs(candidate & (snr >= FAINT_LOW)):
-        if len(run) >= MIN_FAINT_RUN and float(np.median(snr[run])) >= FAINT_SNR:
+        if len(run) >= MIN_FAINT_RUN and float(median(snr[run])) >= FAINT_SNR:
             out[run] = True
     return out
 

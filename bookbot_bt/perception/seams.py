@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bookbot_bt.perception.boundaries import Face
+from bookbot_bt.perception.order_stats import median
 
 FloatArray = NDArray[np.float64]
 
@@ -119,7 +120,7 @@ def _dents(points: FloatArray, face: Face, y_seam: FloatArray) -> tuple[FloatArr
     breaks there (no point within 0.8 mm)."""
     y = points[face.start : face.stop, 1]
     resid = points[face.start : face.stop, 0] - (face.x0_m + face.slope * (y - face.y_mid_m))
-    sigma = max(1.4826 * float(np.median(np.abs(resid - np.median(resid)))), 2e-5)
+    sigma = max(1.4826 * float(median(np.abs(resid - median(resid)))), 2e-5)
     dz = np.zeros(len(y_seam))
     gap = np.zeros(len(y_seam), bool)
     for k, ys in enumerate(y_seam):
@@ -129,7 +130,7 @@ def _dents(points: FloatArray, face: Face, y_seam: FloatArray) -> tuple[FloatArr
         if not near.any():
             gap[k] = True
             continue
-        base = float(np.median(resid[ring])) if ring.any() else 0.0
+        base = float(median(resid[ring])) if ring.any() else 0.0
         dz[k] = (float(resid[near].max()) - base) / sigma
         gap[k] = not (d < 0.0008).any()
     return dz, gap
@@ -157,7 +158,7 @@ def find_seams(
             continue
         order = np.argsort(pc)
         pc, pr, py = pc[order], pr[order], py[order]
-        depth = float(np.median(points[face.start : face.stop, 0]))
+        depth = float(median(points[face.start : face.stop, 0]))
         margin_px = MIN_SPACING_M * fx / depth
         c0, c1 = pc[0] + margin_px, pc[-1] - margin_px
         if c1 - c0 < 1:
@@ -185,7 +186,7 @@ def find_seams(
         lines = (z_v >= LINE_SIGMAS).sum(axis=0)
         score = np.nansum(np.clip(z_v, -2.0, 8.0), axis=0)
         zmin = np.min(np.where(np.isfinite(z_v), z_v, np.inf), axis=0)
-        zmed = np.median(np.where(np.isfinite(z_v), z_v, -np.inf), axis=0)
+        zmed = median(np.where(np.isfinite(z_v), z_v, -np.inf), axis=0)
         steps = ((z_s >= STEP_SIGMAS).sum(axis=0) == on) | ((z_s <= -STEP_SIGMAS).sum(axis=0) == on)
         step_score = np.min(np.where(np.isfinite(z_s), np.abs(z_s), np.inf), axis=0)
         step_score = np.where(np.isfinite(step_score), step_score, 0.0)
