@@ -72,18 +72,23 @@ def face_residuals(points: FloatArray, faces: list[Face]) -> tuple[FloatArray, F
 
 
 def _end_profiles(
-    points: FloatArray, faces: list[Face], left: bool, resid: FloatArray, noise: FloatArray
+    points: FloatArray,
+    faces: list[Face],
+    left: NDArray[np.bool_],
+    resid: FloatArray,
+    noise: FloatArray,
 ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray]:
-    """Per face: distances inward from the end (n, K), depth residuals (n, K), validity,
-    the residual noise and the typical point spacing."""
+    """Per face end (face i's left end where ``left[i]``, else its right end): distances
+    inward from the end (n, K), depth residuals (n, K), validity, the residual noise and
+    the typical point spacing."""
     starts = np.array([f.start for f in faces])
     stops = np.array([f.stop for f in faces])
     m = stops - starts
     k = np.minimum(END_POINTS, np.maximum(m // 2, 1))
     j = np.arange(END_POINTS)[None, :]
     valid = j < k[:, None]
-    end = starts if left else stops - 1
-    idx = np.clip(end[:, None] + (j if left else -j), 0, len(points) - 1)
+    end = np.where(left, starts, stops - 1)
+    idx = np.clip(end[:, None] + np.where(left[:, None], j, -j), 0, len(points) - 1)
     y = points[:, 1]
     s = np.abs(y[end][:, None] - y[idx])
     f = np.where(valid, resid[idx], 0.0)
@@ -95,12 +100,13 @@ def _errors(
     points: FloatArray,
     faces: list[Face],
     lean: FloatArray,
-    left: bool,
+    left: NDArray[np.bool_],
     resid: FloatArray,
     noise_in: FloatArray,
 ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray]:
-    """Per face end and radius of the grid: the fit's squared error (n, R), the tangent's
-    distance inward from the end point (n, R); whether the end bends, its noise, spacing."""
+    """Per face end (``left`` as in :func:`_end_profiles`) and radius of the grid: the
+    fit's squared error (n, R), the tangent's distance inward from the end point (n, R);
+    whether the end bends, its noise, spacing."""
     s, f, valid, noise, spacing = _end_profiles(points, faces, left, resid, noise_in)
     cos = np.maximum(np.cos(lean), 0.3)[:, None, None]
     tau = np.maximum(BEND_SIGMAS * noise, MIN_BEND_M)
@@ -155,8 +161,14 @@ def fit_rounding(
         return empty, empty
     cos = np.maximum(np.cos(lean), 0.3)
     resid, noise = face_residuals(points, faces)
-    err_l, st_l, bent_l, n_l, sp_l = _errors(points, faces, lean, True, resid, noise)
-    err_r, st_r, bent_r, n_r, sp_r = _errors(points, faces, lean, False, resid, noise)
+    # both ends of every face in one batch: each row is independent of the others
+    ends_left = np.concatenate([np.ones(n, bool), np.zeros(n, bool)])
+    lean2 = np.concatenate([lean, lean])
+    err, st, bent, noise_end, sp = _errors(
+        points, faces + faces, lean2, ends_left, resid, np.concatenate([noise, noise])
+    )
+    err_l, st_l, bent_l, n_l, sp_l = err[:n], st[:n], bent[:n], noise_end[:n], sp[:n]
+    err_r, st_r, bent_r, n_r, sp_r = err[n:], st[n:], bent[n:], noise_end[n:], sp[n:]
     both = (bent_l & bent_r)[:, None]
     noise2 = (np.maximum(n_l, n_r) ** 2)[:, None]
     best_l = _smallest_fit(np.where(both, err_l + err_r, err_l), noise2)
