@@ -18,6 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from bookbot_bt.perception.order_stats import median
+
 FloatArray = NDArray[np.float64]
 
 SAME_SURFACE_M = 0.002
@@ -108,7 +110,7 @@ def depth_noise(x: FloatArray) -> FloatArray:
     half = NOISE_POINTS // 2
     padded = np.pad(d2, half, mode="edge")
     windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1)
-    out: FloatArray = 1.4826 * np.median(windows, axis=1) / math.sqrt(1.5)
+    out: FloatArray = 1.4826 * median(windows, axis=1) / math.sqrt(1.5)
     return out
 
 
@@ -164,18 +166,10 @@ def split_grooves(
     groove = valid & (bump > np.maximum(GROOVE_DEPTH_M, NOISE_SIGMAS * 1.22 * sigma))
     if not groove.any():
         return [(start, stop)]
-    cuts: list[int] = []
-    i = 0
-    while i < n:
-        if groove[i]:
-            j = i
-            while j < n and groove[j]:
-                j += 1
-            deepest = i + int(np.argmax(bump[i:j]))
-            cuts.append(deepest)
-            i = j
-        else:
-            i += 1
+    # each run of groove points is cut at its deepest point
+    change = np.diff(np.concatenate([[0], groove.astype(np.int8), [0]]))
+    run_starts, run_stops = np.nonzero(change == 1)[0], np.nonzero(change == -1)[0]
+    cuts = [int(a) + int(np.argmax(bump[a:b])) for a, b in zip(run_starts, run_stops, strict=True)]
     out: list[tuple[int, int]] = []
     prev = start
     for c in cuts:

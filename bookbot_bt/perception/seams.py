@@ -20,6 +20,7 @@ Accepted seams split the face; the seam's column at the stripe gives both books'
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -114,6 +115,18 @@ def _robust_sigma(values: FloatArray, floor: float) -> FloatArray:
     return out
 
 
+def _stacked(blocks: list[FloatArray]) -> FloatArray:
+    """The rows of equally tall blocks one after another, each row padded with NaN to
+    the widest block's width."""
+    width = max(b.shape[1] for b in blocks)
+    out = np.full((sum(b.shape[0] for b in blocks), width), np.nan)
+    row = 0
+    for b in blocks:
+        out[row : row + b.shape[0], : b.shape[1]] = b
+        row += b.shape[0]
+    return out
+
+
 def _dents(points: FloatArray, face: Face, y_seam: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Per candidate y: the stripe's dent (m, how far its points within 1.2 mm lie behind
     the face's line beyond those 2 to 5 mm away) in noise sigmas, and whether the stripe
@@ -173,15 +186,19 @@ def find_seams(
     all_slopes = np.concatenate([np.full(len(t[4]), float(slopes[t[0]])) for t in todo])
     profiles = _profiles(rect, row0, all_cols, all_rows, all_slopes)
     bounds = np.cumsum([0] + [len(t[4]) for t in todo])
-    for (i, pc, _, py, cols), a, b in zip(todo, bounds[:-1], bounds[1:], strict=True):
+    w = WIDTH_PX
+    profs = [profiles[:, a:b] for a, b in itertools.pairwise(bounds)]
+    valleys = [0.5 * (p[:, : -2 * w] + p[:, 2 * w :]) - p[:, w:-w] for p in profs]
+    steps_all = [p[:, 2 * w :] - p[:, : -2 * w] for p in profs]
+    # every face's stretches' noise in one batch (rows padded with NaN, which is ignored)
+    sigma_v = _robust_sigma(_stacked(valleys), 0.4).reshape(len(todo), SEGMENTS)
+    sigma_s = _robust_sigma(_stacked(steps_all), 0.6).reshape(len(todo), SEGMENTS)
+    for t, ((i, pc, _, py, cols), prof) in enumerate(zip(todo, profs, strict=True)):
         face = faces[i]
-        prof = profiles[:, a:b]
-        w = WIDTH_PX
-        valley = 0.5 * (prof[:, : -2 * w] + prof[:, 2 * w :]) - prof[:, w:-w]
-        step = prof[:, 2 * w :] - prof[:, : -2 * w]
+        valley, step = valleys[t], steps_all[t]
         centre = cols[w:-w]
-        z_v = valley / _robust_sigma(valley, 0.4)[:, None]
-        z_s = step / _robust_sigma(step, 0.6)[:, None]
+        z_v = valley / sigma_v[t][:, None]
+        z_s = step / sigma_s[t][:, None]
         on = np.isfinite(prof[:, w:-w]).sum(axis=0)
         lines = (z_v >= LINE_SIGMAS).sum(axis=0)
         score = np.nansum(np.clip(z_v, -2.0, 8.0), axis=0)

@@ -114,3 +114,17 @@ def test_a_stripe_broken_by_a_dark_title_stays_one_spine() -> None:
     bent_r[:3, 0] += [0.0016, 0.0009, 0.0004]
     pts = _points(bent_l, bent_r)
     assert len(spine_faces(pts, split_surfaces(pts))) == 2
+
+
+def test_each_groove_is_cut_at_its_own_deepest_point() -> None:
+    # three books of one depth, touching; V-grooves 2 mm deep at y = 30 mm and 10 mm,
+    # their deepest points not on the grid's symmetric middle
+    pts = _face(0.05, -0.01, 0.25)
+    y = pts[:, 1]
+    for centre in (0.0301, 0.0102):
+        pts[:, 0] += np.maximum(0.002 - 0.8 * np.abs(y - centre), 0.0)
+    faces = split_surfaces(pts)
+    assert len(faces) == 3
+    deepest = [int(np.argmin(np.abs(y - c))) for c in (0.0301, 0.0102)]
+    assert faces[0][1] == deepest[0] and faces[1][0] == deepest[0] + 1
+    assert faces[1][1] == deepest[1] and faces[2][0] == deepest[1] + 1
