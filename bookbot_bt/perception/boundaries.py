@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from bookbot_bt.perception.order_stats import median
+from bookbot_bt.perception.order_stats import clamp, median
 
 FloatArray = NDArray[np.float64]
 
@@ -124,8 +124,8 @@ def split_corners(
     if n < 8:
         return [(start, stop)]
     span = 0.002
-    ridx = np.clip(np.searchsorted(-y, -y + span), 0, n - 1)
-    lidx = np.clip(np.searchsorted(-y, -y - span, side="right") - 1, 0, n - 1)
+    ridx = clamp(np.searchsorted(-y, -y + span), 0, n - 1)
+    lidx = clamp(np.searchsorted(-y, -y - span, side="right") - 1, 0, n - 1)
     i = np.arange(n)
     valid = (ridx > i) & (lidx < i)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -158,8 +158,8 @@ def split_grooves(
     ridx = np.searchsorted(-y, -y + span)  # first point at least span to the right
     lidx = np.searchsorted(-y, -y - span, side="right") - 1  # last point span to the left
     valid = (ridx < n) & (lidx >= 0)
-    ridx = np.clip(ridx, 0, n - 1)
-    lidx = np.clip(lidx, 0, n - 1)
+    ridx = clamp(ridx, 0, n - 1)
+    lidx = clamp(lidx, 0, n - 1)
     bump = x - 0.5 * (x[ridx] + x[lidx])
     sigma = np.zeros(n) if noise is None else noise[start:stop]
     # a point's bump over the mean of two others: sqrt(1.5) sigma of depth noise

@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 from bookbot_bt.perception.boundaries import BOUNDARY_GAP_M, Face, fit_face
 from bookbot_bt.perception.fit_cache import FitCache
 from bookbot_bt.perception.inclination import EdgeFit, edge_signs, paper_edge_slopes
+from bookbot_bt.perception.order_stats import clamp
 from bookbot_bt.perception.sensor import SensorModel
 
 FloatArray = NDArray[np.float64]
@@ -76,7 +77,7 @@ def plane_z(sensor: SensorModel, x: FloatArray, y: FloatArray) -> FloatArray:
 
 def arc_correction(delta_m: FloatArray, radius_m: float) -> FloatArray:
     """How far beyond a stripe end at depth offset ``delta_m`` the true edge lies."""
-    cos_phi = np.clip(1.0 - delta_m / radius_m, 0.0, 1.0)
+    cos_phi = clamp(1.0 - delta_m / radius_m, 0.0, 1.0)
     out: FloatArray = radius_m * (1.0 - np.sqrt(1.0 - cos_phi**2))
     return out
 
@@ -120,7 +121,7 @@ def frame_tilt(sensor: SensorModel, fits: EdgeFit, rows: FloatArray, n: int) -> 
     axis = axis[np.abs(axis[:, 2]) > 1e-12]
     if len(axis) == 0:
         return 0.0
-    tilt = np.clip(axis[:, 0] / axis[:, 2], -0.3, 0.3)
+    tilt = clamp(axis[:, 0] / axis[:, 2], -0.3, 0.3)
     if len(tilt) < 3:
         return 0.0
     middle = float(np.median(tilt))

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bookbot_bt.perception.boundaries import Face, fit_face
-from bookbot_bt.perception.order_stats import median
+from bookbot_bt.perception.order_stats import clamp, median
 from bookbot_bt.perception.seams import Seam
 
 FloatArray = NDArray[np.float64]
@@ -59,7 +59,7 @@ def _groove_bottom(points: FloatArray, k: int) -> tuple[float, float]:
     except np.linalg.LinAlgError:
         return float(y[1]), 0.0
     vertex = -b / (2 * a) if a < 0 else y[1]
-    vertex = float(np.clip(vertex, y[2], y[0]))
+    vertex = float(clamp(vertex, y[2], y[0]))
     return vertex, float(x[1] - max(x[0], x[2]))
 
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from bookbot_bt.perception.order_stats import median
+from bookbot_bt.perception.order_stats import clamp, median
 
 FloatArray = NDArray[np.float64]
 
@@ -60,7 +60,7 @@ def _gather(grad: NDArray[np.float32], rows: FloatArray, cols: FloatArray) -> Fl
     r = np.rint(rows).astype(np.intp)
     c = np.rint(cols).astype(np.intp)
     inside = (r >= 0) & (r < h) & (c >= 0) & (c < w)
-    flat = np.clip(r, 0, h - 1) * w + np.clip(c, 0, w - 1)
+    flat = clamp(r, 0, h - 1) * w + clamp(c, 0, w - 1)
     out: FloatArray = np.where(inside, grad.ravel()[flat], np.float32(0.0))
     return out
 
@@ -68,7 +68,7 @@ def _gather(grad: NDArray[np.float32], rows: FloatArray, cols: FloatArray) -> Fl
 def _gather_int(grad: NDArray[np.float32], r: NDArray[np.intp], c: NDArray[np.intp]) -> FloatArray:
     """Samples at integer pixels, clamped to the image."""
     h, w = grad.shape
-    flat = np.clip(r, 0, h - 1) * w + np.clip(c, 0, w - 1)
+    flat = clamp(r, 0, h - 1) * w + clamp(c, 0, w - 1)
     out: FloatArray = grad.ravel()[flat]
     return out
 
@@ -156,13 +156,13 @@ def fit_edge_slopes(
         cc = np.rint(centre)[:, :, None] + window[None, None, :]
         rr = np.broadcast_to((rows[:, None] + fine_rows[None, :])[:, :, None], cc.shape)
         g = _gather(grad, rr, cc) * signs[:, None, None]
-        k = np.clip(np.argmax(g, axis=2), 1, len(window) - 2)
+        k = clamp(np.argmax(g, axis=2), 1, len(window) - 2)
         e, j = np.meshgrid(np.arange(n), np.arange(len(fine_rows)), indexing="ij")
         left, mid, right = g[e, j, k - 1], g[e, j, k], g[e, j, k + 1]
         denom = left - 2 * mid + right
         with np.errstate(divide="ignore", invalid="ignore"):
             shift = np.where(denom < -1e-9, 0.5 * (left - right) / denom, 0.0)
-        edge_col = cc[e, j, k] + np.clip(shift, -0.5, 0.5)
+        edge_col = cc[e, j, k] + clamp(shift, -0.5, 0.5)
         peak = mid
         strong = peak > 0.3 * np.maximum(median(np.maximum(peak, 0), axis=1, keepdims=True), 1)
         use = strong & (peak > 8.0)

@@ -32,6 +32,7 @@ from bookbot_bt.perception.fit_cache import FitCache
 from bookbot_bt.perception.frames_check import check_frame
 from bookbot_bt.perception.fuse import Ends, resolve
 from bookbot_bt.perception.inclination import HALF_ROWS, SKIP_ROWS
+from bookbot_bt.perception.order_stats import clamp
 from bookbot_bt.perception.pose import BookPose
 from bookbot_bt.perception.seams import ROWS_DOWN, find_seams
 from bookbot_bt.perception.sensor import SensorModel
@@ -254,8 +255,8 @@ def analyse(
     cut_l = near[:n] | near[2 * n : 3 * n]
     cut_r = near[n : 2 * n] | near[3 * n :]
     rows_total = 2 * (HALF_ROWS - SKIP_ROWS)
-    support_l = np.clip(edges.support_left / rows_total, 0.0, 1.0)
-    support_r = np.clip(edges.support_right / rows_total, 0.0, 1.0)
+    support_l = clamp(edges.support_left / rows_total, 0.0, 1.0)
+    support_r = clamp(edges.support_right / rows_total, 0.0, 1.0)
     conf_l = np.where(gap_l, support_l if method == "fit" else 1.0, ends.confidence_left)
     conf_r = np.where(gap_r, support_r if method == "fit" else 1.0, ends.confidence_right)
     flags = []

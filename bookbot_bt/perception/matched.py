@@ -24,7 +24,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from bookbot_bt.perception.order_stats import median
+from bookbot_bt.perception.order_stats import clamp, median
 from bookbot_bt.perception.seams import row_median
 
 FloatArray = NDArray[np.float64]
@@ -119,8 +119,8 @@ def prominence(
     """The response at ``rows`` (one per column of ``cols``) above the mean of its flanks
     FLANK_ROWS above and below (grey levels)."""
     height = response.shape[0]
-    up = np.clip(rows - FLANK_ROWS, 0, height - 1)
-    down = np.clip(rows + FLANK_ROWS, 0, height - 1)
+    up = clamp(rows - FLANK_ROWS, 0, height - 1)
+    down = clamp(rows + FLANK_ROWS, 0, height - 1)
     centre = response[rows, cols].astype(np.float64)
     flanks = 0.5 * (response[up, cols].astype(np.float64) + response[down, cols])
     out: FloatArray = centre - flanks
@@ -146,7 +146,7 @@ def stripe_snr(
         lo, hi = 0, height
     inside = (rows >= lo + FLANK_ROWS) & (rows < hi - FLANK_ROWS)
     diff = difference(laser[lo:hi], plain[lo:hi])
-    rows = np.clip(rows - lo, 0, hi - lo - 1)
+    rows = clamp(rows - lo, 0, hi - lo - 1)
     best = np.zeros(len(cols))
     for width in MATCH_WIDTHS:
         own, wide = matched_response(diff, width)

@@ -1,8 +1,8 @@
-"""The median by partition: ``np.median``'s result on finite (or infinite, never NaN)
-values at a fraction of its cost on the small arrays of the per-face steps.
+"""Order statistics and clamping at a fraction of numpy's call cost on small arrays.
 
-``np.median`` sorts through a general reduction machinery whose fixed cost (tens of
-microseconds a call) dominates on arrays of tens of values, and the pipeline takes
+The median by partition gives ``np.median``'s result on finite (or infinite, never NaN)
+values. ``np.median`` sorts through a general reduction machinery whose fixed cost (tens
+of microseconds a call) dominates on arrays of tens of values, and the pipeline takes
 hundreds of such medians per frame pair. One partition at the middle index (two for an
 even count, their mean as ``np.median`` takes it) gives the same value exactly.
 """
@@ -47,3 +47,10 @@ def median(values: Any, axis: int | None = None, *, keepdims: bool = False) -> A
         return out.reshape((1,) * ndim) if whole else out
     squeezed = np.squeeze(out, axis=axis)
     return squeezed[()] if squeezed.ndim == 0 else squeezed
+
+
+def clamp(values: Any, lo: Any, hi: Any) -> Any:
+    """``np.clip(values, lo, hi)`` (the same values and type, NaN kept) as two ufunc
+    calls: ``np.clip``'s dispatch costs several times theirs on the pipeline's small
+    arrays, and it is called about a hundred times per frame pair."""
+    return np.minimum(np.maximum(values, lo), hi)

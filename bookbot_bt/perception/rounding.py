@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bookbot_bt.perception.boundaries import Face
+from bookbot_bt.perception.order_stats import clamp
 
 FloatArray = NDArray[np.float64]
 
@@ -88,7 +89,7 @@ def _end_profiles(
     j = np.arange(END_POINTS)[None, :]
     valid = j < k[:, None]
     end = np.where(left, starts, stops - 1)
-    idx = np.clip(end[:, None] + np.where(left[:, None], j, -j), 0, len(points) - 1)
+    idx = clamp(end[:, None] + np.where(left[:, None], j, -j), 0, len(points) - 1)
     y = points[:, 1]
     s = np.abs(y[end][:, None] - y[idx])
     f = np.where(valid, resid[idx], 0.0)

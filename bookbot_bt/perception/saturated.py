@@ -14,6 +14,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from bookbot_bt.perception.order_stats import clamp
+
 FloatArray = NDArray[np.float64]
 
 #: A pixel at or above this level is saturated.
@@ -31,7 +33,7 @@ def saturated_centres(
     """Per column, the middle of the run of saturated rows that holds the estimated
     stripe row ``rows`` (or a row next to it); NaN where there is no run of SAT_RUN."""
     height = laser.shape[0]
-    start = np.clip(np.rint(rows).astype(np.intp), 0, height - 1)
+    start = clamp(np.rint(rows).astype(np.intp), 0, height - 1)
     reach = np.arange(SAT_REACH + 1)
     sat = laser >= FULL_SCALE
     out = np.full(len(cols), np.nan)
@@ -39,24 +41,24 @@ def saturated_centres(
     if not any_sat.any():
         return out
     for shift in (0, -1, 1, -2, 2):
-        seed = np.clip(start + shift, 0, height - 1)
+        seed = clamp(start + shift, 0, height - 1)
         todo = np.isnan(out) & any_sat & sat[seed, cols]
         if not todo.any():
             continue
         s, c = seed[todo], cols[todo]
-        up_rows = np.clip(s[None, :] - reach[:, None], 0, height - 1)
-        down_rows = np.clip(s[None, :] + reach[:, None], 0, height - 1)
+        up_rows = clamp(s[None, :] - reach[:, None], 0, height - 1)
+        down_rows = clamp(s[None, :] + reach[:, None], 0, height - 1)
         up = np.cumprod(sat[up_rows, c[None, :]], axis=0).sum(axis=0) - 1
         down = np.cumprod(sat[down_rows, c[None, :]], axis=0).sum(axis=0) - 1
         first, last = s - up, s + down
         run = last - first + 1
         # each end moves out by the share of full scale its unsaturated neighbour reaches
-        above = laser[np.clip(first - 1, 0, height - 1), c].astype(np.float64)
-        below = laser[np.clip(last + 1, 0, height - 1), c].astype(np.float64)
+        above = laser[clamp(first - 1, 0, height - 1), c].astype(np.float64)
+        below = laser[clamp(last + 1, 0, height - 1), c].astype(np.float64)
         floor = np.minimum(above, below)
         span = np.maximum(FULL_SCALE - floor, 1.0)
-        top = first - np.clip((above - floor) / span, 0.0, 1.0)
-        bottom = last + np.clip((below - floor) / span, 0.0, 1.0)
+        top = first - clamp((above - floor) / span, 0.0, 1.0)
+        bottom = last + clamp((below - floor) / span, 0.0, 1.0)
         centre = np.where(run >= SAT_RUN, 0.5 * (top + bottom), np.nan)
         out[np.nonzero(todo)[0]] = centre
     return out

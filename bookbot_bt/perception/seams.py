@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bookbot_bt.perception.boundaries import Face
-from bookbot_bt.perception.order_stats import median
+from bookbot_bt.perception.order_stats import clamp, median
 
 FloatArray = NDArray[np.float64]
 
@@ -201,7 +201,7 @@ def find_seams(
         z_s = step / sigma_s[t][:, None]
         on = np.isfinite(prof[:, w:-w]).sum(axis=0)
         lines = (z_v >= LINE_SIGMAS).sum(axis=0)
-        score = np.nansum(np.clip(z_v, -2.0, 8.0), axis=0)
+        score = np.nansum(clamp(z_v, -2.0, 8.0), axis=0)
         zmin = np.min(np.where(np.isfinite(z_v), z_v, np.inf), axis=0)
         zmed = median(np.where(np.isfinite(z_v), z_v, -np.inf), axis=0)
         steps = ((z_s >= STEP_SIGMAS).sum(axis=0) == on) | ((z_s <= -STEP_SIGMAS).sum(axis=0) == on)
@@ -232,7 +232,7 @@ def find_seams(
                 a, b, c = score[k - 1], score[k], score[k + 1]
                 den = a - 2 * b + c
                 if den < 0:
-                    col += float(np.clip(0.5 * (a - c) / den, -0.5, 0.5))
+                    col += float(clamp(0.5 * (a - c) / den, -0.5, 0.5))
             y_seam = float(np.interp(col, pc, py))
             split = face.start + int(np.searchsorted(-points[face.start : face.stop, 1], -y_seam))
             confidence = float(1.0 - math.exp(-evidence[k] / 20.0))

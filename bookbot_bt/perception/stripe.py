@@ -36,6 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bookbot_bt.perception.matched import BAND_MARGIN, faint_columns, stripe_snr
+from bookbot_bt.perception.order_stats import clamp
 from bookbot_bt.perception.saturated import saturated_centres
 
 ESTIMATORS = ("cog", "gauss", "parabola", "peak")
@@ -125,7 +126,7 @@ def _strongest_track(
     wide = cv2.boxFilter(signal, cv2.CV_16U, (TRACK_COLS, 5), normalize=False)
     centre = column_argmax(wide)
     reach = np.arange(-TRACK_ROWS, TRACK_ROWS + 1)
-    near = np.clip(centre[None, :] + reach[:, None], 0, height - 1)
+    near = clamp(centre[None, :] + reach[:, None], 0, height - 1)
     local = near[np.argmax(summed[near, cols[None, :]], axis=0), cols]
     keep = summed[local, cols] >= TRACK_SHARE * summed[own, cols]
     out: NDArray[np.intp] = np.where(keep, local, own)
@@ -151,13 +152,13 @@ def extract_stripe(
     # a wide or burnt-out stripe has a flat top: argmax finds its first row, so the
     # window moves to the middle of the run of rows near the top
     reach = np.arange(-PLATEAU_ROWS, PLATEAU_ROWS + 1)
-    near_rows = np.clip(peak_rows[None, :] + reach[:, None], 0, height - 1)
+    near_rows = clamp(peak_rows[None, :] + reach[:, None], 0, height - 1)
     top = summed[peak_rows, cols]
     flat = summed[near_rows, cols[None, :]] >= PLATEAU_SHARE * top[None, :]
     up = np.cumprod(flat[PLATEAU_ROWS::-1], axis=0).sum(axis=0) - 1
     down = np.cumprod(flat[PLATEAU_ROWS:], axis=0).sum(axis=0) - 1
-    peak_rows = np.clip(peak_rows + (down - up) // 2, 0, height - 1)
-    lo = np.clip(peak_rows - HALF_WINDOW, 0, height - 2 * HALF_WINDOW - 1)
+    peak_rows = clamp(peak_rows + (down - up) // 2, 0, height - 1)
+    lo = clamp(peak_rows - HALF_WINDOW, 0, height - 2 * HALF_WINDOW - 1)
     offsets = np.arange(2 * HALF_WINDOW + 1)
     idx = lo[None, :] + offsets[:, None]  # (window, width)
     laser_win = laser[idx, cols[None, :]]
@@ -184,8 +185,8 @@ def extract_stripe(
     else:
         # no laser-off frame: the cover's level beside the stripe in the same column
         flank = np.arange(HALF_WINDOW + 2, HALF_WINDOW + 6)
-        above = laser[np.clip(peak_rows[None, :] - flank[:, None], 0, height - 1), cols]
-        below = laser[np.clip(peak_rows[None, :] + flank[:, None], 0, height - 1), cols]
+        above = laser[clamp(peak_rows[None, :] - flank[:, None], 0, height - 1), cols]
+        below = laser[clamp(peak_rows[None, :] + flank[:, None], 0, height - 1), cols]
         # both sides must be darker than a stripe: a title's edge is not one
         background = np.maximum(above.mean(axis=0), below.mean(axis=0))
         diff = np.maximum(laser_win.astype(np.float64) - background[None, :], 0.0)
@@ -208,7 +209,7 @@ def extract_stripe(
         centre = (weight * offsets[:, None]).sum(axis=0) / np.maximum(total, 1e-9)
     else:
         k = np.argmax(win, axis=0)
-        k = np.clip(k, 1, 2 * HALF_WINDOW - 1)
+        k = clamp(k, 1, 2 * HALF_WINDOW - 1)
         j = np.arange(win.shape[1])
         left, mid, right = win[k - 1, j], win[k, j], win[k + 1, j]
         if estimator == "gauss":
@@ -219,7 +220,7 @@ def extract_stripe(
         else:
             with np.errstate(divide="ignore", invalid="ignore"):
                 shift = np.where(denom < -1e-9, 0.5 * (left - right) / denom, 0.0)
-            shift = np.clip(shift, -1.0, 1.0)
+            shift = clamp(shift, -1.0, 1.0)
         centre = k + shift
     rows = base + centre
     if estimator == "cog":

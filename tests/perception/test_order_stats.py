@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from bookbot_bt.perception.order_stats import median
+from bookbot_bt.perception.order_stats import clamp, median
 
 
 @pytest.mark.parametrize("shape", [(1,), (2,), (7,), (8,), (5, 9), (6, 10)])
@@ -32,3 +32,14 @@ def test_known_medians() -> None:
     assert np.array_equal(median(np.array([[1.0, 9.0], [5.0, 3.0]]), axis=0), [3.0, 6.0])
     with pytest.raises(ValueError):
         median(np.zeros(0))
+
+
+def test_clamp_matches_numpy_clip() -> None:
+    rng = np.random.default_rng(5)
+    values = rng.normal(size=50)
+    values[3] = np.nan
+    lo, hi = rng.normal(size=50) - 1.0, rng.normal(size=50) + 1.0
+    assert np.array_equal(clamp(values, lo, hi), np.clip(values, lo, hi), equal_nan=True)
+    ints = np.arange(-5, 15)
+    got = clamp(ints, 0, 9)
+    assert got.dtype == ints.dtype and np.array_equal(got, np.clip(ints, 0, 9))
