@@ -16,6 +16,7 @@ Two methods, both on the undistorted image and both converted to a physical lean
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -65,7 +66,9 @@ def _gather(grad: NDArray[np.float32], rows: FloatArray, cols: FloatArray) -> Fl
     return out
 
 
-def _gather_int(grad: NDArray[np.float32], r: NDArray[np.intp], c: NDArray[np.intp]) -> FloatArray:
+def _gather_int(
+    grad: NDArray[np.float32], r: NDArray[np.integer[Any]], c: NDArray[np.integer[Any]]
+) -> FloatArray:
     """Samples at integer pixels, clamped to the image."""
     h, w = grad.shape
     flat = clamp(r, 0, h - 1) * w + clamp(c, 0, w - 1)
@@ -115,6 +118,20 @@ def edge_signs(
     return out
 
 
+def _coarse_table() -> tuple[FloatArray, FloatArray, NDArray[np.int32]]:
+    """The coarse search's rows, slopes and integer column offsets (angle, offset, row)
+    from the rounded anchor; constant, built once."""
+    coarse_rows = _rows()[::3]
+    tan = np.tan(COARSE_ANGLES)
+    table = np.rint(
+        COARSE_OFFSETS[None, :, None] + tan[:, None, None] * coarse_rows[None, None, :]
+    ).astype(np.int32)
+    return coarse_rows, tan, table
+
+
+_COARSE = _coarse_table()
+
+
 def fit_edge_slopes(
     grad: NDArray[np.float32], cols: FloatArray, rows: FloatArray, signs: FloatArray
 ) -> EdgeFit:
@@ -132,16 +149,12 @@ def fit_edge_slopes(
     if n == 0:
         z = np.zeros(0)
         return EdgeFit(z, z.copy(), np.zeros(0, np.int64), z.copy())
-    coarse_rows = _rows()[::3]
-    tan = np.tan(COARSE_ANGLES)
-    # integer offsets (angle, offset, row) from the rounded anchor
-    table = np.rint(
-        COARSE_OFFSETS[None, :, None] + tan[:, None, None] * coarse_rows[None, None, :]
-    ).astype(np.intp)
-    base_c = np.rint(cols).astype(np.intp)
-    base_r = np.rint(rows).astype(np.intp)
+    coarse_rows, tan, table = _COARSE
+    # 32-bit pixel indices: the coarse search's arrays are its cost (edges x 3,720)
+    base_c = np.rint(cols).astype(np.int32)
+    base_r = np.rint(rows).astype(np.int32)
     c = base_c[:, None, None, None] + table[None]
-    r = base_r[:, None, None, None] + coarse_rows.astype(np.intp)[None, None, None, :]
+    r = base_r[:, None, None, None] + coarse_rows.astype(np.int32)[None, None, None, :]
     g = _gather_int(grad, r, c) * signs[:, None, None, None].astype(np.float32)
     score = np.maximum(g, 0.0).sum(axis=3).reshape(n, -1)
     best = np.argmax(score, axis=1)
