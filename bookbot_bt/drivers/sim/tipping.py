@@ -23,7 +23,7 @@ topples the thin one unless the neighbours beyond it (or the panel) hold.
 
 Friction between the covers (paper on paper) helps: at each contact it carries part of
 the pushing book's weight and presses the pushed book's near face down. Checked against
-MuJoCo's settling of generated rows (tests/sim/test_tipping.py's figures, docs/simulation.md).
+MuJoCo's settling of the generated rows (the figures are in docs/simulation.md).
 `bookbot_bt.drivers.sim.books` uses it so that no generated row is one that cannot stand,
 and `bookbot_bt.drivers.sim.settle` so that a book falling onto a prop that cannot hold it
 pushes that prop over too.
