@@ -90,7 +90,9 @@ class PhysicsArm(SimArm):
         super().__init__(cast(Any, world), start, rng)
         self.physics = world
         self.joint_waver = waver
-        self.offsets = np.zeros(len(self._names))
+        #: servo goal minus the reference: the waver's offsets plus the encoders' calibration
+        #: error (`PhysicsWorld.joint_offsets`), so the encoders read true angle less both
+        self.offsets = np.array(world.joint_offsets, dtype=np.float64)
         self.limits = np.array(world.arm_effort_n_m)
         self._saturated_s = np.zeros(len(self._names))
         self._unsettled_s = 0.0
@@ -120,7 +122,7 @@ class PhysicsArm(SimArm):
         """The servo goals for the step ending at ``t_s`` (the reference plus the waver)."""
         self.q = self.proposal(t_s, dt_s)
         self.qd = self._pending_qd.copy()  # the goal's own speed (its acceleration limit)
-        self.offsets = self.joint_waver.offsets(base, self.q, t_s)
+        self.offsets = self.joint_waver.offsets(base, self.q, t_s) + self.physics.joint_offsets
         out: FloatArray = self.q + self.offsets
         return out
 

@@ -29,6 +29,7 @@ from bookbot_bt.drivers.interfaces import Pose2D
 from bookbot_bt.drivers.sim.arm import Waver
 from bookbot_bt.drivers.sim.base import SimBase
 from bookbot_bt.drivers.sim.books import SimBook, board_books
+from bookbot_bt.drivers.sim.calibration import camera_error, offset_library
 from bookbot_bt.drivers.sim.common import WorldCommon
 from bookbot_bt.drivers.sim.geometry import FloatArray, frozen
 from bookbot_bt.drivers.sim.hand import HandModel, HandPoses
@@ -60,13 +61,24 @@ class PhysicsWorld(WorldCommon):
     ) -> None:
         from bookbot_bt.drivers.sim.camera import SimCamera, SimLaser
 
-        self.library = library
+        # The calibration errors, drawn as the geometric world draws them (the same stream,
+        # the same order): the robot is told `map`; the shelves stand where `library` says.
+        calibration = np.random.default_rng([settings.seed, 99])
+        self.map = library
+        self.library = library = offset_library(library, settings.shelf_offset_m, calibration)
         self.settings = settings
         self.robot = robot
         self.sensor = sensor
         self.now_s = 0.0
         seeds = np.random.SeedSequence(settings.seed).spawn(4)
         self.hand_model = HandModel(robot)
+        self.hand_model.camera_error = camera_error(
+            settings.camera_offset_m, settings.camera_rot, calibration
+        )
+        #: true joint angle minus what the encoders read (a calibration error), rad
+        self.joint_offsets = settings.joint_offset * calibration.uniform(
+            -1.0, 1.0, len(robot.arm_joint_names)
+        )
         self.books: dict[str, SimBook] = {}
         self.boards: dict[tuple[str, int], list[SimBook]] = {}
         for shelf in library.shelves.values():
