@@ -23,12 +23,14 @@ from tests.cli.conftest import bookbot_command
 EMULATOR_CONFIG = Path(__file__).resolve().parents[2] / "docs" / "robot-emulator.yaml"
 
 
-def wait_until_python_runs(pid: int, timeout_s: float = 30.0) -> None:
-    """Wait until the child's interpreter is up (it catches SIGINT, as CPython does first).
+def wait_until_bookbot_handles_sigterm(pid: int, timeout_s: float = 30.0) -> None:
+    """Wait until the child catches SIGTERM: `bookbot`'s entry point installs its handler
+    first thing (CPython itself leaves SIGTERM at the default).
 
-    Before that no program can obey a signal (the interpreter itself is still starting),
-    and on a loaded machine that can take longer than the delays below; the delays count
-    from here, so a SIGTERM still lands in bookbot's own start-up.
+    Before that no program can obey a signal (the interpreter is still starting and
+    importing; docs/cli.md: such a signal ends the process with 143), and on a loaded
+    machine that can take longer than the delays below; the delays count from here, so
+    the SIGTERM still lands in bookbot's own start-up.
     """
     status = Path(f"/proc/{pid}/status")
     if not status.exists():  # not Linux: fall back to the delay alone
@@ -36,10 +38,10 @@ def wait_until_python_runs(pid: int, timeout_s: float = 30.0) -> None:
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         for line in status.read_text().splitlines():
-            if line.startswith("SigCgt:") and int(line.split()[1], 16) >> (signal.SIGINT - 1) & 1:
+            if line.startswith("SigCgt:") and int(line.split()[1], 16) >> (signal.SIGTERM - 1) & 1:
                 return
         time.sleep(0.005)
-    raise AssertionError("the child's interpreter never started")
+    raise AssertionError("the child never installed its SIGTERM handler")
 
 
 @pytest.mark.parametrize("delay_s", [0.3, 1.0, 2.5])
@@ -52,7 +54,7 @@ def test_sigterm_during_start_up_ends_the_run_with_130(tmp_path: Path, delay_s: 
         cwd=tmp_path,
     )
     started_s = time.monotonic()
-    wait_until_python_runs(process.pid)
+    wait_until_bookbot_handles_sigterm(process.pid)
     time.sleep(max(0.0, delay_s - (time.monotonic() - started_s)))
     process.send_signal(signal.SIGTERM)
     sent_s = time.monotonic()
