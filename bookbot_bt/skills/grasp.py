@@ -5,8 +5,8 @@ from __future__ import annotations
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import EXECUTED_KEY, PLAN_KEY, ArmSkill
 from bookbot_bt.skills.support.books import ShelfBook
-from bookbot_bt.skills.support.causes import CAUSE_WRITES, REJECTED_KEY, fail, reject
-from bookbot_bt.skills.support.held import EXPECTED_KEY, held_mismatch
+from bookbot_bt.skills.support.causes import CAUSE_WRITES, REJECTED_KEY, fail
+from bookbot_bt.skills.support.held import EXPECTED_KEY, check_held
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
 
 
@@ -65,16 +65,8 @@ class Grasp(ArmSkill):
         if not gripper.holding():
             message = f"the fingers closed on nothing (width {width_m * 1e3:.1f} mm)"
             raise fail(self, "empty", message)
-        wrong = held_mismatch(
-            width_m,
-            book.thickness_m,
-            float(self.read(EXPECTED_KEY, 0.0) or 0.0),
-            tolerance_m=float(self.params["tolerance_m"]),
-            catalogue_tolerance_m=float(self.params["catalogue_tolerance_m"]),
-        )
+        wrong = check_held(self, book, width_m)
         if wrong:
-            if abs(width_m - book.thickness_m) <= float(self.params["tolerance_m"]):
-                reject(self, book)  # fingers and camera agree: that book is another one
             raise fail(self, "wrong_width", wrong)
         if self.read(PLAN_KEY) is not None:
             yield from self.run_phases(self.plan(), ["grasp"])

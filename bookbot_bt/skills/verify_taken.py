@@ -7,8 +7,8 @@ import numpy as np
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import WORK_WRITES
 from bookbot_bt.skills.support.books import ShelfBook, same_book, whole
-from bookbot_bt.skills.support.causes import CAUSE_WRITES, REJECTED_KEY, fail, reject
-from bookbot_bt.skills.support.held import EXPECTED_KEY, held_mismatch
+from bookbot_bt.skills.support.causes import CAUSE_WRITES, REJECTED_KEY, fail
+from bookbot_bt.skills.support.held import EXPECTED_KEY, check_held
 from bookbot_bt.skills.support.row import AROUND_KEY
 from bookbot_bt.skills.support.scan import ScanningSkill
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
@@ -116,16 +116,8 @@ class VerifyTaken(ScanningSkill):
             return
         if not gripper.holding():
             self._report("dropped", f"the gripper holds nothing (width {width_m * 1e3:.1f} mm)")
-        wrong = held_mismatch(
-            width_m,
-            book.thickness_m,
-            float(self.read(EXPECTED_KEY, 0.0) or 0.0),
-            tolerance_m=float(self.params["tolerance_m"]),
-            catalogue_tolerance_m=float(self.params["catalogue_tolerance_m"]),
-        )
+        wrong = check_held(self, book, width_m)
         if wrong:
-            if abs(width_m - book.thickness_m) <= float(self.params["tolerance_m"]):
-                reject(self, book)  # fingers and camera agree: that book is another one
             self._report("wrong_width", wrong)
         shelf = self.read("/shelf/id")
         board = self.read("/shelf/board")
