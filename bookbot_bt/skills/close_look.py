@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from collections.abc import Generator
+
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import WORK_WRITES
-from bookbot_bt.skills.support.books import ShelfBook, whole
+from bookbot_bt.skills.support.books import ShelfBook, fused, same_book, whole
 from bookbot_bt.skills.support.causes import CAUSE_WRITES, fail
 from bookbot_bt.skills.support.held import EXPECTED_KEY
 from bookbot_bt.skills.support.row import AROUND_KEY
@@ -43,6 +45,28 @@ class CloseLook(ScanningSkill):
                 low=0.0,
                 high=0.03,
                 description="a book matches the catalogue's thickness within this (plus 8 %)",
+            ),
+            "looks": Param(
+                int,
+                2,
+                low=1,
+                high=5,
+                description="views from in front of the target, ``spread_s`` apart; the"
+                " target's place is the mean of these and the scan's view",
+            ),
+            "spread_s": Param(
+                float,
+                1.0,
+                unit="s",
+                low=0.0,
+                high=5.0,
+                description="time between the looks (the hand's wavering averages out over"
+                " views seconds apart)",
+            ),
+            "fuse": Param(
+                bool,
+                True,
+                description="plan from the mean of the views (false: from this look's alone)",
             ),
             "keep_scan": Param(
                 bool,
@@ -107,10 +131,45 @@ class CloseLook(ScanningSkill):
                 )
         else:
             chosen = max(here, key=lambda b: b.overlap_m(target))
+        again: list[ShelfBook] = []
+        scan: list[ShelfBook] = []
+        measured = chosen
+        if bool(self.params["fuse"]):
+            again = yield from self._again(str(shelf), int(board), target.y_center_m, chosen)
+            scan = [target] if self._same(target, chosen) else []
+            chosen = fused(chosen, [*again, *scan])
         self.write("/target/book", chosen)
         # the row as this look saw it, for verify_taken to compare with after the extraction
         self.write(AROUND_KEY, tuple(sorted(whole(shot.books), key=lambda b: -b.y_center_m)))
         shift_mm = (chosen.y_center_m - target.y_center_m) * 1e3
+        mean_mm = (chosen.y_center_m - measured.y_center_m) * 1e3
         self.feedback_message = (
-            f"target {chosen.describe()} ({shift_mm:+.1f} mm from the scan's){note}"
+            f"target {chosen.describe()} ({shift_mm:+.1f} mm from the scan's; the mean of"
+            f" {1 + len(again) + len(scan)} views, {mean_mm:+.1f} mm from this look's){note}"
         )
+
+    def _same(self, a: ShelfBook, b: ShelfBook) -> bool:
+        """Whether two observations are of one book: their spans overlap by half and their
+        thicknesses agree within ``thickness_slack_m``."""
+        slack = float(self.params["thickness_slack_m"])
+        return same_book(a, b) and abs(a.thickness_m - b.thickness_m) <= slack
+
+    def _again(
+        self, shelf: str, board: int, y_m: float, chosen: ShelfBook
+    ) -> Generator[None, None, list[ShelfBook]]:
+        """The target in ``looks - 1`` more views from here, ``spread_s`` apart (a view
+        that sees it split or merged gives nothing)."""
+        out: list[ShelfBook] = []
+        for _ in range(int(self.params["looks"]) - 1):
+            yield from self.wait_s(float(self.params["spread_s"]))
+            shot = yield from self.look(
+                shelf,
+                board,
+                y_m,
+                float(self.params["distance_m"]),
+                float(self.params["settle_s"]),
+            )
+            same = [b for b in shot.books if not b.partial and self._same(b, chosen)]
+            if same:
+                out.append(max(same, key=lambda b: b.overlap_m(chosen)))
+        return out

@@ -6,21 +6,28 @@ import numpy as np
 
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import WORK_WRITES
-from bookbot_bt.skills.support.books import ShelfBook, same_book, whole
+from bookbot_bt.skills.support.balance import balance, visible_m
+from bookbot_bt.skills.support.books import ShelfBook, View, same_book, whole
 from bookbot_bt.skills.support.causes import CAUSE_WRITES, REJECTED_KEY, fail
+from bookbot_bt.skills.support.context import sensor_model
 from bookbot_bt.skills.support.held import EXPECTED_KEY, check_held
 from bookbot_bt.skills.support.row import AROUND_KEY
 from bookbot_bt.skills.support.scan import ScanningSkill
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
+
+#: The two views' common span is taken this much narrower on each side (m).
+SEEN_MARGIN_M = 0.01
 
 
 class VerifyTaken(ScanningSkill):
     """The check the paper's conclusion asks for, after the extraction.
 
     SUCCESS only if (1) the gripper holds an object whose width is the target's
-    thickness within ``tolerance_m``, and (2) a new view of the place where the book
+    thickness within ``tolerance_m``, (2) a new view of the place where the book
     stood finds no book there of that thickness (it is not still on the shelf, pushed
-    or left standing while a neighbour came out).
+    or left standing while a neighbour came out), and (3) with ``balance``, no more
+    thickness left the books around the target than the fingers hold (no second book
+    came out stuck to it: `bookbot_bt.skills.support.balance`).
     """
 
     spec = SkillSpec(
@@ -49,6 +56,28 @@ class VerifyTaken(ScanningSkill):
                 False,
                 description="also check that the target's neighbours still stand (a stack);"
                 " off: books that tip over when the target leaves look like a stack",
+            ),
+            "balance": Param(
+                bool,
+                True,
+                description="also weigh the row: the thickness that left the books around the"
+                " target beyond the width held is a second book (a stack)",
+            ),
+            "stack_share": Param(
+                float,
+                0.6,
+                low=0.1,
+                high=1.0,
+                description="a stack: more than this share of the thinner neighbour left"
+                " beyond the width held",
+            ),
+            "stack_least_m": Param(
+                float,
+                0.005,
+                unit="m",
+                low=0.0,
+                high=0.05,
+                description="... and at least this much",
             ),
             "upright_rad": Param(
                 float,
@@ -142,9 +171,38 @@ class VerifyTaken(ScanningSkill):
                     "still_there", f"the book is still on the shelf ({still[0].describe()})"
                 )
             around = tuple(self.read(AROUND_KEY, ()) or ())
+            if len(around) >= 2 and bool(self.params["balance"]):
+                self._weigh(shot.books, shot.view, book, around, width_m)
             if len(around) >= 2 and bool(self.params["neighbours"]):
                 self._check_around(shot.books, book, around, width_m)
         self._done(book, width_m, f"holding {width_m * 1e3:.1f} mm; the place is empty")
+
+    def _weigh(
+        self,
+        seen: tuple[ShelfBook, ...],
+        view: View,
+        book: ShelfBook,
+        around: tuple[ShelfBook, ...],
+        width_m: float,
+    ) -> None:
+        """The thickness balance of the books around the target (skills.support.balance):
+        the attempt fails when more left the row than the fingers hold."""
+        sensor = sensor_model(self.config)
+        fx, width_px = float(sensor.camera_matrix[0, 0]), int(sensor.image_size[0])
+        depth = float(book.pose.spine_x)
+        a = visible_m(around[0].view, depth, fx, width_px)
+        b = visible_m(view, depth, fx, width_px)
+        span = (max(a[0], b[0]) + SEEN_MARGIN_M, min(a[1], b[1]) - SEEN_MARGIN_M)
+        weighed = balance(around, seen, book, width_m, span)
+        if weighed is None:
+            return
+        if weighed.stack(float(self.params["stack_share"]), float(self.params["stack_least_m"])):
+            self._report(
+                "wrong_width",
+                f"{weighed.unheld_m * 1e3:.0f} mm of books left the row beyond the"
+                f" {width_m * 1e3:.1f} mm held ({weighed.before_m * 1e3:.0f} mm stood around"
+                f" the target, {weighed.after_m * 1e3:.0f} mm stand now): two books were taken",
+            )
 
     def _check_around(
         self,

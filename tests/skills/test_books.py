@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from bookbot_bt.drivers.interfaces import Pose2D
 from bookbot_bt.perception.pose import BookPose
@@ -61,3 +62,30 @@ def test_a_whole_view_of_a_cut_book_replaces_the_partial_one() -> None:
     books = merge((), seen(a, (140, 130), partial=True))
     books = merge(books, seen(b, (140, 110)))
     assert spans(books) == [(140, 110)] and not books[0].partial
+
+
+def test_a_shifted_book_is_planned_at_its_new_place() -> None:
+    """Moving a book moves its view with it, so the camera-frame pose and the view's
+    camera pose put it at the new place in the world."""
+    from bookbot_bt.skills.support.books import shifted
+
+    (book,) = seen(view_at(0.0), (40, 10))
+    moved = shifted(book, 0.004, 0.002)
+    assert moved.y_center_m == pytest.approx(book.y_center_m + 0.004)
+    assert moved.spine_x_m == pytest.approx(book.spine_x_m + 0.002)
+    again = to_shelf(moved.pose, moved.view)
+    assert again.y_center_m == pytest.approx(moved.y_center_m)
+    T_world_shelf = book.view.T_world_camera @ np.linalg.inv(book.view.T_shelf_camera)
+    T_world_shelf_moved = moved.view.T_world_camera @ np.linalg.inv(moved.view.T_shelf_camera)
+    assert np.allclose(T_world_shelf, T_world_shelf_moved)
+
+
+def test_a_fused_book_stands_at_the_mean_of_its_views() -> None:
+    """Views displaced by the hand's wavering (+3 mm, -2 mm, +2 mm) average out."""
+    from bookbot_bt.skills.support.books import fused
+
+    views = [seen(view_at(0.0), (40 + d, 10 + d))[0] for d in (3.0, -2.0, 2.0)]
+    book = fused(views[0], views[1:])
+    assert book.y_center_m * 1e3 == pytest.approx(25.0 + 1.0)
+    assert book.thickness_m == pytest.approx(views[0].thickness_m)
+    assert fused(views[0], []).y_center_m == pytest.approx(views[0].y_center_m)

@@ -17,9 +17,11 @@ from bookbot_bt.skills.release import Release
 from bookbot_bt.skills.return_book import ReturnBook
 from bookbot_bt.skills.scan_shelf import ScanShelf
 from bookbot_bt.skills.support.books import ShelfBook
-from bookbot_bt.skills.swing_down import SwingDown
+from bookbot_bt.skills.support.planner import ArmPlan
+from bookbot_bt.skills.swing_down import FREE_READINGS, SwingDown
 from bookbot_bt.skills.verify_taken import VerifyTaken
 from tests.skills.rig import Book, Rig, Status, blackboard, put, shelf_of
+from tests.skills.stubs import ARM_JOINTS
 
 # Five books around shelf y 0; the middle one (index 2) is 30 mm thick.
 SPANS = [(110, 75), (70, 35), (15, -15), (-20, -52), (-57, -90)]
@@ -49,7 +51,7 @@ def aligned(rig: Rig) -> None:
 
 def down(rig: Rig) -> None:
     aligned(rig)
-    assert rig.run(rig.tree(SwingDown("swing", {}))) == [Status.RUNNING, Status.SUCCESS]
+    assert rig.run(rig.tree(SwingDown("swing", {})))[-1] == Status.SUCCESS
 
 
 # -- align_hand -----------------------------------------------------------------------
@@ -127,7 +129,10 @@ def test_open_preempted_stops_the_gripper(rig: Rig, target: ShelfBook) -> None:
 
 def test_swing_down_runs_its_phase(rig: Rig, target: ShelfBook) -> None:
     aligned(rig)
-    assert rig.run(rig.tree(SwingDown("swing", {}))) == [Status.RUNNING, Status.SUCCESS]
+    statuses = rig.run(rig.tree(SwingDown("swing", {})))
+    # a few ticks at rest first (the joints' free loads), then the swing
+    assert statuses[-1] == Status.SUCCESS
+    assert set(statuses[:-1]) == {Status.RUNNING}
     assert blackboard("/plan/executed") == ["approach", "swing_down"]
     assert np.allclose(follows(rig)[-1].positions[-1], 0.2)
 
@@ -140,7 +145,7 @@ def test_swing_down_fails_when_the_arm_does(rig: Rig, target: ShelfBook) -> None
     aligned(rig)
     rig.arm.script.next = [RUNNING, failed("finger hit a book")]
     root = rig.tree(SwingDown("swing", {}))
-    assert rig.run(root) == [Status.RUNNING, Status.FAILURE]
+    assert rig.run(root)[-1] == Status.FAILURE
     assert "finger hit a book" in root.children[0].feedback_message
 
 
@@ -148,7 +153,8 @@ def test_swing_down_stops_when_a_finger_presses_on_a_book(rig: Rig, target: Shel
     aligned(rig)
     rig.arm.script.next = [RUNNING]  # the goal never fails by itself (no overload yet)
     rig.arm.loads = np.array([0.0, 0.9, 0.0, 0.0, 0.0, 0.0])  # type: ignore[attr-defined]
-    root = rig.tree(SwingDown("swing", {"max_error_rad": 1.0}))  # the loads alone decide
+    # the loads alone decide (the still-joint watch off: the loads are there at rest too)
+    root = rig.tree(SwingDown("swing", {"max_error_rad": 1.0, "touch_load": 0.0}))
     statuses = rig.run(root)
     assert statuses == [Status.RUNNING, Status.FAILURE]  # stopped on the second tick pressing
     assert rig.arm.script.stopped == 1
@@ -159,18 +165,45 @@ def test_swing_down_stops_when_a_finger_presses_on_a_book(rig: Rig, target: Shel
 def test_swing_down_stops_when_a_joint_falls_behind_the_plan(rig: Rig, target: ShelfBook) -> None:
     aligned(rig)
     rig.arm.script.next = [RUNNING]  # the stub arm stays where it is: the plan runs away
-    root = rig.tree(SwingDown("swing", {"max_error_rad": 0.01}))
+    root = rig.tree(SwingDown("swing", {"max_error_rad": 0.01, "touch_load": 0.0}))
     assert rig.run(root)[-1] == Status.FAILURE
     assert rig.arm.script.stopped == 1
     assert blackboard("/fetch/cause") == "stall"
     assert "behind the plan" in root.children[0].feedback_message
 
 
+def test_swing_down_feels_a_press_on_a_joint_the_plan_holds_still(
+    rig: Rig, target: ShelfBook
+) -> None:
+    """Only joint 6 swings; joint 2 starts to feel 0.15 of its torque mid-swing."""
+    aligned(rig)
+    q = np.array(rig.arm.joint_positions(), dtype=float)
+    end = q.copy()
+    end[5] += 1.0
+    swing = JointTrajectory(ARM_JOINTS, np.array([0.0, 2.0]), np.stack([q, end]))
+    put("/plan/extraction", ArmPlan({"swing_down": swing}, 0.03, np.eye(4)))
+    rig.arm.script.next = [RUNNING]
+    root = rig.tree(SwingDown("swing", {"max_error_rad": 10.0}))
+    statuses = []
+    for tick in range(60):
+        if tick == 20:
+            rig.arm.loads = np.array([0.0, 0.15, 0.0, 0.0, 0.0, 0.0])  # type: ignore[attr-defined]
+        statuses.append(rig.tick(root))
+        if statuses[-1] != Status.RUNNING:
+            break
+    assert statuses[-1] == Status.FAILURE
+    assert 20 < len(statuses) <= 28  # felt within the window's readings
+    assert blackboard("/fetch/cause") == "stall"
+    assert "j2" in root.children[0].feedback_message
+    assert rig.arm.script.stopped == 1
+
+
 def test_swing_down_preempted_stops_the_arm(rig: Rig, target: ShelfBook) -> None:
     aligned(rig)
     rig.arm.script.next = [RUNNING]
     root = rig.tree(SwingDown("swing", {}))
-    assert rig.tick(root) == Status.RUNNING
+    for _ in range(FREE_READINGS + 1):  # the free loads read, then the swing started
+        assert rig.tick(root) == Status.RUNNING
     root.stop(Status.INVALID)
     assert rig.arm.script.stopped == 1
 

@@ -106,6 +106,10 @@ class SimArm(Arm):
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.blocked_since: float | None = None
         self._load = np.zeros(len(self._names))  # the readings' lagging truth
+        #: the servos' rated torques (the robot description's effort limits), N m
+        self.effort_n_m = np.asarray(robot.model.effortLimit, dtype=np.float64)[indices]
+        #: the torques the joints hold against the books pressing on the fingers, N m
+        self.contact_n_m = np.zeros(len(self._names))
         self._pending_qd = np.zeros(len(self._names))
 
     @property
@@ -257,10 +261,13 @@ class SimArm(Arm):
             )
 
     def _track_load(self, t_s: float, dt_s: float) -> None:
-        """The servos' loads (torque from the position error), read through a lag."""
+        """The servos' loads, read through a lag: the torque from the position error, and
+        the torque that holds the fingers against the books they push (``contact_n_m``,
+        set by the world each step), over the servo's rated torque."""
         ref = self.reference(t_s)
         error = (ref - self.q) if ref is not None else np.zeros(len(self._names))
-        true = np.clip(error / FULL_LOAD_RAD, -1.0, 1.0)
+        pressing = self.contact_n_m / np.maximum(self.effort_n_m, 1e-9)
+        true = np.clip(error / FULL_LOAD_RAD + pressing, -1.0, 1.0)
         lag = self.world.settings.load_delay_s
         k = 1.0 if lag <= 0 else min(1.0, dt_s / lag)
         self._load = self._load + k * (true - self._load)

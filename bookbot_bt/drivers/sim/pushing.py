@@ -17,6 +17,7 @@ from bookbot_bt.drivers.sim.books import Place, SimBook
 from bookbot_bt.drivers.sim.contact import Push, choose_push, inside, overlap_y, tilted
 from bookbot_bt.drivers.sim.geometry import FloatArray, lean_of
 from bookbot_bt.drivers.sim.hand import HandPoses
+from bookbot_bt.drivers.sim.reaction import Reaction, back_press_n, push_force_shelf
 from bookbot_bt.library import Shelf
 
 if TYPE_CHECKING:
@@ -37,9 +38,14 @@ class Pushing:
 
     def __init__(self, world: SimWorld) -> None:
         self.world = world
+        #: the forces the books pressed on the plates with in the last step resolved
+        self.reactions: list[Reaction] = []
+        self._chain_n = 0.0
 
     def resolve(self, hand: HandPoses) -> str:
-        """Let books give way to the plates at ``hand``; a reason when something cannot."""
+        """Let books give way to the plates at ``hand``; a reason when something cannot.
+        The forces it took are left in ``reactions`` (`bookbot_bt.drivers.sim.reaction`)."""
+        self.reactions = []
         where = self.world.workplace(self.world.tips(hand))
         if where is None:
             return ""
@@ -66,6 +72,8 @@ class Pushing:
         ]
         if not books:
             return ""
+        pressed: dict[tuple[str, str], Reaction] = {}
+        R_world_shelf = T_world_shelf[:3, :3]
         for _ in range(MAX_PUSH_ROUNDS):
             moved = False
             for plate in (left, right):
@@ -80,9 +88,23 @@ class Pushing:
                         tilt_m=self.world.settings.tilt_m,
                         shelf_depth_m=shelf.depth_m,
                     )
+                    point = book.T_shelf_book @ np.append(local.mean(axis=0), 1.0)
+                    self._chain_n = 0.0
                     reason = self._apply(push, book, shelf, board)
                     if reason:
                         return f"{plate.name}: {reason}"
+                    force = push_force_shelf(
+                        push.kind,
+                        push.amount,
+                        book,
+                        board_friction=self.world.settings.board_friction,
+                        friction=self.world.settings.friction,
+                        chain_n=self._chain_n,
+                    )
+                    pressed[(plate.name, book.id)] = Reaction(
+                        plate.name, (T_world_shelf @ point)[:3], R_world_shelf @ force
+                    )
+                    self.reactions = list(pressed.values())
                     moved = True
             if not moved:
                 return ""
@@ -91,6 +113,14 @@ class Pushing:
     def _apply(self, push: Push, book: SimBook, shelf: Shelf, board: int) -> str:
         if push.kind == "stall":
             return str(push.reason)
+        if push.kind == "back":
+            settings = self.world.settings
+            press_n = back_press_n(book, settings.friction, settings.board_friction)
+            if press_n > settings.push_force_n:
+                return (
+                    f"stalled on book {book.id} (on its top: dragging it back takes pressing"
+                    f" {press_n:.1f} N, more than {settings.push_force_n:.1f} N)"
+                )
         before = book.T_shelf_book
         if push.kind == "aside":
             reason = self._slide(book, push.amount, shelf)
@@ -155,6 +185,7 @@ class Pushing:
         edge = pusher.section()[:, 0]
         settings = self.world.settings
         load_n = sum(settings.board_friction * b.mass_kg * GRAVITY for b in sliding)
+        self._chain_n = load_n
         reason = ""
         if edge.max() > shelf.length_m / 2 + 1e-6 or edge.min() < -shelf.length_m / 2 - 1e-6:
             reason = f"stalled on book {book.id} (the row is pressed against the side panel)"

@@ -28,6 +28,7 @@ from bookbot_bt.drivers.sim.gripper import SimGripper
 from bookbot_bt.drivers.sim.hand import HandModel, HandPoses
 from bookbot_bt.drivers.sim.holding import Holding
 from bookbot_bt.drivers.sim.pushing import Pushing
+from bookbot_bt.drivers.sim.reaction import joint_torques
 from bookbot_bt.drivers.sim.settings import SimSettings
 from bookbot_bt.drivers.sim.truth import BookTruth, WorldTruth, book_truth
 from bookbot_bt.library import LibraryMap, Shelf
@@ -133,6 +134,12 @@ class SimWorld(WorldCommon):
         opening = self.gripper.opening_m
         hand = self._poses(proposal, opening, t)
         blocked = self.pushing.resolve(hand)
+        reactions = self.pushing.reactions
+        self.arm.contact_n_m = (
+            joint_torques(self.robot, hand.q, reactions)
+            if reactions and not blocked
+            else np.zeros(len(self.arm.joint_names))
+        )
         if blocked:
             if self.arm.status().running:
                 if self.arm.blocked_since is None:

@@ -183,3 +183,40 @@ def merge(books: Sequence[ShelfBook], new: Sequence[ShelfBook]) -> tuple[ShelfBo
 def whole(books: Sequence[ShelfBook]) -> tuple[ShelfBook, ...]:
     """The books seen whole at least once, left to right."""
     return tuple(book for book in books if not book.partial)
+
+
+def shifted(book: ShelfBook, dy_m: float, dx_m: float = 0.0) -> ShelfBook:
+    """``book`` moved by ``dy_m`` along the shelf and ``dx_m`` into it, its observation
+    kept: the view is moved by the same amount in the shelf frame, so that a plan made
+    from the camera-frame pose and the view's camera pose puts the book at the new place."""
+    move = np.eye(4)
+    move[0, 3], move[1, 3] = dx_m, dy_m
+    view = book.view
+    T_world_shelf = view.T_world_camera @ np.linalg.inv(view.T_shelf_camera)
+    T_shelf_camera = move @ view.T_shelf_camera
+    moved = replace(
+        view, T_shelf_camera=T_shelf_camera, T_world_camera=T_world_shelf @ T_shelf_camera
+    )
+    return replace(
+        book,
+        y_left_m=book.y_left_m + dy_m,
+        y_right_m=book.y_right_m + dy_m,
+        spine_x_m=book.spine_x_m + dx_m,
+        view=moved,
+    )
+
+
+def fused(book: ShelfBook, others: Sequence[ShelfBook]) -> ShelfBook:
+    """``book`` at the mean place of its observations (``book`` and ``others``, views of
+    the same book taken at other times).
+
+    Each view is taken by the hand camera and placed in the shelf frame with the arm's
+    encoders, which do not see the hand's slow wavering: a view taken when the hand was
+    displaced by w sees the book displaced by -w. The wavering is a zero-mean oscillation
+    of a few seconds' period, so views spread over seconds average it out, where one view
+    keeps the displacement of its instant (which a second or two later is as likely of
+    the other sign: docs/skills.md, "Where the fingers go")."""
+    views = [book, *others]
+    dy = float(np.mean([b.y_center_m for b in views])) - book.y_center_m
+    dx = float(np.mean([b.spine_x_m for b in views])) - book.spine_x_m
+    return shifted(book, dy, dx)

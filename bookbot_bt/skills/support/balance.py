@@ -1,0 +1,145 @@
+"""How much book left the shelf: the thickness balance of the row around the target.
+
+The fingers measure the book they squeeze; a second book stuck to its cover comes out
+unmeasured (a stack). The shelf shows it: the books around the target, seen just before
+the extraction, held so much thickness between their outer edges; seen again after it,
+they hold that less what left. Thicknesses are summed, not spans or counts, because that
+is what survives the ways a shelf and a camera change a row:
+
+- a neighbour that loses its prop leans or falls into the gap: it is seen elsewhere in
+  the window, leaning, and its thickness (width times the cosine of its lean) is the same;
+- a spine split in two by its decoration, or two touching spines seen as one, sum to the
+  same thickness;
+- a finger that pushed a neighbour aside moves it within the window, which reaches
+  ``REACH_M`` beyond the outer books (each book counts by the share of its span in it).
+
+So the thickness that left is the sum before less the sum after; less the width the
+fingers hold, it is what came out unheld, and more than ``share`` of the thinner
+neighbour's thickness (at least ``least_m``) is a second book. Only books that both views
+saw whole count, within the part of the shelf both views take in; the two views, taken
+seconds apart by a wavering hand, are registered by the median shift of the books that
+match (the target's nearest neighbours left out: they are the ones that move).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from bookbot_bt.skills.support.books import ShelfBook, View
+
+#: Books counted on each side of the target.
+SIDE_BOOKS = 2
+#: The window reaches this far beyond its outer books (a finger pushes a neighbour aside
+#: by up to about this much); a book counts by the share of its span within the window (m).
+REACH_M = 0.012
+
+
+@dataclass(frozen=True)
+class Balance:
+    """The thickness balance of the window around the target.
+
+    Attributes:
+        before_m, after_m: the thickness seen in the window before and after (m).
+        held_m: the width the fingers hold.
+        unheld_m: what left the window beyond that (m; about 0 when one book came out).
+        partner_m: the thinner of the target's two neighbours in the window (m).
+        books: how many books the window held before (the target's included).
+    """
+
+    before_m: float
+    after_m: float
+    held_m: float
+    unheld_m: float
+    partner_m: float
+    books: int
+
+    def stack(self, share: float, least_m: float) -> bool:
+        """Whether a second book left with the target."""
+        if self.books < 2:
+            return False
+        return self.unheld_m > max(share * self.partner_m, least_m)
+
+
+def visible_m(view: View, depth_m: float, fx: float, width_px: int) -> tuple[float, float]:
+    """The span of shelf y a view takes in at ``depth_m`` from the camera (low, high)."""
+    half = depth_m * (0.5 * width_px) / fx
+    ends = [view.T_shelf_camera @ np.array([depth_m, side * half, 0.0, 1.0]) for side in (-1, 1)]
+    ys = sorted(float(p[1]) for p in ends)
+    return ys[0], ys[1]
+
+
+def shift_m(before: Sequence[ShelfBook], after: Sequence[ShelfBook], skip: set[int]) -> float:
+    """The median shift of the later view against the earlier (m), from the books of about
+    the same thickness within 20 mm of where they stood (those at ``skip`` left out)."""
+    moves = []
+    for i, pre in enumerate(before):
+        if i in skip:
+            continue
+        near = [
+            p
+            for p in after
+            if abs(p.thickness_m - pre.thickness_m) <= 0.003 + 0.05 * pre.thickness_m
+            and abs(p.y_center_m - pre.y_center_m) < 0.02
+        ]
+        if near:
+            nearest = min(near, key=lambda p: abs(p.y_center_m - pre.y_center_m))
+            moves.append(nearest.y_center_m - pre.y_center_m)
+    return float(np.median(moves)) if moves else 0.0
+
+
+def balance(
+    before: Sequence[ShelfBook],
+    after: Sequence[ShelfBook],
+    target: ShelfBook,
+    held_m: float,
+    seen: tuple[float, float],
+) -> Balance | None:
+    """The balance of the window around ``target`` (None when the views share too little).
+
+    ``before``: the books seen whole around the target before the extraction; ``after``:
+    the books seen at its place after it; ``seen``: the span of shelf y both views take
+    in (a book must lie wholly within it to count).
+    """
+    rows = sorted(before, key=lambda b: -b.y_center_m)
+    if not rows:
+        return None
+    t = min(range(len(rows)), key=lambda i: abs(rows[i].y_center_m - target.y_center_m))
+    low, high = seen
+
+    def inside(book: ShelfBook) -> bool:
+        return low <= book.y_right_m and book.y_left_m <= high
+
+    window = [rows[t]]
+    partners = []
+    for step in (-1, 1):
+        for k in range(1, SIDE_BOOKS + 1):
+            i = t + step * k
+            if not 0 <= i < len(rows) or not inside(rows[i]):
+                break
+            window.append(rows[i])
+            if k == 1:
+                partners.append(rows[i].thickness_m)
+    if not partners:
+        return None
+    offset = shift_m(rows, [b for b in after if not b.partial], {t - 1, t, t + 1})
+    w_low = max(min(b.y_right_m for b in window) - REACH_M, low)
+    w_high = min(max(b.y_left_m for b in window) + REACH_M, high)
+
+    def share_m(book: ShelfBook, shift: float) -> float:
+        """The thickness of ``book`` within the window, by the share of its span in it."""
+        inside_m = min(book.y_left_m - shift, w_high) - max(book.y_right_m - shift, w_low)
+        return book.thickness_m * max(0.0, inside_m) / max(book.width_m, 1e-6)
+
+    before_m = sum(share_m(b, 0.0) for b in rows)
+    after_m = sum(share_m(b, offset) for b in after if not b.partial)
+    return Balance(
+        before_m=before_m,
+        after_m=after_m,
+        held_m=held_m,
+        unheld_m=before_m - after_m - held_m,
+        partner_m=min(partners),
+        books=len(window),
+    )

@@ -1,0 +1,87 @@
+"""The row's thickness balance: a second book that left with the target shows in it."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from bookbot_bt.drivers.interfaces import Pose2D
+from bookbot_bt.perception.pose import BookPose
+from bookbot_bt.skills.support.balance import balance, visible_m
+from bookbot_bt.skills.support.books import ShelfBook, View, to_shelf
+
+
+def view_at(y_m: float) -> View:
+    T = np.eye(4)
+    T[:3, 3] = (-0.25, y_m, 0.1)
+    return View(T, T, Pose2D(0.0, 0.0, 0.0), np.zeros(6), y_m, 0.0)
+
+
+def book(view: View, left_mm: float, right_mm: float, lean_deg: float = 0.0) -> ShelfBook:
+    y_l, y_r = left_mm / 1e3 - view.y_m, right_mm / 1e3 - view.y_m
+    lean = math.radians(lean_deg)
+    return to_shelf(BookPose(y_l, y_r, 0.25, lean, (y_l - y_r) * math.cos(lean)), view)
+
+
+#: A row around a 20 mm target at y 0: two books each side.
+ROW = [(80, 45), (44, 11), (10, -10), (-11, -21), (-22, -60)]
+SEEN = (-0.12, 0.12)
+
+
+def before() -> list[ShelfBook]:
+    v = view_at(0.0)
+    return [book(v, *span) for span in ROW]
+
+
+def weigh(after: list[ShelfBook], held_mm: float = 20.0) -> float:
+    rows = before()
+    out = balance(rows, after, rows[2], held_mm / 1e3, SEEN)
+    assert out is not None
+    assert out.books == 5 and out.partner_m == pytest.approx(0.010)
+    return out.unheld_m * 1e3
+
+
+def test_the_target_alone_taken_balances() -> None:
+    v = view_at(0.002)  # the hand wavered by 2 mm between the views
+    after = [book(v, left + 2, right + 2) for left, right in (ROW[0], ROW[1], ROW[3], ROW[4])]
+    assert weigh(after) == pytest.approx(0.0, abs=0.5)
+
+
+def test_a_neighbour_gone_with_the_target_is_a_stack() -> None:
+    v = view_at(0.0)
+    after = [book(v, *span) for span in (ROW[0], ROW[1], ROW[4])]
+    unheld = weigh(after)
+    assert unheld == pytest.approx(10.0, abs=0.5)
+    rows = before()
+    out = balance(rows, after, rows[2], 0.020, SEEN)
+    assert out is not None and out.stack(0.7, 0.005)
+
+
+def test_a_neighbour_fallen_into_the_gap_is_no_stack() -> None:
+    """The 33 mm neighbour lost its prop and leans 25 degrees into the gap: wider at the
+    laser's line, and nearer; its thickness is the same."""
+    v = view_at(0.0)
+    width = 33.0 / math.cos(math.radians(25.0))
+    after = [book(v, *ROW[0]), book(v, 30, 30 - width, -25.0), book(v, *ROW[3]), book(v, *ROW[4])]
+    assert weigh(after) == pytest.approx(0.0, abs=0.5)
+
+
+def test_a_spine_seen_split_is_no_stack() -> None:
+    v = view_at(0.0)
+    after = [book(v, 80, 62), book(v, 62, 45), book(v, *ROW[1]), book(v, *ROW[3]), book(v, *ROW[4])]
+    rows = before()
+    out = balance(rows, after, rows[2], 0.020, SEEN)
+    assert out is not None and not out.stack(0.7, 0.005)
+
+
+def test_books_outside_both_views_are_not_weighed() -> None:
+    rows = before()
+    out = balance(rows, [], rows[2], 0.020, (-0.015, 0.015))
+    assert out is None  # only the target lies wholly within: nothing to weigh it against
+
+
+def test_a_view_takes_in_its_field_at_the_spines() -> None:
+    low, high = visible_m(view_at(0.1), 0.25, 500.0, 500)
+    assert low == pytest.approx(0.1 - 0.125) and high == pytest.approx(0.1 + 0.125)
