@@ -21,14 +21,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from bookbot_bt.perception.order_stats import clamp, median
+from bookbot_bt.perception.edge_lines import COARSE_ANGLES as COARSE_ANGLES
+from bookbot_bt.perception.edge_lines import COARSE_OFFSETS as COARSE_OFFSETS
+from bookbot_bt.perception.edge_lines import HALF_ROWS as HALF_ROWS
+from bookbot_bt.perception.edge_lines import SKIP_ROWS as SKIP_ROWS
+from bookbot_bt.perception.edge_lines import fit_lines
+from bookbot_bt.perception.order_stats import clamp
 
 FloatArray = NDArray[np.float64]
 
-COARSE_ANGLES = np.radians(np.arange(-45.0, 45.1, 3.0))
-COARSE_OFFSETS = np.array([-4.0, -2.0, 0.0, 2.0, 4.0])
-HALF_ROWS = 40
-SKIP_ROWS = 4
 PAPER_ANGLES = np.radians(np.arange(-45.0, 45.1, 1.0))
 
 
@@ -76,11 +77,6 @@ def _gather_int(
     return out
 
 
-def _rows() -> FloatArray:
-    r = np.arange(-HALF_ROWS, HALF_ROWS + 1, dtype=np.float64)
-    return r[np.abs(r) > SKIP_ROWS]
-
-
 #: Columns either side of an edge and rows above and below the stripe (the nearest
 #: SIGN_SKIP_ROWS left out) over which an edge's contrast is read.
 SIGN_HALF_COLS = 5
@@ -118,20 +114,6 @@ def edge_signs(
     return out
 
 
-def _coarse_table() -> tuple[FloatArray, FloatArray, NDArray[np.int32]]:
-    """The coarse search's rows, slopes and integer column offsets (angle, offset, row)
-    from the rounded anchor; constant, built once."""
-    coarse_rows = _rows()[::3]
-    tan = np.tan(COARSE_ANGLES)
-    table = np.rint(
-        COARSE_OFFSETS[None, :, None] + tan[:, None, None] * coarse_rows[None, None, :]
-    ).astype(np.int32)
-    return coarse_rows, tan, table
-
-
-_COARSE = _coarse_table()
-
-
 def fit_edge_slopes(
     grad: NDArray[np.float32], cols: FloatArray, rows: FloatArray, signs: FloatArray
 ) -> EdgeFit:
@@ -145,58 +127,11 @@ def fit_edge_slopes(
     cols = np.asarray(cols, np.float64)
     rows = np.asarray(rows, np.float64)
     signs = np.asarray(signs, np.float64)
-    n = len(cols)
-    if n == 0:
+    if len(cols) == 0:
         z = np.zeros(0)
         return EdgeFit(z, z.copy(), np.zeros(0, np.int64), z.copy())
-    coarse_rows, tan, table = _COARSE
-    # 32-bit pixel indices: the coarse search's arrays are its cost (edges x 3,720)
-    base_c = np.rint(cols).astype(np.int32)
-    base_r = np.rint(rows).astype(np.int32)
-    c = base_c[:, None, None, None] + table[None]
-    r = base_r[:, None, None, None] + coarse_rows.astype(np.int32)[None, None, None, :]
-    g = _gather_int(grad, r, c) * signs[:, None, None, None].astype(np.float32)
-    score = np.maximum(g, 0.0).sum(axis=3).reshape(n, -1)
-    best = np.argmax(score, axis=1)
-    slope = tan[best // len(COARSE_OFFSETS)]
-    col0 = cols + COARSE_OFFSETS[best % len(COARSE_OFFSETS)]
-    fine_rows = _rows()
-    inliers = np.zeros(n, np.int64)
-    rms = np.full(n, np.inf)
-    for half_window in (3, 2):
-        window = np.arange(-half_window, half_window + 1, dtype=np.float64)
-        centre = col0[:, None] + slope[:, None] * fine_rows[None, :]  # (edge, row)
-        cc = np.rint(centre)[:, :, None] + window[None, None, :]
-        rr = np.broadcast_to((rows[:, None] + fine_rows[None, :])[:, :, None], cc.shape)
-        g = _gather(grad, rr, cc) * signs[:, None, None]
-        k = clamp(np.argmax(g, axis=2), 1, len(window) - 2)
-        e, j = np.meshgrid(np.arange(n), np.arange(len(fine_rows)), indexing="ij")
-        left, mid, right = g[e, j, k - 1], g[e, j, k], g[e, j, k + 1]
-        denom = left - 2 * mid + right
-        with np.errstate(divide="ignore", invalid="ignore"):
-            shift = np.where(denom < -1e-9, 0.5 * (left - right) / denom, 0.0)
-        edge_col = cc[e, j, k] + clamp(shift, -0.5, 0.5)
-        peak = mid
-        strong = peak > 0.3 * np.maximum(median(np.maximum(peak, 0), axis=1, keepdims=True), 1)
-        use = strong & (peak > 8.0)
-        for _ in range(2):
-            w = use.astype(np.float64)
-            sw = np.maximum(w.sum(axis=1), 1e-9)
-            rm = (w * fine_rows).sum(axis=1) / sw
-            cm = (w * edge_col).sum(axis=1) / sw
-            dr = fine_rows[None, :] - rm[:, None]
-            sxx = (w * dr * dr).sum(axis=1)
-            sxy = (w * dr * (edge_col - cm[:, None])).sum(axis=1)
-            ok = (w.sum(axis=1) >= 6) & (sxx > 1e-9)
-            new_slope = np.where(ok, sxy / np.maximum(sxx, 1e-9), slope)
-            new_col0 = np.where(ok, cm - new_slope * rm, col0)
-            resid = edge_col - (new_col0[:, None] + new_slope[:, None] * fine_rows[None, :])
-            use = use & (np.abs(resid) < 1.0)
-        slope, col0 = new_slope, new_col0
-        inliers = use.sum(axis=1)
-        res2 = np.where(use, resid**2, 0.0).sum(axis=1) / np.maximum(inliers, 1)
-        rms = np.sqrt(res2)
-    return EdgeFit(slope, col0, inliers.astype(np.int64), rms)
+    # the batch's inner loops live in edge_lines (the same values, at less call cost)
+    return EdgeFit(*fit_lines(grad, cols, rows, signs))
 
 
 def _paper_offsets() -> tuple[FloatArray, FloatArray]:

@@ -103,32 +103,26 @@ def _read_only_bool(array: NDArray[np.bool_]) -> NDArray[np.bool_]:
     return out
 
 
-def column_argmax(image: NDArray[Any]) -> NDArray[np.intp]:
-    """Per column, the row of the first maximum: ``np.argmax(image, axis=0)``, on the
-    transposed image (numpy's reduction down the columns of a C-ordered image is
-    several times slower)."""
-    out: NDArray[np.intp] = np.argmax(cv2.transpose(image), axis=1)
-    return out
-
-
 def _strongest_track(
-    signal: NDArray[Any], summed: NDArray[Any], cols: NDArray[np.intp]
+    signal_t: NDArray[Any], summed_t: NDArray[Any], cols: NDArray[np.intp]
 ) -> NDArray[np.intp]:
     """Per column, the row of the strongest stripe: the column's own peak, unless a
     comparable peak (at least TRACK_SHARE of it) lies where the stripe is strongest over
     the TRACK_COLS neighbouring columns. The stripe is a continuous curve across columns
     and a second reflection (a ghost) is weaker along it, though in single columns noise
     and saturation can make the two equal; at a depth step, the neighbours' row holds no
-    comparable peak of the column's own and its own peak stays."""
-    height = summed.shape[0]
-    own = column_argmax(summed)
+    comparable peak of the column's own and its own peak stays. ``signal_t`` and
+    ``summed_t`` are transposed (a row per image column): numpy's reductions and OpenCV's
+    box filters run several times faster along rows than down columns."""
+    height = summed_t.shape[1]
+    own = np.argmax(summed_t, axis=1)
     # integer sums (at most 9 x 5 x 255) are exact in 16 bits and cheaper than floats
-    wide = cv2.boxFilter(signal, cv2.CV_16U, (TRACK_COLS, 5), normalize=False)
-    centre = column_argmax(wide)
+    wide = cv2.boxFilter(signal_t, cv2.CV_16U, (5, TRACK_COLS), normalize=False)
+    centre = np.argmax(wide, axis=1)
     reach = np.arange(-TRACK_ROWS, TRACK_ROWS + 1)
     near = clamp(centre[None, :] + reach[:, None], 0, height - 1)
-    local = near[np.argmax(summed[near, cols[None, :]], axis=0), cols]
-    keep = summed[local, cols] >= TRACK_SHARE * summed[own, cols]
+    local = near[np.argmax(summed_t[cols[None, :], near], axis=0), cols]
+    keep = summed_t[cols, local] >= TRACK_SHARE * summed_t[cols, own]
     out: NDArray[np.intp] = np.where(keep, local, own)
     return out
 
@@ -146,15 +140,18 @@ def extract_stripe(
     # laser minus laser-off saturates at 0: negative differences vanish
     signal = cv2.subtract(laser, plain) if plain is not None else laser
     height, width = signal.shape
-    summed = cv2.boxFilter(signal, cv2.CV_32F, (1, 5), normalize=False)
+    # the frame transposed (a row per image column): the 5-row sums and the searches
+    # down each column run along memory (exact integer sums, the same values)
+    signal_t = cv2.transpose(signal)
+    summed_t = cv2.boxFilter(signal_t, cv2.CV_32F, (5, 1), normalize=False)
     cols = np.arange(width)
-    peak_rows = _strongest_track(signal, summed, cols)
+    peak_rows = _strongest_track(signal_t, summed_t, cols)
     # a wide or burnt-out stripe has a flat top: argmax finds its first row, so the
     # window moves to the middle of the run of rows near the top
     reach = np.arange(-PLATEAU_ROWS, PLATEAU_ROWS + 1)
     near_rows = clamp(peak_rows[None, :] + reach[:, None], 0, height - 1)
-    top = summed[peak_rows, cols]
-    flat = summed[near_rows, cols[None, :]] >= PLATEAU_SHARE * top[None, :]
+    top = summed_t[cols, peak_rows]
+    flat = summed_t[cols[None, :], near_rows] >= PLATEAU_SHARE * top[None, :]
     up = np.cumprod(flat[PLATEAU_ROWS::-1], axis=0).sum(axis=0) - 1
     down = np.cumprod(flat[PLATEAU_ROWS:], axis=0).sum(axis=0) - 1
     peak_rows = clamp(peak_rows + (down - up) // 2, 0, height - 1)
