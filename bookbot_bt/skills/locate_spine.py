@@ -10,7 +10,12 @@ import py_trees
 from bookbot_bt.skills.base import Skill
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.books import ShelfBook, View, same_book, whole
-from bookbot_bt.skills.support.causes import CAUSE_KEY, CAUSE_WRITES, REJECTED_KEY
+from bookbot_bt.skills.support.causes import (
+    CAUSE_KEY,
+    CAUSE_WRITES,
+    LAST_CAUSE_KEY,
+    REJECTED_KEY,
+)
 from bookbot_bt.skills.support.context import sensor_model
 from bookbot_bt.skills.support.held import EXPECTED_KEY
 from bookbot_bt.skills.support.row import ROW_INDEX_KEY, ROW_KEY, anchor_costs
@@ -123,6 +128,8 @@ class LocateSpine(Skill):
             "/shelf/books": "the merged books, left to right",
             REJECTED_KEY: "books that proved not to be the target (never taken again)",
             "/shelf/views": "the views of the scan",
+            LAST_CAUSE_KEY: "why the previous attempt failed (a retry after a press may keep"
+            " the earlier target)",
         },
         writes={
             "/target/book": "the target's pose-feature (bookbot_bt.skills.support.books.ShelfBook)",
@@ -167,7 +174,11 @@ class LocateSpine(Skill):
         if chosen is None:
             found = self._choose(books)
             if isinstance(found, str):
-                return self._fail(found)
+                again = self._again(books, previous) if row else None
+                if again is None:
+                    return self._fail(found)
+                found = again
+                self._row_note = "; the book the last attempt's fingers pressed on"
             chosen = found
         if chosen.thickness_m > float(self.params["max_thickness_m"]):
             return self._fail(f"the book is {chosen.thickness_m * 1e3:.0f} mm thick, too thick")
@@ -186,6 +197,20 @@ class LocateSpine(Skill):
         self.write("/target/index", index)
         self.feedback_message = f"book {index}: {chosen.describe()}{self._row_note}"
         return py_trees.common.Status.SUCCESS
+
+    def _again(self, books: Sequence[ShelfBook], previous: object) -> ShelfBook | None:
+        """On a retry after the fingers pressed on a spine or closed on nothing (causes
+        "stall", "empty": the target was found, the fingers came down beside it), when the
+        fresh scan does not single the target out by the row (a book pushed back a few
+        millimetres is seen differently): the book of the catalogue's thickness that
+        overlaps the earlier target most, if one does (a push moves books, it does not
+        reorder the row)."""
+        if not bool(self.params["follow"]) or not isinstance(previous, ShelfBook):
+            return None
+        if self.read(LAST_CAUSE_KEY, "") not in ("stall", "empty"):
+            return None
+        near = [book for book in self._matching(books) if book.overlap_m(previous) > 0.0]
+        return max(near, key=lambda book: book.overlap_m(previous)) if near else None
 
     def _fail(self, message: str) -> py_trees.common.Status:
         self.write(CAUSE_KEY, "lost")

@@ -5,7 +5,7 @@ from __future__ import annotations
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import WORK_WRITES
 from bookbot_bt.skills.support.books import ShelfBook, View, merge, whole
-from bookbot_bt.skills.support.causes import CAUSE_KEY, CAUSE_WRITES
+from bookbot_bt.skills.support.causes import CAUSE_KEY, CAUSE_WRITES, LAST_CAUSE_KEY
 from bookbot_bt.skills.support.scan import ScanningSkill
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
 
@@ -97,6 +97,7 @@ class ScanShelf(ScanningSkill):
             "/shelf/views": "the views taken (bookbot_bt.skills.support.books.View)",
             "/fetch/attempts": "fetch attempts started in this run (scans with attempt: true)",
             **CAUSE_WRITES,
+            LAST_CAUSE_KEY: "why the previous attempt failed (kept when an attempt starts)",
             **WORK_WRITES,
         },
         uses_robot=True,
@@ -105,6 +106,7 @@ class ScanShelf(ScanningSkill):
     def steps(self) -> Steps:
         if bool(self.params["attempt"]):
             self.write("/fetch/attempts", int(self.read("/fetch/attempts", 0) or 0) + 1)
+            self.write(LAST_CAUSE_KEY, str(self.read(CAUSE_KEY, "") or ""))
             self.write(CAUSE_KEY, "")
         shelf = str(self.params["shelf"]) or str(self.read("/nav/shelf", "") or "")
         if not shelf:

@@ -56,6 +56,15 @@ class SwingDown(ArmSkill):
                 description="a joint the plan holds still whose load departs this far from"
                 " its free load is holding a finger pressing on a book (0 = not watched)",
             ),
+            "touch_ticks": Param(
+                int,
+                10,
+                low=2,
+                high=40,
+                description="readings (one a tick) whose mean must depart by touch_load: a"
+                " press that lasts (a finger riding a spine's top, pushing the book back),"
+                " not one that glances off into the gap",
+            ),
             "max_load": Param(
                 float,
                 0.6,
@@ -86,7 +95,16 @@ class SwingDown(ArmSkill):
             joined = start_from(trajectory, self.q_arm(), START_TOLERANCE_RAD)
         except ValueError as error:
             raise SkillFailed(f"swing down: {error}") from None
-        touch = TouchWatch(joined, np.mean(free, axis=0), threshold=touch_load) if free else None
+        touch = (
+            TouchWatch(
+                joined,
+                np.mean(free, axis=0),
+                threshold=touch_load,
+                window=int(self.params["touch_ticks"]),
+            )
+            if free
+            else None
+        )
         self.write(EXECUTED_KEY, [*self.executed(), "swing_down"])
         started_s = self.clock.now()
         limit = float(self.params["max_error_rad"])

@@ -85,3 +85,21 @@ def test_books_outside_both_views_are_not_weighed() -> None:
 def test_a_view_takes_in_its_field_at_the_spines() -> None:
     low, high = visible_m(view_at(0.1), 0.25, 500.0, 500)
     assert low == pytest.approx(0.1 - 0.125) and high == pytest.approx(0.1 + 0.125)
+
+
+def test_a_later_view_that_finds_none_of_the_row_again_is_no_evidence() -> None:
+    """Only the target's nearest neighbours seen again (those are the ones that move):
+    nothing registers the two views, so nothing is concluded."""
+    rows = before()
+    v = view_at(0.0)
+    after = [book(v, *ROW[1])]
+    assert balance(rows, after, rows[2], 0.020, SEEN) is None
+
+
+def test_slivers_are_not_weighed() -> None:
+    """A 3 mm "book" (a seam found in a spine's decoration) seen before and not after."""
+    v = view_at(0.0)
+    rows = [*before(), book(v, -61, -64)]
+    after = [book(v, *span) for span in (ROW[0], ROW[1], ROW[3], ROW[4])]
+    out = balance(rows, after, rows[2], 0.020, SEEN)
+    assert out is not None and out.unheld_m == pytest.approx(0.0, abs=5e-4)

@@ -270,3 +270,28 @@ def test_by_catalogue_row_refuses_a_window_where_nothing_fits(
     assert status == Status.FAILURE
     assert "fits the catalogue's row" in node.feedback_message
     assert blackboard("/fetch/cause") == "lost"
+
+
+def test_a_retry_after_a_press_keeps_the_pressed_book_when_the_row_does_not_fit(
+    rig: Rig, shelf: tuple[ShelfBook, ...]
+) -> None:
+    """The fingers pressed on a spine (cause "stall"): the fresh scan may not single the
+    target out by the row (a book pushed back is seen differently); the book of the
+    catalogue's thickness overlapping the earlier target is kept. After another cause
+    (a wrong book held), the row must decide again."""
+    row = [0.012, 0.060, 0.043, 0.009, 0.055]
+    fours = [b for b in shelf if not b.partial and round(b.thickness_m * 1e3) == 43]
+    earlier = min(fours, key=lambda b: abs(b.y_center_m))  # within the catalogue's window
+    put("/target/book", earlier)
+    put("/fetch/last_cause", "wrong_width")
+    status, _ = locate(
+        rig, by="position", position_m=0.0, thickness_m=0.043, row_m=row, row_index=2
+    )
+    assert status == Status.FAILURE
+    put("/fetch/last_cause", "stall")
+    status, node = locate(
+        rig, by="position", position_m=0.0, thickness_m=0.043, row_m=row, row_index=2
+    )
+    assert status == Status.SUCCESS, node.feedback_message
+    assert blackboard("/target/book") is earlier
+    assert "pressed on" in node.feedback_message

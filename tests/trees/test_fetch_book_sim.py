@@ -43,10 +43,10 @@ def _fetch_at_truth(seed: int, **params: Any) -> tuple[RunResult, Verdict, dict[
 
 
 def test_fetch_book_takes_the_chosen_book_and_verifies_it() -> None:
-    # seed 2: on seed 1's rows (since the generator keeps only leans that can stand),
-    # verify_taken reports the right neighbour taken though it stands, 0.6 mm from where
-    # it stood (reported to the method's owner)
-    result, verdict, found = _fetch_at_truth(2)
+    # seed 6: on seeds 1 to 5 a finger lands on a neighbour's top, which the robot used to
+    # push 60 mm back into the shelf and now feels in the loads and retries (swing_down's
+    # touch_load), so those take two grasps
+    result, verdict, found = _fetch_at_truth(6)
     assert result.exit_code == 0 and verdict.success
     assert found["grasps"] == 1
     assert verdict.on_floor == 0
@@ -96,7 +96,7 @@ def test_scan_shelf_merges_three_views_into_the_books_where_they_are() -> None:
 
 
 def test_the_baseline_runs_one_attempt() -> None:
-    result, verdict, found = _fetch_at_truth(2, attempts=1)  # seed 2: see above
+    result, verdict, found = _fetch_at_truth(6, attempts=1)  # seed 6: see above
     assert result.exit_code == 0
     assert found["grasps"] == 1
     assert verdict.target_held and not verdict.others_held

@@ -16,9 +16,12 @@ is what survives the ways a shelf and a camera change a row:
 So the thickness that left is the sum before less the sum after; less the width the
 fingers hold, it is what came out unheld, and more than ``share`` of the thinner
 neighbour's thickness (at least ``least_m``) is a second book. Only books that both views
-saw whole count, within the part of the shelf both views take in; the two views, taken
-seconds apart by a wavering hand, are registered by the median shift of the books that
-match (the target's nearest neighbours left out: they are the ones that move).
+saw whole count, within the part of the shelf both views take in, and slivers thinner than
+``SLIVER_M`` (a seam found in a spine's decoration) do not; the two views, taken seconds
+apart by a wavering hand, are registered by the median shift of the books that match (the
+target's nearest neighbours left out: they are the ones that move), and are not compared
+unless at least ``MIN_ANCHORS`` books match (a later view that did not find the row again
+is no evidence).
 """
 
 from __future__ import annotations
@@ -32,6 +35,11 @@ from bookbot_bt.skills.support.books import ShelfBook, View
 
 #: Books counted on each side of the target.
 SIDE_BOOKS = 2
+#: Books the two views must both find (away from the target) to be compared at all.
+MIN_ANCHORS = 1
+#: A "book" thinner than this is a seam in a spine's decoration, not weighed (m; the
+#: thinnest books shelved are about 8 mm).
+SLIVER_M = 0.005
 #: The window reaches this far beyond its outer books (a finger pushes a neighbour aside
 #: by up to about this much); a book counts by the share of its span within the window (m).
 REACH_M = 0.012
@@ -71,9 +79,12 @@ def visible_m(view: View, depth_m: float, fx: float, width_px: int) -> tuple[flo
     return ys[0], ys[1]
 
 
-def shift_m(before: Sequence[ShelfBook], after: Sequence[ShelfBook], skip: set[int]) -> float:
+def shift_m(
+    before: Sequence[ShelfBook], after: Sequence[ShelfBook], skip: set[int]
+) -> tuple[float, int]:
     """The median shift of the later view against the earlier (m), from the books of about
-    the same thickness within 20 mm of where they stood (those at ``skip`` left out)."""
+    the same thickness within 20 mm of where they stood (those at ``skip`` left out), and
+    how many books it rests on."""
     moves = []
     for i, pre in enumerate(before):
         if i in skip:
@@ -87,7 +98,7 @@ def shift_m(before: Sequence[ShelfBook], after: Sequence[ShelfBook], skip: set[i
         if near:
             nearest = min(near, key=lambda p: abs(p.y_center_m - pre.y_center_m))
             moves.append(nearest.y_center_m - pre.y_center_m)
-    return float(np.median(moves)) if moves else 0.0
+    return (float(np.median(moves)) if moves else 0.0), len(moves)
 
 
 def balance(
@@ -103,7 +114,7 @@ def balance(
     the books seen at its place after it; ``seen``: the span of shelf y both views take
     in (a book must lie wholly within it to count).
     """
-    rows = sorted(before, key=lambda b: -b.y_center_m)
+    rows = sorted((b for b in before if b.thickness_m >= SLIVER_M), key=lambda b: -b.y_center_m)
     if not rows:
         return None
     t = min(range(len(rows)), key=lambda i: abs(rows[i].y_center_m - target.y_center_m))
@@ -124,7 +135,9 @@ def balance(
                 partners.append(rows[i].thickness_m)
     if not partners:
         return None
-    offset = shift_m(rows, [b for b in after if not b.partial], {t - 1, t, t + 1})
+    offset, anchors = shift_m(rows, [b for b in after if not b.partial], {t - 1, t, t + 1})
+    if anchors < MIN_ANCHORS:
+        return None  # the later view did not find the row again: no evidence either way
     w_low = max(min(b.y_right_m for b in window) - REACH_M, low)
     w_high = min(max(b.y_left_m for b in window) + REACH_M, high)
 
@@ -134,7 +147,7 @@ def balance(
         return book.thickness_m * max(0.0, inside_m) / max(book.width_m, 1e-6)
 
     before_m = sum(share_m(b, 0.0) for b in rows)
-    after_m = sum(share_m(b, offset) for b in after if not b.partial)
+    after_m = sum(share_m(b, offset) for b in after if not b.partial and b.thickness_m >= SLIVER_M)
     return Balance(
         before_m=before_m,
         after_m=after_m,

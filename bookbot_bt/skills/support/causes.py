@@ -16,6 +16,9 @@ from bookbot_bt.skills.support.steps import SkillFailed
 #: Blackboard key of the present attempt's failure cause ("" while none).
 CAUSE_KEY = "/fetch/cause"
 
+#: Blackboard key of the previous attempt's cause (scan_shelf keeps it when an attempt starts).
+LAST_CAUSE_KEY = "/fetch/last_cause"
+
 #: Blackboard key of the books that proved not to be the target (ShelfBook, shelf frame).
 REJECTED_KEY = "/target/rejected"
 

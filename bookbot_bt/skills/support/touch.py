@@ -13,10 +13,11 @@ by more than ``threshold`` (a fraction of the rated torque). A joint the plan mo
 starts over.
 
 With the readings' noise sigma, the departure's noise is sigma sqrt(1/window + 1/n_free):
-the default threshold 0.07 over 6 readings against 6 free ones is 4 sigma at the 0.03 of
-the simulated servos (a false alarm in a few hundred swings), and a press of 3 to 8 N at
-half a metre from the shoulder shows as 0.05 to 0.15: books over about 0.25 kg are felt
-within about 0.2 s of the touch, lighter ones may not be.
+a threshold of 0.07 over 6 readings against 6 free ones is 4 sigma at the 0.03 of the
+simulated servos (a false alarm in a few hundred swings); `swing_down` uses 10 readings
+(half a second at 20 Hz: a press that lasts, not a finger glancing off a spine's edge into
+the gap). A press of 3 to 8 N at half a metre from the shoulder shows as 0.05 to 0.15:
+books over about 0.25 kg are felt, lighter ones may not be.
 """
 
 from __future__ import annotations
