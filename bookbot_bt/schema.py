@@ -187,6 +187,22 @@ def tree_schema(registry: Registry) -> dict[str, Any]:
         "required": ["type"],
         "additionalProperties": False,
     }
+    given_key = {
+        "type": "object",
+        "description": "a key the tree reads that its caller writes",
+        "properties": {
+            "type": {"enum": ["bool", "int", "float", "str", "list", "any"]},
+            "description": {"type": "string", "minLength": 1},
+        },
+        "required": ["description"],
+        "additionalProperties": False,
+    }
+    blackboard = {
+        "type": ["object", "null"],
+        "description": "the blackboard keys the tree reads that its caller writes",
+        "propertyNames": {"pattern": "^/[^/]+(/[^/]+)*$"},
+        "additionalProperties": given_key,
+    }
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "title": "bookbot_bt behaviour tree",
@@ -195,6 +211,7 @@ def tree_schema(registry: Registry) -> dict[str, Any]:
             "tree": {"type": "string"},
             "description": {"type": "string"},
             "parameters": {"type": ["object", "null"], "additionalProperties": parameter},
+            "blackboard": blackboard,
             "root": NODE,
         },
         "required": ["tree", "root"],

@@ -52,6 +52,12 @@ def handle(args: argparse.Namespace) -> int:
                 for node in tree.skills()
             ]
             text = text.rstrip("\n") + "\n\n" + blackboard_table(rows)
+            given = [
+                f"  {entry.key} ({entry.type_name}): {entry.description}"
+                for entry in tree.file.blackboard.values()
+            ]
+            if given:
+                text = text.rstrip("\n") + "\n\nGiven by the caller:\n" + "\n".join(given)
         write_text(text, output)
         return 0
     graph = dot_graph(tree.root, blackboard=args.blackboard)

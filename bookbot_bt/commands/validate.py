@@ -16,7 +16,7 @@ def register(subparsers: Any) -> None:
         description="Load each tree as `bookbot run` would (every problem reported as "
         "FILE:LINE:COLUMN, exit 2), then lint it: warnings of trees that load but will not "
         "do what they seem to say, each with a rule id and a one-line fix. Rules: "
-        "reactive-running, unwritten-key, unreachable, timeout-too-short, retry-forever "
+        "reactive-running, unwritten-key, key-type, unreachable, timeout-too-short, retry-forever "
         "(docs/trees.md). Exit 0 when every tree loads (and, with --strict, has no warning).",
     )
     parser.add_argument("trees", nargs="*", metavar="NAME|PATH")

@@ -4,7 +4,8 @@ A skill's keys are the ones its `SkillSpec` declares plus the ones its key param
 (`set`'s and `check`'s ``key``); a node's ``remap`` points any of them elsewhere. A subtree
 call's ``remap: {/key/in/subtree: /key/of/caller}`` then rewrites the keys of every node of
 that subtree: a key equal to a source, or beneath it (``/shelf`` covers ``/shelf/books``),
-moves to the target.
+moves to the target. The keys a subtree beneath declares in its `blackboard:` (the ones its
+caller writes) move the same way.
 """
 
 from __future__ import annotations
@@ -75,8 +76,10 @@ def apply_subtree_remap(
     problems: list[tuple[Position, str]] = []
     mapping: dict[str, str] = {}
     skills = [(spec, node_keys(spec, registry)) for spec in root.walk()]
+    calls = [call for spec in root.walk() for call in spec.calls]
     used = sorted(
         {key for _, keys in skills if keys for key in (*keys.reads.values(), *keys.writes.values())}
+        | {key for call in calls for key in call.inputs.values()}
     )
     for key_node, target in node.items:
         source = str(key_node.value)
@@ -103,4 +106,7 @@ def apply_subtree_remap(
             moved = remapped(used_key, mapping)
             if moved != used_key:
                 spec.remap[declared] = moved
+    for call in calls:  # the keys a subtree beneath declares its caller writes move alike
+        for declared, used_key in call.inputs.items():
+            call.inputs[declared] = remapped(used_key, mapping)
     return problems

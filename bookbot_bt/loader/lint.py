@@ -19,10 +19,12 @@ from bookbot_bt.registry import Registry
 RULES = {
     "reactive-running": "a node that stays RUNNING across ticks, ahead of others in a "
     "reactive composite",
-    "unwritten-key": "a blackboard key read that no node writes and no caller gives",
+    "unwritten-key": "a blackboard key read that no node writes and no caller gives (or a "
+    "subtree call whose `blackboard:` keys the caller does not write)",
     "unreachable": "a branch that can never run",
     "timeout-too-short": "a timeout shorter than its child's own minimum",
     "retry-forever": "a retry for ever (attempts -1, until_success) with no timeout around it",
+    "key-type": "a subtree's `blackboard:` key that its caller writes with another type",
     "check-type": "a check whose value has another type than the key is written with",
 }
 
@@ -51,7 +53,8 @@ def lint_tree(
     """Every finding in ``tree`` (subtrees included), in file order.
 
     Args:
-        given_keys: blackboard keys the caller sets before the first tick.
+        given_keys: blackboard keys the caller sets before the first tick (besides the ones
+            the tree declares in its `blackboard:`).
         ignore: rule ids not to report.
     """
     from bookbot_bt.loader import rules
@@ -59,7 +62,9 @@ def lint_tree(
     skipped = set(ignore)
     findings = [
         finding
-        for finding in rules.run_rules(tree.root, registry, frozenset(given_keys))
+        for finding in rules.run_rules(
+            tree.root, registry, frozenset((*given_keys, *tree.blackboard))
+        )
         if finding.rule not in skipped
     ]
     unique = dict.fromkeys(findings)  # a subtree used twice is linted once per use

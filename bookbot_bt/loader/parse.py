@@ -7,6 +7,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from bookbot_bt.loader.given import mark_call, parse_blackboard
 from bookbot_bt.loader.keys import apply_subtree_remap
 from bookbot_bt.loader.outcomes import outcomes
 from bookbot_bt.loader.problems import Problem, TreeLoadError, did_you_mean
@@ -30,7 +31,7 @@ from bookbot_bt.loader.values import check_value, parse_declarations, substitute
 from bookbot_bt.loader.yamlpos import Node, Position, YamlSyntaxError, not_utf8, parse
 from bookbot_bt.registry import Registry, closest_names
 
-TOP_KEYS = ("tree", "description", "parameters", "root")
+TOP_KEYS = ("tree", "description", "parameters", "blackboard", "root")
 #: The most behaviour nodes one tree may have, its subtrees' included (docs/trees.md).
 MAX_TREE_NODES = 2_000
 
@@ -65,7 +66,8 @@ class TreeParser:
     def _checked(self, tree: TreeFile | None, file: str) -> TreeFile:
         """The whole tree, once its type errors across nodes are counted; or TreeLoadError."""
         if tree is not None and not self.problems:
-            for finding in type_errors(tree.root, self.registry):
+            declared = {key: entry.type_name for key, entry in tree.blackboard.items()}
+            for finding in type_errors(tree.root, self.registry, declared):
                 self.problems.append(Problem(finding.pos, f"{finding.message} [{finding.rule}]"))
         if self.problems or tree is None:
             raise TreeLoadError(self.problems or [Problem(Position(file, 1, 1), "empty")])
@@ -140,6 +142,7 @@ class TreeParser:
         description_node = root.get("description")
         description = str(description_node.value) if description_node is not None else ""
         declared = parse_declarations(root.get("parameters"), self.problems)
+        given = parse_blackboard(root.get("blackboard"), self.problems)
         scope = self._bind(declared, values, file, bound_at, allow_unbound)
         root_node = root.get("root")
         if root_node is None:
@@ -157,6 +160,7 @@ class TreeParser:
             root=spec,
             sha256=hashlib.sha256(text.encode()).hexdigest(),
             includes=tuple(self.includes),
+            blackboard=given,
         )
 
     def _bind(
@@ -473,6 +477,7 @@ class TreeParser:
         )
         if tree is None:
             return None
+        mark_call(tree.root, tree.name, pos, dict(tree.blackboard))
         if body.get("name") is not None:
             tree.root.name = self._label(SUBTREE, body, scope)
         return tree.root

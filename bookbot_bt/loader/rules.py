@@ -2,18 +2,27 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections import Counter
+from collections.abc import Iterator, Mapping
 
 from bookbot_bt.loader.keys import node_keys
 from bookbot_bt.loader.lint import Finding
 from bookbot_bt.loader.outcomes import outcomes
-from bookbot_bt.loader.spec import FOREVER, GUARD, ON_HALTED, NodeSpec
+from bookbot_bt.loader.spec import FOREVER, GUARD, ON_HALTED, NodeSpec, SubtreeCall
 from bookbot_bt.registry import Registry
 from bookbot_bt.skills.builtin.check import ORDERS, kind_of
 
 REACTIVE = ("sequence", "selector", "fallback")
 MEMORY_NAMES = {"sequence": "Sequence", "selector": "Fallback", "fallback": "Fallback"}
 TYPE_KINDS = {bool: "bool", int: "number", float: "number", str: "str", list: "list"}
+#: A declared type name (`parameters:`, `blackboard:`) -> the kind checks compare.
+TYPE_KINDS_BY_NAME = {
+    "bool": "bool",
+    "int": "number",
+    "float": "number",
+    "str": "str",
+    "list": "list",
+}
 
 
 def run_rules(root: NodeSpec, registry: Registry, given: frozenset[str]) -> list[Finding]:
@@ -108,30 +117,137 @@ def _timeouts(spec: NodeSpec, registry: Registry, *, inside_timeout: bool) -> It
 
 def _keys(root: NodeSpec, registry: Registry, given: frozenset[str]) -> Iterator[Finding]:
     nodes = [(spec, node_keys(spec, registry)) for spec in root.walk()]
-    written = set(given)
+    writers: Counter[str] = Counter()
     for _, keys in nodes:
         if keys is not None:
-            written.update(keys.writes.values())
+            writers.update(set(keys.writes.values()))
+    written = set(given) | set(writers)
+    # a key a subtree declares its caller writes is told of once, at the call (below)
+    provided = _provided(root)
     for spec, keys in nodes:
         if spec.kind == "check" and spec.settings.get("exists") is False:
             continue  # a check that a key is not set needs no writer
         for used in keys.reads.values() if keys is not None else ():
-            if used not in written:
+            if used not in written and used not in provided.get(id(spec), ()):
                 yield Finding(
                     spec.pos,
                     "unwritten-key",
                     f"{_label(spec)} reads {used}, which no node of the tree writes and no "
                     "caller gives",
                     f"write {used} before (e.g. `set: {{key: {used}, value: ...}}`), remap the "
-                    "read to a key that is written, or give it (`validate --key`)",
+                    "read to a key that is written, declare it in the tree's `blackboard:`, "
+                    "or give it (`validate --key`)",
                 )
+    yield from _calls(root, registry, writers, given)
 
 
-def type_errors(root: NodeSpec, registry: Registry) -> list[Finding]:
-    """`check` nodes comparing with a value of another type than their key's writers'."""
-    nodes = [(spec, node_keys(spec, registry)) for spec in root.walk()]
+def _provided(root: NodeSpec) -> dict[int, frozenset[str]]:
+    """Each node (by id) -> the keys the subtree calls around it declare as given."""
+    found: dict[int, frozenset[str]] = {}
+
+    def visit(spec: NodeSpec, outer: frozenset[str]) -> None:
+        inner = outer | {key for call in spec.calls for key in call.inputs.values()}
+        found[id(spec)] = inner
+        for child in spec.children:
+            visit(child, inner)
+        if spec.hook is not None:
+            visit(spec.hook, inner)
+
+    visit(root, frozenset())
+    return found
+
+
+def _calls(
+    root: NodeSpec, registry: Registry, writers: Counter[str], given: frozenset[str]
+) -> Iterator[Finding]:
+    """Each subtree call whose `blackboard:` keys nothing outside the subtree writes."""
+    types = _written_types(root, registry)
+
+    def visit(spec: NodeSpec, outer: frozenset[str]) -> Iterator[Finding]:
+        outside = _written_outside(spec, registry, writers) if spec.calls else set()
+        for index, call in enumerate(spec.calls):
+            # a key an enclosing call declares too is told of at that call
+            around = outer | {
+                key for later in spec.calls[index + 1 :] for key in later.inputs.values()
+            }
+            for declared, used in call.inputs.items():
+                if used in outside or used in given or used in around:
+                    yield from _key_type(call, declared, used, types.get(used, set()))
+                    continue
+                yield Finding(
+                    call.pos,
+                    "unwritten-key",
+                    f"subtree {call.tree} reads {_as(declared, used)} (its `blackboard:`), which "
+                    "no node of the caller writes and no caller gives",
+                    f"write {used} before the call, remap the subtree's {declared} to a key the "
+                    f"caller writes (`remap: {{{declared}: /...}}`), or give it "
+                    "(`blackboard:` of this tree, `validate --key`)",
+                )
+        inner = outer | {key for call in spec.calls for key in call.inputs.values()}
+        for child in spec.children:
+            yield from visit(child, inner)
+        if spec.hook is not None:
+            yield from visit(spec.hook, inner)
+
+    yield from visit(root, frozenset())
+
+
+def _written_outside(spec: NodeSpec, registry: Registry, writers: Counter[str]) -> set[str]:
+    """The keys some node of the whole tree writes that is not beneath ``spec``."""
+    inside: Counter[str] = Counter()
+    for node in spec.walk():
+        keys = node_keys(node, registry)
+        if keys is not None:
+            inside.update(set(keys.writes.values()))
+    return {key for key, count in writers.items() if count > inside[key]}
+
+
+def _key_type(call: SubtreeCall, declared: str, used: str, written: set[str]) -> Iterator[Finding]:
+    """A finding when the caller writes a declared key with another type than declared."""
+    wanted = TYPE_KINDS_BY_NAME.get(call.types.get(declared, "any"))
+    if not wanted or len(written) != 1 or written & {wanted, "unknown", "null"}:
+        return
+    yield Finding(
+        call.pos,
+        "key-type",
+        f"subtree {call.tree} declares {_as(declared, used)} as a {wanted}, but the caller "
+        f"writes it as a {next(iter(written))}",
+        f"write {used} as a {wanted}, or remap the subtree's {declared} to a key that is",
+    )
+
+
+def _as(declared: str, used: str) -> str:
+    return used if used == declared else f"{declared} (remapped to {used})"
+
+
+def type_errors(
+    root: NodeSpec, registry: Registry, declared: Mapping[str, str] | None = None
+) -> list[Finding]:
+    """`check` nodes comparing with a value of another type than their key's writers'.
+
+    ``declared``: the tree's own `blackboard:` keys -> their type names; the keys subtrees
+    beneath declare count with their declared types too.
+    """
+    types = _written_types(root, registry)
+    given = dict(declared or {})
+    for spec in root.walk():
+        for call in spec.calls:
+            given.update({call.inputs[key]: name for key, name in call.types.items()})
+    for key, name in given.items():
+        types.setdefault(key, set()).add(TYPE_KINDS_BY_NAME.get(name, "unknown"))
+    return [
+        finding
+        for spec in root.walk()
+        if spec.kind == "check"
+        for finding in _check_type(spec, types)
+    ]
+
+
+def _written_types(root: NodeSpec, registry: Registry) -> dict[str, set[str]]:
+    """Each key -> the kinds of value its writers write ("unknown" when not declared)."""
     types: dict[str, set[str]] = {}
-    for spec, keys in nodes:
+    for spec in root.walk():
+        keys = node_keys(spec, registry)
         if keys is None:
             continue
         skill = registry.spec(spec.kind)
@@ -143,9 +259,7 @@ def type_errors(root: NodeSpec, registry: Registry) -> list[Finding]:
             else:
                 kind = "unknown"
             types.setdefault(used, set()).add(kind)
-    return [
-        finding for spec, _ in nodes if spec.kind == "check" for finding in _check_type(spec, types)
-    ]
+    return types
 
 
 def _check_type(spec: NodeSpec, types: dict[str, set[str]]) -> Iterator[Finding]:

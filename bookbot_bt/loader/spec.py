@@ -62,6 +62,33 @@ class TreeParam:
     pos: Position
 
 
+@dataclass(frozen=True)
+class TreeKey:
+    """A blackboard key a tree file declares in `blackboard:`: its caller writes it."""
+
+    key: str
+    type_name: str  # one of the parameter types, "any" when not given
+    description: str
+    pos: Position
+
+
+@dataclass(frozen=True)
+class SubtreeCall:
+    """Where a `subtree` call includes a tree that declares keys its caller writes.
+
+    Attributes:
+        tree: the included tree's name.
+        pos: the call (`subtree:` in the caller's file).
+        inputs: each declared key -> the key it is once remaps are applied.
+        types: each declared key -> its declared type name.
+    """
+
+    tree: str
+    pos: Position
+    inputs: dict[str, str]
+    types: Mapping[str, str]
+
+
 @dataclass
 class NodeSpec:
     """One node, checked: its kind, label, settings or skill parameters, and children."""
@@ -74,6 +101,8 @@ class NodeSpec:
     remap: dict[str, str] = field(default_factory=dict)
     origin: str = ""  # the tree file the node was written in
     hook: NodeSpec | None = None  # the `on_halted` subtree (kind ON_HALTED only)
+    #: The subtree calls whose root this node is, innermost first (their declared keys).
+    calls: list[SubtreeCall] = field(default_factory=list)
 
     def walk(self) -> list[NodeSpec]:
         """This node and every node beneath it, hooks included, depth first."""
@@ -97,6 +126,8 @@ class TreeFile:
     root: NodeSpec
     sha256: str
     includes: tuple[Path, ...] = ()
+    #: The keys its caller writes (`blackboard:`), by key.
+    blackboard: Mapping[str, TreeKey] = field(default_factory=dict)
 
 
 def readable(kind: str) -> str:
