@@ -94,7 +94,9 @@ root:
                           seconds: 20
                           child: {verify_taken: {name: Verify taken, check: $verify}}
                 # After a failed attempt, the recovery its cause asks for (/fetch/cause, named
-                # by the skill that noticed; docs/skills.md, Recovery by cause).
+                # by the skill that noticed; docs/skills.md, Recovery by cause), each a tree of
+                # its own (trees/recover_*.yaml); then, unless the run stops, a look for a book
+                # that tipped over, which makes the next attempt re-plan from a fresh scan.
                 - sequence:
                     name: Recover
                     children:
@@ -106,30 +108,19 @@ root:
                                 name: A book fell
                                 children:
                                   - check: {name: Cause is a drop, key: /fetch/cause, equals: dropped}
-                                  - back_off: {name: Back off}
-                                  - set: {name: Stop trying, key: /fetch/abort, value: true}
+                                  - subtree: {tree: recover_stop_after_drop}
                             - sequence:
                                 name: Finger on a spine
                                 children:
                                   - check: {name: Cause is a stall, key: /fetch/cause, equals: stall}
-                                  - release: {name: Open, put_back: false}
-                                  - back_off: {name: Lift the fingers out}
-                                  - set: {name: Open wider next time, key: /fetch/widen_m, value: 0.003}
+                                  - subtree: {tree: recover_widen_after_stall}
                             - sequence:
                                 name: Wrong book held
                                 children:
-                                  - selector:
-                                      name: Another width held, or the target left standing
-                                      children:
-                                        - check: {key: /fetch/cause, equals: wrong_width}
-                                        - check: {key: /fetch/cause, equals: still_there}
-                                  - release: {name: Put it back}
-                                  - back_off: {name: Back off}
-                            - sequence:
-                                name: Missed or pushed
-                                children:
-                                  - release: {name: Let go}
-                                  - back_off: {name: Back off}
+                                  - check: {name: Cause is another book, key: /fetch/cause, in: [wrong_width, still_there]}
+                                  - subtree: {tree: recover_put_back_wrong_book}
+                            - subtree: {tree: recover_rescan_after_push, name: "Missed, pushed or lost"}
+                      - subtree: {tree: recover_replan_after_tipped}
                       - failure: {name: Attempt failed}
       - subtree: {tree: carry_to_desk, with: {speed_mps: $speed_mps}}
       - still_holding: {name: Book still held}

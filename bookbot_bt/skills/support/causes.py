@@ -27,6 +27,7 @@ CAUSES = {
     "dropped": "the book slipped out of the fingers off the board: it fell",
     "still_there": "the target still stands on the shelf after the extraction",
     "lost": "the target is not where the scan saw it (pushed, or two books seen as one)",
+    "tipped": "a look after the failure found a book around the target tipped over",
 }
 
 #: The keys a skill that names causes writes (specs add them).
