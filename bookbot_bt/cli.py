@@ -79,11 +79,13 @@ def _interrupted(signum: int, _frame: object) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `bookbot` console script; returns the exit status."""
     _closed_streams_to_devnull()
-    if threading.current_thread() is threading.main_thread():
-        # Until a command installs its own handling (`run` notes signals and stops the
-        # robot safely), SIGTERM ends the command as SIGINT does: exit 130, no traceback.
-        signal.signal(signal.SIGTERM, _interrupted)
     try:
+        if threading.current_thread() is threading.main_thread():
+            # Until a command installs its own handling (`run` notes signals and stops the
+            # robot safely), SIGTERM ends the command as SIGINT does: exit 130, no
+            # traceback. Installed inside the `try`: a SIGTERM that lands in the very next
+            # bytecode (the handler runs there) is caught too, not left to escape `main`.
+            signal.signal(signal.SIGTERM, _interrupted)
         return _main(argv)
     except KeyboardInterrupt as error:
         name = str(error) or "SIGINT"

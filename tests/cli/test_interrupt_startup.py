@@ -110,3 +110,29 @@ def test_without_a_signal_the_build_is_unchanged() -> None:
     with interrupt.installed():
         drivers = factory.build_drivers(load_config(EMULATOR_CONFIG), interrupt=interrupt)
     assert drivers.close_all() == []
+
+
+def test_a_sigterm_the_moment_the_handler_is_installed_still_exits_130(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The handler runs at the next bytecode after the signal: a SIGTERM landing right as
+    `main` installs it must be caught by `main` (exit 130), not escape it as an uncaught
+    KeyboardInterrupt (the process then dies by SIGINT: status -2)."""
+    from bookbot_bt import cli
+
+    real_signal = signal.signal
+    before = signal.getsignal(signal.SIGTERM)
+
+    def install_then_signal(signum: int, handler: Any) -> Any:
+        previous = real_signal(signum, handler)
+        if signum == signal.SIGTERM and handler is not signal.SIG_DFL:
+            signal.raise_signal(signal.SIGTERM)
+        return previous
+
+    monkeypatch.setattr(cli.signal, "signal", install_then_signal)
+    try:
+        status = cli.main(["--help"])
+    finally:
+        real_signal(signal.SIGTERM, before)
+    assert status == 130
+    assert "interrupted by SIGTERM" in capsys.readouterr().err
