@@ -55,6 +55,9 @@ MIN_THICKNESS_M = 0.003
 SEEN_BORDER_PX = 7
 #: Stripe points past a face's end (off its depth line) that show the end is real.
 MIN_BEYOND = 3
+#: An image edge line that crosses the laser line this close to the stripe's edge is
+#: that edge (m).
+IMAGED_AGREE_M = 0.0015
 
 
 @dataclass(frozen=True)
@@ -143,6 +146,25 @@ def ends_seen(
             if int((off >= DEPTH_STEP_M).sum()) >= MIN_BEYOND:
                 (seen_l if side == 0 else seen_r)[i] = True
     return seen_l, seen_r
+
+
+def imaged_ends(
+    edges: Edges, y_left: FloatArray, y_right: FloatArray, edge_cols: FloatArray, width: int
+) -> NDArray[np.bool_]:
+    """Per end (all left ends, then all right ends): whether the image shows the book's
+    edge there, clear of the border: a straight edge line over at least MIN_EDGE_ROWS of
+    the rows, crossing the laser line within IMAGED_AGREE_M of the edge placed from the
+    stripe, and the edge at least BORDER_PX inside the frame."""
+    if edges.image_left is None or edges.image_right is None:
+        return np.zeros(len(edge_cols), bool)
+    support = np.concatenate([edges.support_left, edges.support_right])
+    image = np.concatenate([edges.image_left, edges.image_right])
+    placed = np.concatenate([y_left, y_right])
+    with np.errstate(invalid="ignore"):
+        agree = np.abs(image - placed) <= IMAGED_AGREE_M
+    inside = (edge_cols >= BORDER_PX) & (edge_cols <= width - 1 - BORDER_PX)
+    out: NDArray[np.bool_] = (support >= MIN_EDGE_ROWS) & agree & inside
+    return out
 
 
 def analyse(
@@ -249,6 +271,10 @@ def analyse(
     # if its edge is clear of the border by more than the edges' errors
     clear = (edge_cols >= SEEN_BORDER_PX) & (edge_cols <= sensor.width - 1 - SEEN_BORDER_PX)
     faded &= ~(np.concatenate(ends_seen(points, stripe_cols, faces, ends)) & clear)
+    if method == "fit":
+        # or the laser-off frame shows the spine's edge there: a straight line along the
+        # book that the stripe's edge lies on (a stripe fading in the corner has none)
+        faded &= ~imaged_ends(edges, y_left, y_right, edge_cols, sensor.width)
     near = np.concatenate(
         [(edge_cols < BORDER_PX) | (edge_cols > sensor.width - 1 - BORDER_PX), faded]
     ) | ~np.isfinite(np.concatenate([edge_cols, stripe_ends]))

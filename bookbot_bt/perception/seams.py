@@ -48,6 +48,8 @@ MIN_SPACING_M = 0.0045
 LINE_SIGMAS = 3.5
 STEP_SIGMAS = 5.0
 DENT_SIGMAS = 3.0
+#: A seam's line may run this many pixels off the face's slope in a stretch.
+SHIFT_PX = 1
 
 
 @dataclass(frozen=True)
@@ -64,6 +66,17 @@ class Seam:
     confidence: float
 
 
+def _offsets() -> FloatArray:
+    """The rows sampled, relative to the stripe's row."""
+    out: FloatArray = np.concatenate(
+        [
+            np.arange(-ROWS_UP, -SKIP_ROWS + 1, ROW_STEP),
+            np.arange(SKIP_ROWS, ROWS_DOWN + 1, ROW_STEP),
+        ]
+    ).astype(np.float64)
+    return out
+
+
 def _profiles(
     rect: NDArray[np.float32],
     row0: int,
@@ -74,12 +87,7 @@ def _profiles(
     """Mean grey level along lines of ``slope`` (one, or one per column) through (cols,
     rows), per stretch of rows; (SEGMENTS, len(cols)); NaN where a stretch is off the
     image. All faces of a frame go through one call (one remap)."""
-    offsets = np.concatenate(
-        [
-            np.arange(-ROWS_UP, -SKIP_ROWS + 1, ROW_STEP),
-            np.arange(SKIP_ROWS, ROWS_DOWN + 1, ROW_STEP),
-        ]
-    ).astype(np.float32)
+    offsets = _offsets().astype(np.float32)
     slopes = np.broadcast_to(np.asarray(slope, np.float64), cols.shape)
     mapx = (cols[None, :] + slopes[None, :] * offsets[:, None]).astype(np.float32)
     mapy = (rows[None, :] + offsets[:, None] - row0).astype(np.float32)
@@ -149,7 +157,39 @@ def _dents(points: FloatArray, face: Face, y_seam: FloatArray) -> tuple[FloatArr
     return dz, gap
 
 
-def find_seams(
+@dataclass(frozen=True)
+class FaceEvidence:
+    """The seam evidence across one face, per candidate column ``centre`` (rectified):
+    its y on the stripe, the valley's and the step's responses per stretch in noise
+    sigmas (SEGMENTS, n; NaN off the image; ``z_v`` the largest within SHIFT_PX columns,
+    ``z_raw`` on the column itself), how many stretches are on the image, and
+    the stripe's dent (noise sigmas) and break there (only where the image asks)."""
+
+    face: int
+    centre: FloatArray
+    y: FloatArray
+    pc: FloatArray
+    py: FloatArray
+    z_v: FloatArray
+    z_raw: FloatArray
+    z_s: FloatArray
+    on: NDArray[np.intp]
+    dent_z: FloatArray
+    broken: NDArray[np.bool_]
+
+
+def _shift_max(z: FloatArray, reach: int) -> FloatArray:
+    """Per stretch, the largest response within ``reach`` columns: a seam's line may run
+    a pixel off the face's slope over the 210 rows sampled (the edges' slope error)."""
+    out = z.copy()
+    finite = np.where(np.isfinite(z), z, -np.inf)
+    for k in range(1, reach + 1):
+        out[:, k:] = np.fmax(out[:, k:], finite[:, :-k])
+        out[:, :-k] = np.fmax(out[:, :-k], finite[:, k:])
+    return np.where(np.isfinite(z), out, np.nan)
+
+
+def face_evidence(
     rect: NDArray[np.float32],
     row0: int,
     points: FloatArray,
@@ -157,11 +197,9 @@ def find_seams(
     faces: list[Face],
     slopes: FloatArray,
     fx: float,
-) -> list[Seam]:
-    """The seams inside the faces, given the rectified laser-off band ``rect`` (its first
-    row is image row ``row0``), the stripe's points and rectified pixels (sorted along y),
-    and each face's image slope d col / d row."""
-    out: list[Seam] = []
+) -> list[FaceEvidence]:
+    """The seam evidence inside every face (see :func:`find_seams`)."""
+    out: list[FaceEvidence] = []
     todo: list[tuple[int, FloatArray, FloatArray, FloatArray, FloatArray]] = []
     for i, face in enumerate(faces):
         pc = pixels[face.start : face.stop, 0]
@@ -194,25 +232,48 @@ def find_seams(
     sigma_v = _robust_sigma(_stacked(valleys), 0.4).reshape(len(todo), SEGMENTS)
     sigma_s = _robust_sigma(_stacked(steps_all), 0.6).reshape(len(todo), SEGMENTS)
     for t, ((i, pc, _, py, cols), prof) in enumerate(zip(todo, profs, strict=True)):
-        face = faces[i]
-        valley, step = valleys[t], steps_all[t]
         centre = cols[w:-w]
-        z_v = valley / sigma_v[t][:, None]
-        z_s = step / sigma_s[t][:, None]
+        z_raw = valleys[t] / sigma_v[t][:, None]
+        z_v = _shift_max(z_raw, SHIFT_PX)
+        z_s = steps_all[t] / sigma_s[t][:, None]
         on = np.isfinite(prof[:, w:-w]).sum(axis=0)
+        y_c = np.interp(centre, pc, py)
         lines = (z_v >= LINE_SIGMAS).sum(axis=0)
-        score = np.nansum(clamp(z_v, -2.0, 8.0), axis=0)
+        steps = ((z_s >= STEP_SIGMAS).sum(axis=0) == on) | ((z_s <= -STEP_SIGMAS).sum(axis=0) == on)
+        dent_z = np.zeros(len(centre))
+        broken = np.zeros(len(centre), bool)
+        maybe = np.nonzero((on >= 4) & ((lines >= on - 1) | steps))[0]
+        if len(maybe):
+            dent_z[maybe], broken[maybe] = _dents(points, faces[i], y_c[maybe])
+        out.append(FaceEvidence(i, centre, y_c, pc, py, z_v, z_raw, z_s, on, dent_z, broken))
+    return out
+
+
+def find_seams(
+    rect: NDArray[np.float32],
+    row0: int,
+    points: FloatArray,
+    pixels: FloatArray,
+    faces: list[Face],
+    slopes: FloatArray,
+    fx: float,
+) -> list[Seam]:
+    """The seams inside the faces, given the rectified laser-off band ``rect`` (its first
+    row is image row ``row0``), the stripe's points and rectified pixels (sorted along y),
+    and each face's image slope d col / d row."""
+    out: list[Seam] = []
+    for ev in face_evidence(rect, row0, points, pixels, faces, slopes, fx):
+        face = faces[ev.face]
+        z_v, z_s, on, dent_z, broken = ev.z_v, ev.z_s, ev.on, ev.dent_z, ev.broken
+        centre, y_c = ev.centre, ev.y
+        lines = (z_v >= LINE_SIGMAS).sum(axis=0)
+        # placed by the line's own columns (the shifted maxima are flat over 2 SHIFT_PX)
+        score = np.nansum(clamp(ev.z_raw, -2.0, 8.0), axis=0)
         zmin = np.min(np.where(np.isfinite(z_v), z_v, np.inf), axis=0)
         zmed = median(np.where(np.isfinite(z_v), z_v, -np.inf), axis=0)
         steps = ((z_s >= STEP_SIGMAS).sum(axis=0) == on) | ((z_s <= -STEP_SIGMAS).sum(axis=0) == on)
         step_score = np.min(np.where(np.isfinite(z_s), np.abs(z_s), np.inf), axis=0)
         step_score = np.where(np.isfinite(step_score), step_score, 0.0)
-        y_c = np.interp(centre, pc, py)
-        dent_z = np.zeros(len(centre))
-        broken = np.zeros(len(centre), bool)
-        maybe = np.nonzero((on >= 4) & ((lines >= on - 1) | steps))[0]
-        if len(maybe):
-            dent_z[maybe], broken[maybe] = _dents(points, face, y_c[maybe])
         # a seam spans every stretch; a title, a rule or a panel only some of them
         strong = (on >= 4) & (lines == on)
         backed = (on >= 4) & (lines >= on - 1) & (zmed >= 2 * LINE_SIGMAS)
@@ -233,8 +294,8 @@ def find_seams(
                 den = a - 2 * b + c
                 if den < 0:
                     col += float(clamp(0.5 * (a - c) / den, -0.5, 0.5))
-            y_seam = float(np.interp(col, pc, py))
+            y_seam = float(np.interp(col, ev.pc, ev.py))
             split = face.start + int(np.searchsorted(-points[face.start : face.stop, 1], -y_seam))
             confidence = float(1.0 - math.exp(-evidence[k] / 20.0))
-            out.append(Seam(i, col, y_seam, split, float(zmin[k]), float(zmed[k]), confidence))
+            out.append(Seam(ev.face, col, y_seam, split, float(zmin[k]), float(zmed[k]), confidence))
     return out

@@ -104,3 +104,19 @@ def test_touching_rounded_edges_meet_at_the_grooves_bottom() -> None:
     assert abs(ends.fixed_right[0] - bottom) < 2e-4
     assert ends.fixed_right[0] == ends.fixed_left[1]
     assert 0.5 < ends.confidence_right[0] <= 1.0
+
+
+def test_a_seam_a_pixel_off_the_faces_slope_still_splits_it() -> None:
+    # a thin crack whose line runs 2 px off the slope the face's edges gave over the
+    # 210 rows sampled (the edges' slope error), with light title letters crossing it
+    # beside the stripe (a print across the seam): one seam, where it crosses the stripe
+    pixels, points = _stripe(150.0, 330.0)
+    face = fit_face(points, 0, len(points))
+    rows, cols = np.mgrid[0:440, 0:512].astype(np.float64)
+    line = 241.0 + 0.01 * (rows - 240.0)
+    image = np.where(cols < line, 108.0, 100.0)
+    image -= 14.0 * np.exp(-0.5 * ((cols - line) / 0.45) ** 2)
+    image[225:255, 200:290] = 150.0  # light letters over the seam, next to the stripe
+    image += np.random.default_rng(3).normal(0, 1.0, image.shape)
+    (seam,) = find_seams(image.astype(np.float32), 0, points, pixels, [face], np.zeros(1), 490.0)
+    assert abs(seam.col - 241.0) < 1.0

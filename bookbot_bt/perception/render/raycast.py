@@ -169,9 +169,12 @@ def intersect_book(
     nx = np.where(axis == 0, -sign[0], 0).astype(np.float32)
     ny = np.where(axis == 1, -sign[1], 0).astype(np.float32)
     nz = np.where(axis == 2, -sign[2], 0).astype(np.float32)
-    px = o_B[0] + s * d_B[0]
-    py = o_B[1] + s * d_B[1]
-    pz = o_B[2] + s * d_B[2]
+    # the entry point of a hit; a miss (s = inf) is placed at the origin instead of
+    # multiplying inf by a zero direction component (NaN)
+    s_hit = np.where(hit, s, np.float32(0.0))
+    px = o_B[0] + s_hit * d_B[0]
+    py = o_B[1] + s_hit * d_B[1]
+    pz = o_B[2] + s_hit * d_B[2]
     if r > 0:
         corner = hit & (px < r) & (np.abs(py) > t / 2 - r)
         if corner.any():
