@@ -18,6 +18,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from bookbot_bt.perception.border import edge_seen
 from bookbot_bt.perception.boundaries import DEPTH_STEP_M, Face, spine_faces, split_surfaces
 from bookbot_bt.perception.edges import (
     MIN_EDGE_ROWS,
@@ -55,9 +56,6 @@ MIN_THICKNESS_M = 0.003
 SEEN_BORDER_PX = 7
 #: Stripe points past a face's end (off its depth line) that show the end is real.
 MIN_BEYOND = 3
-#: An image edge line that crosses the laser line this close to the stripe's edge is
-#: that edge (m).
-IMAGED_AGREE_M = 0.0015
 
 
 @dataclass(frozen=True)
@@ -148,25 +146,6 @@ def ends_seen(
     return seen_l, seen_r
 
 
-def imaged_ends(
-    edges: Edges, y_left: FloatArray, y_right: FloatArray, edge_cols: FloatArray, width: int
-) -> NDArray[np.bool_]:
-    """Per end (all left ends, then all right ends): whether the image shows the book's
-    edge there, clear of the border: a straight edge line over at least MIN_EDGE_ROWS of
-    the rows, crossing the laser line within IMAGED_AGREE_M of the edge placed from the
-    stripe, and the edge at least BORDER_PX inside the frame."""
-    if edges.image_left is None or edges.image_right is None:
-        return np.zeros(len(edge_cols), bool)
-    support = np.concatenate([edges.support_left, edges.support_right])
-    image = np.concatenate([edges.image_left, edges.image_right])
-    placed = np.concatenate([y_left, y_right])
-    with np.errstate(invalid="ignore"):
-        agree = np.abs(image - placed) <= IMAGED_AGREE_M
-    inside = (edge_cols >= BORDER_PX) & (edge_cols <= width - 1 - BORDER_PX)
-    out: NDArray[np.bool_] = (support >= MIN_EDGE_ROWS) & agree & inside
-    return out
-
-
 def analyse(
     laser_image: Any,
     sensor: SensorModel,
@@ -210,6 +189,7 @@ def analyse(
     stripe_cols = stripe.cols[ok][order]
     faint_pts = stripe.faint[ok][order] if len(stripe.faint) else np.zeros(len(points), bool)
     snr_pts = stripe.snr[ok][order] if len(stripe.snr) else np.zeros(len(points))
+    contrast_pts = stripe.contrast[ok][order] if len(stripe.contrast) else np.zeros(len(points))
     pixels.setflags(write=False)
     points.setflags(write=False)
     faces = spine_faces(points, split_surfaces(points), merge=method == "fit")
@@ -272,9 +252,22 @@ def analyse(
     clear = (edge_cols >= SEEN_BORDER_PX) & (edge_cols <= sensor.width - 1 - SEEN_BORDER_PX)
     faded &= ~(np.concatenate(ends_seen(points, stripe_cols, faces, ends)) & clear)
     if method == "fit":
-        # or the laser-off frame shows the spine's edge there: a straight line along the
-        # book that the stripe's edge lies on (a stripe fading in the corner has none)
-        faded &= ~imaged_ends(edges, y_left, y_right, edge_cols, sensor.width)
+        # or the stripe ends abruptly and the laser-off frame shows the book's edge there
+        # (a stripe fading in the corner does neither)
+        edge_px = sensor.distort_pixels(np.vstack([a_l, a_r]))
+        inside = (edge_cols >= BORDER_PX) & (edge_cols <= sensor.width - 1 - BORDER_PX)
+        for k in map(int, np.nonzero(faded[: 2 * n] & inside)[0]):
+            i, left = k % n, k < n
+            face = faces[i]
+            if edge_seen(
+                edge_frame,
+                float(edge_px[k, 0]),
+                float(edge_px[k, 1]),
+                float(edges.slope[i]),
+                1 if left else -1,
+                contrast_pts[face.start : face.stop],
+            ):
+                faded[k] = False
     near = np.concatenate(
         [(edge_cols < BORDER_PX) | (edge_cols > sensor.width - 1 - BORDER_PX), faded]
     ) | ~np.isfinite(np.concatenate([edge_cols, stripe_ends]))

@@ -297,5 +297,6 @@ def find_seams(
             y_seam = float(np.interp(col, ev.pc, ev.py))
             split = face.start + int(np.searchsorted(-points[face.start : face.stop, 1], -y_seam))
             confidence = float(1.0 - math.exp(-evidence[k] / 20.0))
-            out.append(Seam(ev.face, col, y_seam, split, float(zmin[k]), float(zmed[k]), confidence))
+            line_z, med_z = float(zmin[k]), float(zmed[k])
+            out.append(Seam(ev.face, col, y_seam, split, line_z, med_z, confidence))
     return out
