@@ -254,9 +254,9 @@ def analyse(
     if method == "fit":
         # or the stripe ends abruptly and the laser-off frame shows the book's edge there
         # (a stripe fading in the corner does neither)
+        # (the edge clear of the border by more than the edges' errors, as above)
         edge_px = sensor.distort_pixels(np.vstack([a_l, a_r]))
-        inside = (edge_cols >= BORDER_PX) & (edge_cols <= sensor.width - 1 - BORDER_PX)
-        for k in map(int, np.nonzero(faded[: 2 * n] & inside)[0]):
+        for k in map(int, np.nonzero(faded[: 2 * n] & clear)[0]):
             i, left = k % n, k < n
             face = faces[i]
             if edge_seen(
