@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import signal
 import socket
 import struct
 import subprocess
@@ -64,7 +65,9 @@ async def tree_states(port: int, wanted: int, deadline_s: float) -> list[dict[st
 
 def test_a_client_receives_tree_states_during_the_run(tmp_path: Path) -> None:
     tree = tmp_path / "slow.yaml"
-    tree.write_text("tree: slow\nroot:\n  sequence: [{wait: {name: Pause, seconds: 4}}]\n")
+    # A run long enough for any machine's load: the test stops it with SIGINT once it has
+    # the states it wants (a 4 s run once ended before a starved client had subscribed).
+    tree.write_text("tree: slow\nroot:\n  sequence: [{wait: {name: Pause, seconds: 60}}]\n")
     port = free_port()
     process = subprocess.Popen(
         [
@@ -83,14 +86,15 @@ def test_a_client_receives_tree_states_during_the_run(tmp_path: Path) -> None:
         text=True,
     )
     try:
-        states = asyncio.run(tree_states(port, 3, time.monotonic() + 30))
+        states = asyncio.run(tree_states(port, 3, time.monotonic() + 45))
     finally:
+        process.send_signal(signal.SIGINT)
         stdout, stderr = process.communicate(timeout=60)
-    assert process.returncode == 0, stderr
+    assert process.returncode == 130, stderr  # stopped by the signal, as documented
     ticks = [int(str(state["tick"])) for state in states]
     assert ticks == sorted(ticks) and len(set(ticks)) == 3
     assert all(state["statuses"] == {"0": "RUNNING", "0.0": "RUNNING"} for state in states)
-    assert "slow: SUCCESS" in stdout
+    assert "slow: INTERRUPTED (interrupted by SIGINT)" in stdout
 
 
 def test_the_server_listens_on_loopback_only(tmp_path: Path) -> None:
