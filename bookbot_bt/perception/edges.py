@@ -100,11 +100,21 @@ def _ends(points: FloatArray, faces: list[Face]) -> tuple[FloatArray, ...]:
     return points[starts, 1], points[stops, 1], points[starts, 0], points[stops, 0]
 
 
+def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Row-wise cross products of (m, 3) arrays: ``np.cross``'s values (the same products
+    and differences) without its general-axis set-up, which costs it several times more."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
 def _plane_normals(sensor: SensorModel, fits: EdgeFit, rows: FloatArray) -> FloatArray:
     """Normals of the planes through the camera centre and each edge's image line; (m, 3)."""
     top = np.column_stack([fits.col0 - 40 * fits.slope, rows - 40])
     bottom = np.column_stack([fits.col0 + 40 * fits.slope, rows + 40])
-    out: FloatArray = np.cross(sensor.rays(top), sensor.rays(bottom))
+    out: FloatArray = _cross(sensor.rays(top), sensor.rays(bottom))
     return out
 
 
@@ -117,7 +127,7 @@ def frame_tilt(sensor: SensorModel, fits: EdgeFit, rows: FloatArray, n: int) -> 
     if not good.any():
         return 0.0
     m = _plane_normals(sensor, fits, rows)
-    axis = np.cross(m[:n][good], m[n:][good])
+    axis = _cross(m[:n][good], m[n:][good])
     axis = axis[np.abs(axis[:, 2]) > 1e-12]
     if len(axis) == 0:
         return 0.0

@@ -20,11 +20,13 @@ column's own, unsmoothed profile, so depth (and lean) keep their accuracy.
 
 from __future__ import annotations
 
+from typing import Any
+
 import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from bookbot_bt.perception.order_stats import clamp, median
+from bookbot_bt.perception.order_stats import clamp
 from bookbot_bt.perception.seams import row_median
 
 FloatArray = NDArray[np.float64]
@@ -94,8 +96,13 @@ def response_noise(response: NDArray[np.float32]) -> FloatArray:
     """Per column, the robust standard deviation of the response (grey levels): the median
     absolute value over sampled rows of its block of NOISE_BLOCK_COLS columns (the last
     block takes the columns left over)."""
-    width = response.shape[1]
-    sampled = np.abs(response[::NOISE_ROW_STEP])
+    return sampled_noise(np.abs(response[::NOISE_ROW_STEP]))
+
+
+def sampled_noise(sampled: NDArray[np.float32]) -> FloatArray:
+    """:func:`response_noise` from the absolute response on its sampled rows (every
+    NOISE_ROW_STEP-th row of the band)."""
+    width = sampled.shape[1]
     blocks = max(width // NOISE_BLOCK_COLS, 1)
     size = min(NOISE_BLOCK_COLS, width)
     regular = sampled[:, : blocks * size].reshape(len(sampled), blocks, size)
@@ -127,6 +134,29 @@ def prominence(
     return out
 
 
+def wide_at(own: NDArray[np.float32], rows: NDArray[np.intp], cols: Any) -> NDArray[np.float32]:
+    """The matched filter (``own`` averaged over MATCH_COLS columns, borders reflected) at
+    the pixels (rows, cols) only, as :func:`matched_response` gives it over the whole band:
+    the five values' sum is exact in double precision (float32 values of one sign of a few
+    hundred grey levels at most), scaled and rounded as OpenCV's box filter does."""
+    width = own.shape[1]
+    half = MATCH_COLS // 2
+    c = np.asarray(cols)[..., None] + np.arange(-half, half + 1)
+    c = np.where(c < 0, -c - 1, c)
+    c = np.where(c >= width, 2 * width - c - 1, c)
+    total = np.take(own.ravel(), rows[..., None] * width + c).astype(np.float64).sum(axis=-1)
+    out: NDArray[np.float32] = (total * (1.0 / MATCH_COLS)).astype(np.float32)
+    return out
+
+
+def _prominence(values: NDArray[np.float32]) -> FloatArray:
+    """:func:`prominence` from the response at the row and FLANK_ROWS above and below (3, n)."""
+    out: FloatArray = values[0].astype(np.float64) - 0.5 * (
+        values[1].astype(np.float64) + values[2]
+    )
+    return out
+
+
 def stripe_snr(
     laser: NDArray[np.uint8],
     plain: NDArray[np.uint8],
@@ -139,7 +169,9 @@ def stripe_snr(
     prominence is under OWN_SNR of its own noise or under OWN_SHARE of the filter's
     (beyond the end of a brighter stripe, the filter still averages in that stripe's last
     columns: the column itself shows none). Only the rows of ``band`` (first, last + 1;
-    default all) are filtered: rows outside it give 0."""
+    default all) are filtered: rows outside it give 0. The row box runs over the band; the
+    column box only where it is read (the noise's sampled rows, the stripe and its flanks):
+    the same values as :func:`matched_response` over the band gives there."""
     height = laser.shape[0]
     lo, hi = (0, height) if band is None else (max(band[0], 0), min(band[1], height))
     if hi - lo < 4 * FLANK_ROWS:
@@ -147,25 +179,35 @@ def stripe_snr(
     inside = (rows >= lo + FLANK_ROWS) & (rows < hi - FLANK_ROWS)
     diff = difference(laser[lo:hi], plain[lo:hi])
     rows = clamp(rows - lo, 0, hi - lo - 1)
+    last = hi - lo - 1
+    at = np.stack([rows, clamp(rows - FLANK_ROWS, 0, last), clamp(rows + FLANK_ROWS, 0, last)])
     best = np.zeros(len(cols))
     for width in MATCH_WIDTHS:
-        own, wide = matched_response(diff, width)
-        own_prom = prominence(own, rows, cols)
-        wide_prom = prominence(wide, rows, cols)
-        snr = wide_prom / response_noise(wide)[cols]
-        alone = own_prom >= OWN_SNR * response_noise(own)[cols]
+        own = np.asarray(
+            cv2.boxFilter(diff, cv2.CV_32F, (1, width), borderType=cv2.BORDER_REFLECT),
+            np.float32,
+        )
+        sampled = np.ascontiguousarray(own[::NOISE_ROW_STEP])
+        wide_sampled = cv2.boxFilter(
+            sampled, cv2.CV_32F, (MATCH_COLS, 1), borderType=cv2.BORDER_REFLECT
+        )
+        own_prom = _prominence(own[at, cols])
+        wide_prom = _prominence(wide_at(own, at, cols))
+        snr = wide_prom / sampled_noise(np.abs(wide_sampled))[cols]
+        alone = own_prom >= OWN_SNR * sampled_noise(np.abs(sampled))[cols]
         alone &= own_prom >= OWN_SHARE * wide_prom
         best = np.maximum(best, np.where(alone & inside, snr, 0.0))
     return best
 
 
-def _runs(mask: NDArray[np.bool_]) -> list[NDArray[np.intp]]:
-    """The columns of ``mask`` in runs, gaps of up to FAINT_BRIDGE columns bridged."""
+def _runs(mask: NDArray[np.bool_]) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]]:
+    """The columns of ``mask`` in runs, gaps of up to FAINT_BRIDGE columns bridged: the
+    columns, each one's run and each run's length."""
     idx = np.nonzero(mask)[0]
-    if len(idx) == 0:
-        return []
-    breaks = np.nonzero(np.diff(idx) > FAINT_BRIDGE + 1)[0] + 1
-    return list(np.split(idx, breaks))
+    run = np.zeros(len(idx), np.intp)
+    if len(idx) > 1:
+        run[1:] = np.cumsum(np.diff(idx) > FAINT_BRIDGE + 1)
+    return idx, run, np.bincount(run)
 
 
 def faint_runs(snr: FloatArray, candidate: NDArray[np.bool_]) -> NDArray[np.bool_]:
@@ -173,9 +215,15 @@ def faint_runs(snr: FloatArray, candidate: NDArray[np.bool_]) -> NDArray[np.bool
     FAINT_LOW sigmas, in runs (gaps of up to FAINT_BRIDGE columns bridged) of at least
     MIN_FAINT_RUN such columns whose median reaches FAINT_SNR sigmas."""
     out = np.zeros(len(candidate), bool)
-    for run in _runs(candidate & (snr >= FAINT_LOW)):
-        if len(run) >= MIN_FAINT_RUN and float(median(snr[run])) >= FAINT_SNR:
-            out[run] = True
+    idx, run, length = _runs(candidate & (snr >= FAINT_LOW))
+    if len(idx) == 0:
+        return out
+    # every run's median at once: the values sorted within their runs, the middle ones
+    ordered = snr[idx][np.lexsort((snr[idx], run))]
+    first = np.cumsum(length) - length
+    middle = 0.5 * (ordered[first + (length - 1) // 2] + ordered[first + length // 2])
+    keep = (length >= MIN_FAINT_RUN) & (middle >= FAINT_SNR)
+    out[idx[keep[run]]] = True
     return out
 
 
@@ -200,7 +248,7 @@ def faint_columns(
         near = windows[ask]
         local[ask] = np.where(np.isfinite(near).any(axis=1), row_median(near), np.inf)
     similar = low & (contrast >= LOCAL_SHARE * local)
-    for run in _runs(strong | similar):
-        if len(run) >= MIN_FAINT_RUN:
-            out[run] |= similar[run]
+    idx, run, length = _runs(strong | similar)
+    joined = idx[length[run] >= MIN_FAINT_RUN]
+    out[joined] |= similar[joined]
     return out

@@ -34,6 +34,7 @@ END_POINTS = 16
 #: A point bends away when it lies this many noise sigmas behind the face line.
 BEND_SIGMAS = 3.0
 MIN_BEND_M = 6e-5
+_RADII2 = (RADII_M * RADII_M)[None, :, None]
 #: The end points left out of the fit: blurred together with what lies beyond the edge.
 SKIP_END = 1
 
@@ -119,15 +120,25 @@ def _errors(
     sk = s[:, None, :]
     # the tangent each bent point implies, per radius: s_t = s + sqrt(2 r f - f^2) / cos
     reach = np.sqrt(np.maximum(2 * r * fk - fk * fk, 0.0)) / cos
-    implied = np.where(arc[:, None, :], sk + reach, np.nan)
-    none: NDArray[np.bool_] = np.asarray(np.isnan(implied).all(axis=2))
-    count = np.maximum((~np.isnan(implied)).sum(axis=2), 1)
-    # the median of the finite values: sort with inf last and pick the middle one
-    ordered = np.sort(np.where(np.isnan(implied), np.inf, implied), axis=2)
-    mid = np.take_along_axis(ordered, ((count - 1) // 2)[:, :, None], axis=2)[:, :, 0]
+    implied = sk + reach
+    # only the arc's points count: the others sort last, as inf (so would a NaN, which
+    # finite points and leans cannot give)
+    if np.isfinite(f).all() and np.isfinite(s).all() and np.isfinite(cos).all():
+        taken: NDArray[np.bool_] = arc[:, None, :]
+        counted = arc.sum(axis=1)[:, None]  # the same for every radius
+    else:
+        taken = arc[:, None, :] & ~np.isnan(implied)
+        counted = taken.sum(axis=2)
+    none = counted == 0
+    count = np.broadcast_to(np.maximum(counted, 1), implied.shape[:2])
+    # the median of the counted values: sort with inf last and pick the middle one
+    ordered = np.sort(np.where(taken, implied, np.inf), axis=2)
+    size = ordered.shape[2]
+    middle = np.arange(ordered.shape[0] * ordered.shape[1]).reshape(count.shape) * size
+    mid = np.take(ordered, middle + (count - 1) // 2)
     s_t = np.where(none, 0.0, mid)
     a = np.maximum(s_t[:, :, None] - sk, 0.0) * cos
-    model = np.where(a < r, r - np.sqrt(np.maximum(r * r - a * a, 0.0)), r + (a - r))
+    model = np.where(a < r, r - np.sqrt(np.maximum(_RADII2 - a * a, 0.0)), r + (a - r))
     clip = (3.0 * np.maximum(noise, MIN_BEND_M / BEND_SIGMAS))[:, None, None] ** 2
     err = np.where(valid[:, None, :], np.minimum((fk - model) ** 2, clip), 0.0).sum(axis=2)
     err = err + np.where(f.max(axis=1)[:, None] > RADII_M[None, :] + tau[:, None], 1e-6, 0.0)

@@ -27,38 +27,43 @@ SAT_RUN = 4
 SAT_REACH = 20
 
 
+#: Seeds tried in turn, from the estimated row: the first whose run is long enough wins.
+SHIFTS = np.array([0, -1, 1, -2, 2])
+
+
 def saturated_centres(
     laser: NDArray[np.uint8], rows: FloatArray, cols: NDArray[np.intp]
 ) -> FloatArray:
     """Per column, the middle of the run of saturated rows that holds the estimated
-    stripe row ``rows`` (or a row next to it); NaN where there is no run of SAT_RUN."""
+    stripe row ``rows`` (or a row next to it: SHIFTS in turn); NaN where there is no run
+    of SAT_RUN. All columns and seeds are measured in one batch."""
     height = laser.shape[0]
-    start = clamp(np.rint(rows).astype(np.intp), 0, height - 1)
-    reach = np.arange(SAT_REACH + 1)
-    sat = laser >= FULL_SCALE
     out = np.full(len(cols), np.nan)
-    any_sat = np.asarray(sat.any(axis=0), bool)[cols]
+    any_sat = (laser.max(axis=0) >= FULL_SCALE)[cols]
     if not any_sat.any():
         return out
-    for shift in (0, -1, 1, -2, 2):
-        seed = clamp(start + shift, 0, height - 1)
-        todo = np.isnan(out) & any_sat & sat[seed, cols]
-        if not todo.any():
-            continue
-        s, c = seed[todo], cols[todo]
-        up_rows = clamp(s[None, :] - reach[:, None], 0, height - 1)
-        down_rows = clamp(s[None, :] + reach[:, None], 0, height - 1)
-        up = np.cumprod(sat[up_rows, c[None, :]], axis=0).sum(axis=0) - 1
-        down = np.cumprod(sat[down_rows, c[None, :]], axis=0).sum(axis=0) - 1
-        first, last = s - up, s + down
-        run = last - first + 1
-        # each end moves out by the share of full scale its unsaturated neighbour reaches
-        above = laser[clamp(first - 1, 0, height - 1), c].astype(np.float64)
-        below = laser[clamp(last + 1, 0, height - 1), c].astype(np.float64)
-        floor = np.minimum(above, below)
-        span = np.maximum(FULL_SCALE - floor, 1.0)
-        top = first - clamp((above - floor) / span, 0.0, 1.0)
-        bottom = last + clamp((below - floor) / span, 0.0, 1.0)
-        centre = np.where(run >= SAT_RUN, 0.5 * (top + bottom), np.nan)
-        out[np.nonzero(todo)[0]] = centre
+    which = np.nonzero(any_sat)[0]
+    c = cols[which]
+    start = clamp(np.rint(rows[which]).astype(np.intp), 0, height - 1)
+    sat = laser >= FULL_SCALE
+    s = clamp(start[None, :] + SHIFTS[:, None], 0, height - 1)  # (seed, column)
+    reach = np.arange(SAT_REACH + 1)[:, None, None]
+    up_rows = clamp(s[None] - reach, 0, height - 1)
+    down_rows = clamp(s[None] + reach, 0, height - 1)
+    up = np.cumprod(sat[up_rows, c], axis=0).sum(axis=0) - 1
+    down = np.cumprod(sat[down_rows, c], axis=0).sum(axis=0) - 1
+    first, last = s - up, s + down
+    run = last - first + 1
+    # each end moves out by the share of full scale its unsaturated neighbour reaches
+    above = laser[clamp(first - 1, 0, height - 1), c].astype(np.float64)
+    below = laser[clamp(last + 1, 0, height - 1), c].astype(np.float64)
+    floor = np.minimum(above, below)
+    span = np.maximum(FULL_SCALE - floor, 1.0)
+    top = first - clamp((above - floor) / span, 0.0, 1.0)
+    bottom = last + clamp((below - floor) / span, 0.0, 1.0)
+    usable = sat[s, c] & (run >= SAT_RUN)
+    pick = np.argmax(usable, axis=0)
+    found = usable.any(axis=0)
+    centre = 0.5 * (top + bottom)[pick, np.arange(len(c))]
+    out[which[found]] = centre[found]
     return out

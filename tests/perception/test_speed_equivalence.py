@@ -1,5 +1,6 @@
 """The pipeline's faster forms give the same values, bit for bit, as the direct forms
-they replace (kept here as references): the edge-line fit, the stripe's track.
+they replace (kept here as references): the edge-line fit, the stripe's track, the
+matched filter, the clipped stripes' centres and the edges' rounding.
 
 Inputs are rendered shelves of every variation factor (seeds no benchmark uses) and
 anchors both inside the image and at or past its border, where the fast forms fall back
@@ -16,10 +17,42 @@ import pytest
 from numpy.typing import NDArray
 
 from bookbot_bt.perception import SensorModel
+from bookbot_bt.perception.boundaries import Face
 from bookbot_bt.perception.edge_lines import COARSE_ANGLES, COARSE_OFFSETS, FINE_ROWS
 from bookbot_bt.perception.evaluate import varied_frames
 from bookbot_bt.perception.inclination import fit_edge_slopes
+from bookbot_bt.perception.locate import analyse
+from bookbot_bt.perception.matched import (
+    FAINT_BRIDGE,
+    FAINT_LOW,
+    FAINT_SNR,
+    FLANK_ROWS,
+    LOCAL_COLS,
+    LOCAL_SHARE,
+    MATCH_WIDTHS,
+    MIN_FAINT_RUN,
+    OWN_SHARE,
+    OWN_SNR,
+    difference,
+    faint_columns,
+    faint_runs,
+    matched_response,
+    prominence,
+    response_noise,
+    stripe_snr,
+)
 from bookbot_bt.perception.render import FACTORS
+from bookbot_bt.perception.rounding import (
+    BEND_SIGMAS,
+    MIN_BEND_M,
+    RADII_M,
+    SKIP_END,
+    _end_profiles,
+    _errors,
+    face_residuals,
+)
+from bookbot_bt.perception.saturated import FULL_SCALE, SAT_REACH, SAT_RUN, saturated_centres
+from bookbot_bt.perception.seams import row_median
 from bookbot_bt.perception.stripe import TRACK_COLS, TRACK_ROWS, TRACK_SHARE, _strongest_track
 
 FloatArray = NDArray[np.float64]
@@ -172,3 +205,200 @@ def test_the_stripe_track_equals_its_direct_form(
             assert np.array_equal(
                 _strongest_track(signal_t, summed_t, cols), reference_track(signal)
             )
+
+
+def reference_snr(
+    laser: NDArray[np.uint8],
+    plain: NDArray[np.uint8],
+    rows: NDArray[np.intp],
+    cols: NDArray[np.intp],
+    band: tuple[int, int],
+) -> FloatArray:
+    """The matched filter's prominence over its noise with both boxes over the band."""
+    height = laser.shape[0]
+    lo, hi = max(band[0], 0), min(band[1], height)
+    inside = (rows >= lo + FLANK_ROWS) & (rows < hi - FLANK_ROWS)
+    diff = difference(laser[lo:hi], plain[lo:hi])
+    rows = np.clip(rows - lo, 0, hi - lo - 1)
+    best = np.zeros(len(cols))
+    for width in MATCH_WIDTHS:
+        own, wide = matched_response(diff, width)
+        own_prom = prominence(own, rows, cols)
+        wide_prom = prominence(wide, rows, cols)
+        snr = wide_prom / response_noise(wide)[cols]
+        alone = own_prom >= OWN_SNR * response_noise(own)[cols]
+        alone &= own_prom >= OWN_SHARE * wide_prom
+        best = np.maximum(best, np.where(alone & inside, snr, 0.0))
+    return best
+
+
+def reference_saturated(
+    laser: NDArray[np.uint8], rows: FloatArray, cols: NDArray[np.intp]
+) -> FloatArray:
+    """The clipped stripes' centres, one seed shift at a time."""
+    height = laser.shape[0]
+    start = np.clip(np.rint(rows).astype(np.intp), 0, height - 1)
+    reach = np.arange(SAT_REACH + 1)
+    sat = laser >= FULL_SCALE
+    out = np.full(len(cols), np.nan)
+    any_sat = np.asarray(sat.any(axis=0), bool)[cols]
+    for shift in (0, -1, 1, -2, 2):
+        seed = np.clip(start + shift, 0, height - 1)
+        todo = np.isnan(out) & any_sat & sat[seed, cols]
+        if not todo.any():
+            continue
+        s, c = seed[todo], cols[todo]
+        up_rows = np.clip(s[None, :] - reach[:, None], 0, height - 1)
+        down_rows = np.clip(s[None, :] + reach[:, None], 0, height - 1)
+        up = np.cumprod(sat[up_rows, c[None, :]], axis=0).sum(axis=0) - 1
+        down = np.cumprod(sat[down_rows, c[None, :]], axis=0).sum(axis=0) - 1
+        first, last = s - up, s + down
+        above = laser[np.clip(first - 1, 0, height - 1), c].astype(np.float64)
+        below = laser[np.clip(last + 1, 0, height - 1), c].astype(np.float64)
+        floor = np.minimum(above, below)
+        span = np.maximum(FULL_SCALE - floor, 1.0)
+        top = first - np.clip((above - floor) / span, 0.0, 1.0)
+        bottom = last + np.clip((below - floor) / span, 0.0, 1.0)
+        centre = np.where(last - first + 1 >= SAT_RUN, 0.5 * (top + bottom), np.nan)
+        out[np.nonzero(todo)[0]] = centre
+    return out
+
+
+def test_the_matched_filter_equals_its_direct_form(
+    frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]],
+) -> None:
+    rng = np.random.default_rng(8)
+    for laser, plain in frames:
+        height, width = laser.shape
+        cols = np.arange(width)
+        rows = np.argmax(cv2.subtract(laser, plain), axis=0).astype(np.intp)
+        rows[::7] = rng.integers(0, height, len(rows[::7]))  # rows anywhere, and near the ends
+        for band in ((int(rows.min()) - 40, int(rows.max()) + 41), (0, height), (150, 260)):
+            got = stripe_snr(laser, plain, rows, cols, band)
+            assert np.array_equal(got, reference_snr(laser, plain, rows, cols, band))
+        some = cols[::3]  # a subset of the columns
+        assert np.array_equal(
+            stripe_snr(laser, plain, rows[some], some, (100, 300)),
+            reference_snr(laser, plain, rows[some], some, (100, 300)),
+        )
+
+
+def test_the_clipped_stripes_centres_equal_their_direct_form(
+    frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]],
+) -> None:
+    rng = np.random.default_rng(9)
+    for laser, _ in frames:
+        width = laser.shape[1]
+        cols = np.arange(width)
+        # a clipped band on part of the columns, estimates a few rows off
+        clipped = laser.copy()
+        clipped[200:207, 100:300] = 255
+        clipped[210:212, 250:400] = 255
+        for image in (laser, clipped):
+            rows = np.argmax(image, axis=0) + rng.uniform(-2.6, 2.6, width)
+            got = saturated_centres(image, rows, cols)
+            assert np.array_equal(got, reference_saturated(image, rows, cols), equal_nan=True)
+            assert np.array_equal(
+                saturated_centres(image, rows[50:90], cols[50:90]),
+                reference_saturated(image, rows[50:90], cols[50:90]),
+                equal_nan=True,
+            )
+
+
+def reference_faint(snr: FloatArray, contrast: FloatArray, strong: Any) -> Any:
+    """The faint columns, one run at a time."""
+
+    def runs(mask: Any) -> list[Any]:
+        idx = np.nonzero(mask)[0]
+        if len(idx) == 0:
+            return []
+        return list(np.split(idx, np.nonzero(np.diff(idx) > FAINT_BRIDGE + 1)[0] + 1))
+
+    candidate = ~strong
+    out = np.zeros(len(candidate), bool)
+    for run in runs(candidate & (snr >= FAINT_LOW)):
+        if len(run) >= MIN_FAINT_RUN and float(np.median(snr[run])) >= FAINT_SNR:
+            out[run] = True
+    low = candidate & (snr >= FAINT_LOW)
+    ref = np.where(strong, contrast, np.nan)
+    windows = np.lib.stride_tricks.sliding_window_view(
+        np.pad(ref, LOCAL_COLS, constant_values=np.nan), 2 * LOCAL_COLS + 1
+    )
+    local = np.full(len(ref), np.inf)
+    ask = np.nonzero(low)[0]
+    if len(ask):
+        near = windows[ask]
+        local[ask] = np.where(np.isfinite(near).any(axis=1), row_median(near), np.inf)
+    similar = low & (contrast >= LOCAL_SHARE * local)
+    for run in runs(strong | similar):
+        if len(run) >= MIN_FAINT_RUN:
+            out[run] |= similar[run]
+    return out
+
+
+def test_the_faint_columns_equal_their_direct_form() -> None:
+    rng = np.random.default_rng(10)
+    for trial in range(40):
+        n = 512
+        # runs of faint and strong columns of random lengths, gaps, prominences
+        snr = np.repeat(rng.uniform(0.0, 12.0, 64), 8)[:n] + rng.normal(0, 1.5, n)
+        strong = np.repeat(rng.random(64) < 0.4, 8)[:n] & (rng.random(n) < 0.95)
+        contrast = rng.uniform(5.0, 80.0, n)
+        if trial % 4 == 0:
+            snr = np.round(snr)  # ties in the runs' medians
+        got = faint_columns(snr, contrast, strong)
+        assert np.array_equal(got, reference_faint(snr, contrast, strong))
+        # the runs alone: no strong columns to join
+        none = np.zeros(n, bool)
+        assert np.array_equal(faint_runs(snr, ~none), reference_faint(snr, contrast, none))
+
+
+def reference_errors(
+    points: FloatArray, faces: list[Face], lean: FloatArray, left: Any, resid: Any, noise_in: Any
+) -> tuple[Any, ...]:
+    """The rounding fit's errors per radius, its medians through NaN and take_along_axis."""
+    s, f, valid, noise, spacing = _end_profiles(points, faces, left, resid, noise_in)
+    cos = np.maximum(np.cos(lean), 0.3)[:, None, None]
+    tau = np.maximum(BEND_SIGMAS * noise, MIN_BEND_M)
+    bent = (valid & (f > tau[:, None]))[:, : SKIP_END + 4].sum(axis=1) >= 2
+    valid[:, :SKIP_END] = False
+    arc = valid & (f > tau[:, None])
+    r = RADII_M[None, :, None]
+    fk, sk = f[:, None, :], s[:, None, :]
+    reach = np.sqrt(np.maximum(2 * r * fk - fk * fk, 0.0)) / cos
+    implied = np.where(arc[:, None, :], sk + reach, np.nan)
+    none = np.isnan(implied).all(axis=2)
+    count = np.maximum((~np.isnan(implied)).sum(axis=2), 1)
+    ordered = np.sort(np.where(np.isnan(implied), np.inf, implied), axis=2)
+    mid = np.take_along_axis(ordered, ((count - 1) // 2)[:, :, None], axis=2)[:, :, 0]
+    s_t = np.where(none, 0.0, mid)
+    a = np.maximum(s_t[:, :, None] - sk, 0.0) * cos
+    model = np.where(a < r, r - np.sqrt(np.maximum(r * r - a * a, 0.0)), r + (a - r))
+    clip = (3.0 * np.maximum(noise, MIN_BEND_M / BEND_SIGMAS))[:, None, None] ** 2
+    err = np.where(valid[:, None, :], np.minimum((fk - model) ** 2, clip), 0.0).sum(axis=2)
+    err = err + np.where(f.max(axis=1)[:, None] > RADII_M[None, :] + tau[:, None], 1e-6, 0.0)
+    return err, s_t, bent, noise, spacing
+
+
+def test_the_rounding_fit_equals_its_direct_form(
+    sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
+) -> None:
+    rng = np.random.default_rng(11)
+    checked = 0
+    for laser, plain in frames:
+        result = analyse(laser, sensor, plain)
+        faces = list(result.faces)
+        if not faces:
+            continue
+        points = result.points
+        resid, noise = face_residuals(points, faces)
+        n = len(faces)
+        lean = rng.uniform(-0.5, 0.5, 2 * n)
+        left = np.concatenate([np.ones(n, bool), np.zeros(n, bool)])
+        noise2 = np.concatenate([noise, noise])
+        got = _errors(points, faces + faces, lean, left, resid, noise2)
+        want = reference_errors(points, faces + faces, lean, left, resid, noise2)
+        for a, b in zip(got, want, strict=True):
+            assert np.array_equal(a, b)
+        checked += n
+    assert checked >= 10
