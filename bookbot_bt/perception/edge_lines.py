@@ -140,21 +140,23 @@ def refine_lines(
         at = np.arange(n * m).reshape(n, m) * size + k
         left, mid, right = np.take(flat, at - 1), np.take(flat, at), np.take(flat, at + 1)
         denom = left - 2 * mid + right
-        with np.errstate(divide="ignore", invalid="ignore"):
-            shift = np.where(denom < -1e-9, 0.5 * (left - right) / denom, 0.0)
+        bowed = denom < -1e-9  # a peak: the parabola's vertex (elsewhere no shift)
+        shift = np.divide(0.5 * (left - right), denom, out=np.zeros_like(denom), where=bowed)
         edge_col = (centre + (k - half_window).astype(np.float64)) + clamp(shift, -0.5, 0.5)
         peak = mid
         strong = peak > 0.3 * np.maximum(median(np.maximum(peak, 0), axis=1, keepdims=True), 1)
         use = strong & (peak > 8.0)
         for _ in range(2):
             w = use.astype(np.float64)
-            sw = np.maximum(w.sum(axis=1), 1e-9)
-            rm = (w * fine_rows).sum(axis=1) / sw
+            count = w.sum(axis=1)
+            sw = np.maximum(count, 1e-9)
+            rm = (w @ fine_rows) / sw  # sums of integers: exact in any order
             cm = (w * edge_col).sum(axis=1) / sw
             dr = fine_rows[None, :] - rm[:, None]
-            sxx = (w * dr * dr).sum(axis=1)
-            sxy = (w * dr * (edge_col - cm[:, None])).sum(axis=1)
-            ok = (w.sum(axis=1) >= 6) & (sxx > 1e-9)
+            w_dr = w * dr
+            sxx = (w_dr * dr).sum(axis=1)
+            sxy = (w_dr * (edge_col - cm[:, None])).sum(axis=1)
+            ok = (count >= 6) & (sxx > 1e-9)
             new_slope = np.where(ok, sxy / np.maximum(sxx, 1e-9), slope)
             new_col0 = np.where(ok, cm - new_slope * rm, col0)
             resid = edge_col - (new_col0[:, None] + new_slope[:, None] * fine_rows[None, :])

@@ -28,7 +28,13 @@ SAT_REACH = 20
 
 
 #: Seeds tried in turn, from the estimated row: the first whose run is long enough wins.
-SHIFTS = np.array([0, -1, 1, -2, 2])
+SHIFTS = (0, -1, 1, -2, 2)
+
+
+def _leading(values: NDArray[np.bool_]) -> NDArray[np.intp]:
+    """Per column of ``values``, how many of its first rows are all True."""
+    out: NDArray[np.intp] = np.where(values.all(axis=0), len(values), np.argmin(values, axis=0))
+    return out
 
 
 def saturated_centres(
@@ -36,34 +42,32 @@ def saturated_centres(
 ) -> FloatArray:
     """Per column, the middle of the run of saturated rows that holds the estimated
     stripe row ``rows`` (or a row next to it: SHIFTS in turn); NaN where there is no run
-    of SAT_RUN. All columns and seeds are measured in one batch."""
-    height = laser.shape[0]
+    of SAT_RUN."""
+    height, width = laser.shape
     out = np.full(len(cols), np.nan)
-    any_sat = (laser.max(axis=0) >= FULL_SCALE)[cols]
-    if not any_sat.any():
+    # only columns with a saturated pixel on one of the seed rows can have a run
+    start = clamp(np.rint(rows).astype(np.intp), 0, height - 1)
+    sat = (laser >= FULL_SCALE).ravel()
+    seeds = clamp(start[None, :] + np.array(SHIFTS)[:, None], 0, height - 1)
+    seeded = np.take(sat, seeds * width + cols)  # (shift, column)
+    if not seeded.any():
         return out
-    which = np.nonzero(any_sat)[0]
-    c = cols[which]
-    start = clamp(np.rint(rows[which]).astype(np.intp), 0, height - 1)
-    sat = laser >= FULL_SCALE
-    s = clamp(start[None, :] + SHIFTS[:, None], 0, height - 1)  # (seed, column)
-    reach = np.arange(SAT_REACH + 1)[:, None, None]
-    up_rows = clamp(s[None] - reach, 0, height - 1)
-    down_rows = clamp(s[None] + reach, 0, height - 1)
-    up = np.cumprod(sat[up_rows, c], axis=0).sum(axis=0) - 1
-    down = np.cumprod(sat[down_rows, c], axis=0).sum(axis=0) - 1
-    first, last = s - up, s + down
-    run = last - first + 1
-    # each end moves out by the share of full scale its unsaturated neighbour reaches
-    above = laser[clamp(first - 1, 0, height - 1), c].astype(np.float64)
-    below = laser[clamp(last + 1, 0, height - 1), c].astype(np.float64)
-    floor = np.minimum(above, below)
-    span = np.maximum(FULL_SCALE - floor, 1.0)
-    top = first - clamp((above - floor) / span, 0.0, 1.0)
-    bottom = last + clamp((below - floor) / span, 0.0, 1.0)
-    usable = sat[s, c] & (run >= SAT_RUN)
-    pick = np.argmax(usable, axis=0)
-    found = usable.any(axis=0)
-    centre = 0.5 * (top + bottom)[pick, np.arange(len(c))]
-    out[which[found]] = centre[found]
+    reach = np.arange(SAT_REACH + 1)[:, None]
+    for k in range(len(SHIFTS)):
+        todo = seeded[k] & np.isnan(out)
+        if not todo.any():
+            continue
+        s, c = seeds[k, todo], cols[todo]
+        up = _leading(np.take(sat, clamp(s[None, :] - reach, 0, height - 1) * width + c)) - 1
+        down = _leading(np.take(sat, clamp(s[None, :] + reach, 0, height - 1) * width + c)) - 1
+        first, last = s - up, s + down
+        run = last - first + 1
+        # each end moves out by the share of full scale its unsaturated neighbour reaches
+        above = laser[clamp(first - 1, 0, height - 1), c].astype(np.float64)
+        below = laser[clamp(last + 1, 0, height - 1), c].astype(np.float64)
+        floor = np.minimum(above, below)
+        span = np.maximum(FULL_SCALE - floor, 1.0)
+        top = first - clamp((above - floor) / span, 0.0, 1.0)
+        bottom = last + clamp((below - floor) / span, 0.0, 1.0)
+        out[np.nonzero(todo)[0]] = np.where(run >= SAT_RUN, 0.5 * (top + bottom), np.nan)
     return out
