@@ -124,10 +124,13 @@ def frame_tilt(sensor: SensorModel, fits: EdgeFit, rows: FloatArray, n: int) -> 
     (parallel in space), the median over the books whose edges are both well supported;
     0 unless three books agree on a tilt clearly above the estimate's noise."""
     good = (fits.inliers[:n] >= MIN_EDGE_ROWS + 10) & (fits.inliers[n:] >= MIN_EDGE_ROWS + 10)
-    if not good.any():
+    if int(good.sum()) < 3:  # fewer than three books cannot agree on a tilt
         return 0.0
-    m = _plane_normals(sensor, fits, rows)
-    axis = _cross(m[:n][good], m[n:][good])
+    both = np.concatenate([good, good])
+    picked = EdgeFit(fits.slope[both], fits.col0[both], fits.inliers[both], fits.rms_px[both])
+    m = _plane_normals(sensor, picked, rows[both])
+    k = int(good.sum())
+    axis = _cross(m[:k], m[k:])
     axis = axis[np.abs(axis[:, 2]) > 1e-12]
     if len(axis) == 0:
         return 0.0
@@ -227,17 +230,16 @@ def fit_edges(
     off_l, off_r, _, _ = _offsets(points, faces, upright, edge_radius_m, d_l, d_r, cache)
     first_l = np.where(np.isnan(fix_l), y_l + off_l, fix_l)
     first_r = np.where(np.isnan(fix_r), y_r - off_r, fix_r)
-    a_l = anchors(sensor, faces, first_l)
-    a_r = anchors(sensor, faces, first_r)
+    # the faces' points at the first edges, and their pixels (the lines' anchors)
+    points_l, points_r = edge_points(faces, sensor, first_l), edge_points(faces, sensor, first_r)
+    a_l, a_r = sensor.to_rectified(points_l), sensor.to_rectified(points_r)
     anchor_cols = np.concatenate([a_l[:, 0], a_r[:, 0]])
     anchor_rows = np.concatenate([a_l[:, 1], a_r[:, 1]])
     signs = edge_signs(grad, anchor_cols, anchor_rows, np.concatenate([np.ones(n), -np.ones(n)]))
     fits = cache.edge_slopes(grad, anchor_cols, anchor_rows, signs)
-    rows = np.concatenate([a_l[:, 1], a_r[:, 1]])
+    rows = anchor_rows
     tilt = frame_tilt(sensor, fits, rows, n)
-    points_3d = np.vstack(
-        [edge_points(faces, sensor, first_l), edge_points(faces, sensor, first_r)]
-    )
+    points_3d = np.vstack([points_l, points_r])
     lean = np.arctan(combine_slopes(fits, n, tan_leans(sensor, fits.slope, points_3d, tilt)))
     img = sensor.triangulate(np.column_stack([fits.col0, rows]))[:, 1]
     if rough:

@@ -108,13 +108,36 @@ def _errors(
 ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray]:
     """Per face end (``left`` as in :func:`_end_profiles`) and radius of the grid: the
     fit's squared error (n, R), the tangent's distance inward from the end point (n, R);
-    whether the end bends, its noise, spacing."""
+    whether the end bends, its noise, spacing. Only ends that bend are fitted (the others
+    are sharp whatever their errors): their rows of the errors and tangents are 0."""
     s, f, valid, noise, spacing = _end_profiles(points, faces, left, resid, noise_in)
-    cos = np.maximum(np.cos(lean), 0.3)[:, None, None]
+    cos = np.maximum(np.cos(lean), 0.3)
     tau = np.maximum(BEND_SIGMAS * noise, MIN_BEND_M)
     bent = (valid & (f > tau[:, None]))[:, : SKIP_END + 4].sum(axis=1) >= 2  # to the end
     valid[:, :SKIP_END] = False  # the last point mixes the edge with what lies beyond
+    err = np.zeros((len(f), len(RADII_M)))
+    s_t = np.zeros_like(err)
+    if bent.all():
+        err, s_t = _arc_fit(s, f, valid, cos, noise, tau)
+    elif bent.any():
+        err[bent], s_t[bent] = _arc_fit(
+            s[bent], f[bent], valid[bent], cos[bent], noise[bent], tau[bent]
+        )
+    return err, s_t, bent, noise, spacing
+
+
+def _arc_fit(
+    s: FloatArray,
+    f: FloatArray,
+    valid: NDArray[np.bool_],
+    cos_lean: FloatArray,
+    noise: FloatArray,
+    tau: FloatArray,
+) -> tuple[FloatArray, FloatArray]:
+    """The arc fit of each end (its points' inward distances ``s`` and depth residuals
+    ``f``) for every radius of the grid: the squared error and the tangent; (n, R) each."""
     arc = valid & (f > tau[:, None])
+    cos = cos_lean[:, None, None]
     r = RADII_M[None, :, None]  # (1, R, 1)
     fk = f[:, None, :]
     sk = s[:, None, :]
@@ -142,7 +165,7 @@ def _errors(
     clip = (3.0 * np.maximum(noise, MIN_BEND_M / BEND_SIGMAS))[:, None, None] ** 2
     err = np.where(valid[:, None, :], np.minimum((fk - model) ** 2, clip), 0.0).sum(axis=2)
     err = err + np.where(f.max(axis=1)[:, None] > RADII_M[None, :] + tau[:, None], 1e-6, 0.0)
-    return err, s_t, bent, noise, spacing
+    return err, s_t
 
 
 def _smallest_fit(err: FloatArray, noise2: FloatArray) -> NDArray[np.intp]:

@@ -49,7 +49,9 @@ from bookbot_bt.perception.rounding import (
     SKIP_END,
     _end_profiles,
     _errors,
+    _smallest_fit,
     face_residuals,
+    fit_rounding,
 )
 from bookbot_bt.perception.saturated import FULL_SCALE, SAT_REACH, SAT_RUN, saturated_centres
 from bookbot_bt.perception.seams import row_median
@@ -380,6 +382,37 @@ def reference_errors(
     return err, s_t, bent, noise, spacing
 
 
+def reference_rounding(points: FloatArray, faces: list[Face], lean: FloatArray) -> Any:
+    """The rounding of both ends of every face, every end fitted."""
+    n = len(faces)
+    cos = np.maximum(np.cos(lean), 0.3)
+    resid, noise = face_residuals(points, faces)
+    left = np.concatenate([np.ones(n, bool), np.zeros(n, bool)])
+    err, st, bent, noise_end, sp = reference_errors(
+        points,
+        faces + faces,
+        np.concatenate([lean, lean]),
+        left,
+        resid,
+        np.concatenate([noise, noise]),
+    )
+    both = (bent[:n] & bent[n:])[:, None]
+    noise2 = (np.maximum(noise_end[:n], noise_end[n:]) ** 2)[:, None]
+    out = []
+    for side in (slice(0, n), slice(n, 2 * n)):
+        best = _smallest_fit(np.where(both, err[:n] + err[n:], err[side]), noise2)
+        radius = RADII_M[best]
+        offset = radius / cos - st[side][np.arange(n), best]
+        out.append(
+            (
+                np.where(bent[side], radius, 0.0),
+                np.where(bent[side], np.maximum(offset, 0.0), 0.5 * sp[side]),
+                bent[side],
+            )
+        )
+    return out
+
+
 def test_the_rounding_fit_equals_its_direct_form(
     sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
 ) -> None:
@@ -396,9 +429,22 @@ def test_the_rounding_fit_equals_its_direct_form(
         lean = rng.uniform(-0.5, 0.5, 2 * n)
         left = np.concatenate([np.ones(n, bool), np.zeros(n, bool)])
         noise2 = np.concatenate([noise, noise])
-        got = _errors(points, faces + faces, lean, left, resid, noise2)
+        err, s_t, bent, noise_end, spacing = _errors(
+            points, faces + faces, lean, left, resid, noise2
+        )
         want = reference_errors(points, faces + faces, lean, left, resid, noise2)
-        for a, b in zip(got, want, strict=True):
-            assert np.array_equal(a, b)
-        checked += n
-    assert checked >= 10
+        # the ends that bend are fitted as before; the others are sharp whatever their fit
+        assert np.array_equal(err[bent], want[0][bent])
+        assert np.array_equal(s_t[bent], want[1][bent])
+        for got_part, want_part in zip((bent, noise_end, spacing), want[2:], strict=True):
+            assert np.array_equal(got_part, want_part)
+        for got_end, want_end in zip(
+            fit_rounding(points, faces, lean[:n]),
+            reference_rounding(points, faces, lean[:n]),
+            strict=True,
+        ):
+            assert np.array_equal(got_end.radius_m, want_end[0])
+            assert np.array_equal(got_end.offset_m, want_end[1])
+            assert np.array_equal(got_end.bent, want_end[2])
+        checked += int(bent.sum())
+    assert checked >= 5
