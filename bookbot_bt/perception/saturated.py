@@ -27,29 +27,39 @@ SAT_RUN = 4
 SAT_REACH = 20
 
 
+#: Seeds tried in turn, from the estimated row: the first whose run is long enough wins.
+SHIFTS = (0, -1, 1, -2, 2)
+
+
+def _leading(values: NDArray[np.bool_]) -> NDArray[np.intp]:
+    """Per column of ``values``, how many of its first rows are all True."""
+    out: NDArray[np.intp] = np.where(values.all(axis=0), len(values), np.argmin(values, axis=0))
+    return out
+
+
 def saturated_centres(
     laser: NDArray[np.uint8], rows: FloatArray, cols: NDArray[np.intp]
 ) -> FloatArray:
     """Per column, the middle of the run of saturated rows that holds the estimated
-    stripe row ``rows`` (or a row next to it); NaN where there is no run of SAT_RUN."""
-    height = laser.shape[0]
-    start = clamp(np.rint(rows).astype(np.intp), 0, height - 1)
-    reach = np.arange(SAT_REACH + 1)
-    sat = laser >= FULL_SCALE
+    stripe row ``rows`` (or a row next to it: SHIFTS in turn); NaN where there is no run
+    of SAT_RUN."""
+    height, width = laser.shape
     out = np.full(len(cols), np.nan)
-    any_sat = np.asarray(sat.any(axis=0), bool)[cols]
-    if not any_sat.any():
+    # only columns with a saturated pixel on one of the seed rows can have a run
+    start = clamp(np.rint(rows).astype(np.intp), 0, height - 1)
+    sat = (laser >= FULL_SCALE).ravel()
+    seeds = clamp(start[None, :] + np.array(SHIFTS)[:, None], 0, height - 1)
+    seeded = np.take(sat, seeds * width + cols)  # (shift, column)
+    if not seeded.any():
         return out
-    for shift in (0, -1, 1, -2, 2):
-        seed = clamp(start + shift, 0, height - 1)
-        todo = np.isnan(out) & any_sat & sat[seed, cols]
+    reach = np.arange(SAT_REACH + 1)[:, None]
+    for k in range(len(SHIFTS)):
+        todo = seeded[k] & np.isnan(out)
         if not todo.any():
             continue
-        s, c = seed[todo], cols[todo]
-        up_rows = clamp(s[None, :] - reach[:, None], 0, height - 1)
-        down_rows = clamp(s[None, :] + reach[:, None], 0, height - 1)
-        up = np.cumprod(sat[up_rows, c[None, :]], axis=0).sum(axis=0) - 1
-        down = np.cumprod(sat[down_rows, c[None, :]], axis=0).sum(axis=0) - 1
+        s, c = seeds[k, todo], cols[todo]
+        up = _leading(np.take(sat, clamp(s[None, :] - reach, 0, height - 1) * width + c)) - 1
+        down = _leading(np.take(sat, clamp(s[None, :] + reach, 0, height - 1) * width + c)) - 1
         first, last = s - up, s + down
         run = last - first + 1
         # each end moves out by the share of full scale its unsaturated neighbour reaches
@@ -59,6 +69,5 @@ def saturated_centres(
         span = np.maximum(FULL_SCALE - floor, 1.0)
         top = first - clamp((above - floor) / span, 0.0, 1.0)
         bottom = last + clamp((below - floor) / span, 0.0, 1.0)
-        centre = np.where(run >= SAT_RUN, 0.5 * (top + bottom), np.nan)
-        out[np.nonzero(todo)[0]] = centre
+        out[np.nonzero(todo)[0]] = np.where(run >= SAT_RUN, 0.5 * (top + bottom), np.nan)
     return out
