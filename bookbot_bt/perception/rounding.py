@@ -34,6 +34,7 @@ END_POINTS = 16
 #: A point bends away when it lies this many noise sigmas behind the face line.
 BEND_SIGMAS = 3.0
 MIN_BEND_M = 6e-5
+_RADII2 = (RADII_M * RADII_M)[None, :, None]
 #: The end points left out of the fit: blurred together with what lies beyond the edge.
 SKIP_END = 1
 
@@ -107,31 +108,64 @@ def _errors(
 ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray]:
     """Per face end (``left`` as in :func:`_end_profiles`) and radius of the grid: the
     fit's squared error (n, R), the tangent's distance inward from the end point (n, R);
-    whether the end bends, its noise, spacing."""
+    whether the end bends, its noise, spacing. Only ends that bend are fitted (the others
+    are sharp whatever their errors): their rows of the errors and tangents are 0."""
     s, f, valid, noise, spacing = _end_profiles(points, faces, left, resid, noise_in)
-    cos = np.maximum(np.cos(lean), 0.3)[:, None, None]
+    cos = np.maximum(np.cos(lean), 0.3)
     tau = np.maximum(BEND_SIGMAS * noise, MIN_BEND_M)
     bent = (valid & (f > tau[:, None]))[:, : SKIP_END + 4].sum(axis=1) >= 2  # to the end
     valid[:, :SKIP_END] = False  # the last point mixes the edge with what lies beyond
+    err = np.zeros((len(f), len(RADII_M)))
+    s_t = np.zeros_like(err)
+    if bent.all():
+        err, s_t = _arc_fit(s, f, valid, cos, noise, tau)
+    elif bent.any():
+        err[bent], s_t[bent] = _arc_fit(
+            s[bent], f[bent], valid[bent], cos[bent], noise[bent], tau[bent]
+        )
+    return err, s_t, bent, noise, spacing
+
+
+def _arc_fit(
+    s: FloatArray,
+    f: FloatArray,
+    valid: NDArray[np.bool_],
+    cos_lean: FloatArray,
+    noise: FloatArray,
+    tau: FloatArray,
+) -> tuple[FloatArray, FloatArray]:
+    """The arc fit of each end (its points' inward distances ``s`` and depth residuals
+    ``f``) for every radius of the grid: the squared error and the tangent; (n, R) each."""
     arc = valid & (f > tau[:, None])
+    cos = cos_lean[:, None, None]
     r = RADII_M[None, :, None]  # (1, R, 1)
     fk = f[:, None, :]
     sk = s[:, None, :]
     # the tangent each bent point implies, per radius: s_t = s + sqrt(2 r f - f^2) / cos
     reach = np.sqrt(np.maximum(2 * r * fk - fk * fk, 0.0)) / cos
-    implied = np.where(arc[:, None, :], sk + reach, np.nan)
-    none: NDArray[np.bool_] = np.asarray(np.isnan(implied).all(axis=2))
-    count = np.maximum((~np.isnan(implied)).sum(axis=2), 1)
-    # the median of the finite values: sort with inf last and pick the middle one
-    ordered = np.sort(np.where(np.isnan(implied), np.inf, implied), axis=2)
-    mid = np.take_along_axis(ordered, ((count - 1) // 2)[:, :, None], axis=2)[:, :, 0]
+    implied = sk + reach
+    # only the arc's points count: the others sort last, as inf (so would a NaN, which
+    # finite points and leans cannot give)
+    if np.isfinite(f).all() and np.isfinite(s).all() and np.isfinite(cos).all():
+        taken: NDArray[np.bool_] = arc[:, None, :]
+        counted = arc.sum(axis=1)[:, None]  # the same for every radius
+    else:
+        taken = arc[:, None, :] & ~np.isnan(implied)
+        counted = taken.sum(axis=2)
+    none = counted == 0
+    count = np.broadcast_to(np.maximum(counted, 1), implied.shape[:2])
+    # the median of the counted values: sort with inf last and pick the middle one
+    ordered = np.sort(np.where(taken, implied, np.inf), axis=2)
+    size = ordered.shape[2]
+    middle = np.arange(ordered.shape[0] * ordered.shape[1]).reshape(count.shape) * size
+    mid = np.take(ordered, middle + (count - 1) // 2)
     s_t = np.where(none, 0.0, mid)
     a = np.maximum(s_t[:, :, None] - sk, 0.0) * cos
-    model = np.where(a < r, r - np.sqrt(np.maximum(r * r - a * a, 0.0)), r + (a - r))
+    model = np.where(a < r, r - np.sqrt(np.maximum(_RADII2 - a * a, 0.0)), r + (a - r))
     clip = (3.0 * np.maximum(noise, MIN_BEND_M / BEND_SIGMAS))[:, None, None] ** 2
     err = np.where(valid[:, None, :], np.minimum((fk - model) ** 2, clip), 0.0).sum(axis=2)
     err = err + np.where(f.max(axis=1)[:, None] > RADII_M[None, :] + tau[:, None], 1e-6, 0.0)
-    return err, s_t, bent, noise, spacing
+    return err, s_t
 
 
 def _smallest_fit(err: FloatArray, noise2: FloatArray) -> NDArray[np.intp]:
