@@ -18,6 +18,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from bookbot_bt.perception.border import edge_seen
 from bookbot_bt.perception.boundaries import DEPTH_STEP_M, Face, spine_faces, split_surfaces
 from bookbot_bt.perception.edges import (
     MIN_EDGE_ROWS,
@@ -188,6 +189,7 @@ def analyse(
     stripe_cols = stripe.cols[ok][order]
     faint_pts = stripe.faint[ok][order] if len(stripe.faint) else np.zeros(len(points), bool)
     snr_pts = stripe.snr[ok][order] if len(stripe.snr) else np.zeros(len(points))
+    contrast_pts = stripe.contrast[ok][order] if len(stripe.contrast) else np.zeros(len(points))
     pixels.setflags(write=False)
     points.setflags(write=False)
     faces = spine_faces(points, split_surfaces(points), merge=method == "fit")
@@ -249,6 +251,23 @@ def analyse(
     # if its edge is clear of the border by more than the edges' errors
     clear = (edge_cols >= SEEN_BORDER_PX) & (edge_cols <= sensor.width - 1 - SEEN_BORDER_PX)
     faded &= ~(np.concatenate(ends_seen(points, stripe_cols, faces, ends)) & clear)
+    if method == "fit":
+        # or the stripe ends abruptly and the laser-off frame shows the book's edge there
+        # (a stripe fading in the corner does neither)
+        # (the edge clear of the border by more than the edges' errors, as above)
+        edge_px = sensor.distort_pixels(np.vstack([a_l, a_r]))
+        for k in map(int, np.nonzero(faded[: 2 * n] & clear)[0]):
+            i, left = k % n, k < n
+            face = faces[i]
+            if edge_seen(
+                edge_frame,
+                float(edge_px[k, 0]),
+                float(edge_px[k, 1]),
+                float(edges.slope[i]),
+                1 if left else -1,
+                contrast_pts[face.start : face.stop],
+            ):
+                faded[k] = False
     near = np.concatenate(
         [(edge_cols < BORDER_PX) | (edge_cols > sensor.width - 1 - BORDER_PX), faded]
     ) | ~np.isfinite(np.concatenate([edge_cols, stripe_ends]))
