@@ -329,9 +329,17 @@ def test_verify_fails_when_a_neighbour_came_out_with_the_target(
     _seen_before()
     taken(rig, target)
     rig.books = [b for b in rig.books if not -0.053 < b.y_right_m < -0.019]  # and book 3
-    assert rig.run(rig.tree(VerifyTaken("verify", {})))[-1] == Status.SUCCESS  # unchecked
+    unchecked = {"balance": False}
+    assert rig.run(rig.tree(VerifyTaken("verify", unchecked)))[-1] == Status.SUCCESS
+    # the row's thickness balance (on by default): book 3's thickness left with the target
     _seen_before()
-    root = rig.tree(VerifyTaken("verify", {"neighbours": True}))
+    root = rig.tree(VerifyTaken("verify", {}))
+    assert rig.run(root)[-1] == Status.FAILURE
+    assert "two books were taken" in root.children[0].feedback_message
+    assert "mm of books left the row" in root.children[0].feedback_message
+    # the neighbours' check on its own
+    _seen_before()
+    root = rig.tree(VerifyTaken("verify", {"neighbours": True, "balance": False}))
     assert rig.run(root)[-1] == Status.FAILURE
     assert "two books were taken" in root.children[0].feedback_message
     assert blackboard("/fetch/cause") == "wrong_width"
@@ -345,7 +353,8 @@ def test_verify_draws_no_stack_from_a_shelf_disturbed_around_the_gap(
     rig.books = [b for b in rig.books if not -0.053 < b.y_right_m < -0.019]
     # the left neighbour fell into the gap: it no longer stands where it stood
     rig.books = [Book(0.05, 0.015) if b.y_left_m == 0.07 else b for b in rig.books]
-    root = rig.tree(VerifyTaken("verify", {"neighbours": True}))
+    # the neighbours' check on its own (book 3's thickness is gone, which the balance sees)
+    root = rig.tree(VerifyTaken("verify", {"neighbours": True, "balance": False}))
     assert rig.run(root)[-1] == Status.SUCCESS
 
 
