@@ -43,16 +43,24 @@ EXIT_INVALID = 2
 EXIT_INTERRUPTED = 130
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every installed sub-command."""
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser with every installed sub-command.
+
+    Given a command line ``argv`` that starts with a sub-command, only that one is
+    registered (and no completion): registering them all imports every command's modules
+    (the bench suites, the completion library), which `bookbot validate` would pay for at
+    each start.
+    """
     parser = argparse.ArgumentParser(
         prog="bookbot",
         description="Run, check and inspect the behaviour trees of the book-fetching robot.",
     )
     parser.add_argument("--version", action="version", version=f"bookbot {__version__}")
-    _add_completion(parser)
+    wanted = _named_command(argv)
+    if wanted is None:
+        _add_completion(parser)
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMAND_MODULES:
+    for name in (wanted,) if wanted is not None else COMMAND_MODULES:
         try:
             module = importlib.import_module(f"bookbot_bt.commands.{name}")
         except ModuleNotFoundError as error:
@@ -61,6 +69,13 @@ def build_parser() -> argparse.ArgumentParser:
             continue
         module.register(subparsers)
     return parser
+
+
+def _named_command(argv: Sequence[str] | None) -> str | None:
+    """The sub-command ``argv`` starts with, when it is one (else None: build them all)."""
+    if not argv or argv[0] not in COMMAND_MODULES or "--print-completion" in argv:
+        return None
+    return argv[0]
 
 
 def _add_completion(parser: argparse.ArgumentParser) -> None:
@@ -94,7 +109,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _main(argv: Sequence[str] | None) -> int:
-    parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(argv)
     try:
         args = parser.parse_args(argv)
     except SystemExit as done:  # --help (0) or a usage error (2, argparse's message printed)
