@@ -31,8 +31,9 @@ SAT_REACH = 20
 SHIFTS = (0, -1, 1, -2, 2)
 
 
-def _leading(values: NDArray[np.bool_]) -> NDArray[np.intp]:
-    """Per column of ``values``, how many of its first rows are all True."""
+def leading(values: NDArray[np.bool_]) -> NDArray[np.intp]:
+    """Per column of ``values``, how many of its first rows are all True (what
+    ``np.cumprod(values, axis=0).sum(axis=0)`` counts, at a fraction of its cost)."""
     out: NDArray[np.intp] = np.where(values.all(axis=0), len(values), np.argmin(values, axis=0))
     return out
 
@@ -58,8 +59,8 @@ def saturated_centres(
         if not todo.any():
             continue
         s, c = seeds[k, todo], cols[todo]
-        up = _leading(np.take(sat, clamp(s[None, :] - reach, 0, height - 1) * width + c)) - 1
-        down = _leading(np.take(sat, clamp(s[None, :] + reach, 0, height - 1) * width + c)) - 1
+        up = leading(np.take(sat, clamp(s[None, :] - reach, 0, height - 1) * width + c)) - 1
+        down = leading(np.take(sat, clamp(s[None, :] + reach, 0, height - 1) * width + c)) - 1
         first, last = s - up, s + down
         run = last - first + 1
         # each end moves out by the share of full scale its unsaturated neighbour reaches

@@ -37,7 +37,7 @@ from numpy.typing import NDArray
 
 from bookbot_bt.perception.matched import BAND_MARGIN, faint_columns, stripe_snr
 from bookbot_bt.perception.order_stats import clamp
-from bookbot_bt.perception.saturated import saturated_centres
+from bookbot_bt.perception.saturated import leading, saturated_centres
 
 ESTIMATORS = ("cog", "gauss", "parabola", "peak")
 HALF_WINDOW = 4
@@ -151,25 +151,28 @@ def extract_stripe(
     reach = np.arange(-PLATEAU_ROWS, PLATEAU_ROWS + 1)
     near_rows = clamp(peak_rows[None, :] + reach[:, None], 0, height - 1)
     top = summed_t[cols, peak_rows]
-    flat = summed_t[cols[None, :], near_rows] >= PLATEAU_SHARE * top[None, :]
-    up = np.cumprod(flat[PLATEAU_ROWS::-1], axis=0).sum(axis=0) - 1
-    down = np.cumprod(flat[PLATEAU_ROWS:], axis=0).sum(axis=0) - 1
+    near = np.take(summed_t, cols[None, :] * height + near_rows)
+    flat = near >= PLATEAU_SHARE * top[None, :]
+    up = leading(flat[PLATEAU_ROWS::-1]) - 1
+    down = leading(flat[PLATEAU_ROWS:]) - 1
     peak_rows = clamp(peak_rows + (down - up) // 2, 0, height - 1)
     lo = clamp(peak_rows - HALF_WINDOW, 0, height - 2 * HALF_WINDOW - 1)
     offsets = np.arange(2 * HALF_WINDOW + 1)
     idx = lo[None, :] + offsets[:, None]  # (window, width)
-    laser_win = laser[idx, cols[None, :]]
+    at = idx * width + cols[None, :]  # the windows' pixels, flat
+    laser_win = np.take(laser, at)
     peak = laser_win.max(axis=0).astype(np.float64)
     found = peak >= threshold
     if plain is not None:
         # the laser's share of the light, laser-off / laser-on: free of the cover's albedo
         # and its title, so dark inks neither break the stripe nor pull its centre
-        diff = signal[idx, cols[None, :]].astype(np.float64)
-        ratio = diff / np.maximum(plain[idx, cols[None, :]].astype(np.float64), 8.0)
+        diff = np.take(signal, at).astype(np.float64)
+        plain_win = np.take(plain, at)
+        ratio = diff / np.maximum(plain_win.astype(np.float64), 8.0)
         found |= (diff.max(axis=0) >= MIN_DIFF) & (ratio.max(axis=0) >= MIN_RATIO)
         win_all = ratio
         contrast = diff.max(axis=0)
-        burnt = plain[idx, cols[None, :]].max(axis=0) >= BURNT_LEVEL
+        burnt = plain_win.max(axis=0) >= BURNT_LEVEL
         strong_rows = peak_rows[found]
         band = (
             (int(strong_rows.min()) - BAND_MARGIN, int(strong_rows.max()) + BAND_MARGIN + 1)
