@@ -278,6 +278,16 @@ def test_the_matched_filter_equals_its_direct_form(
         for band in ((int(rows.min()) - 40, int(rows.max()) + 41), (0, height), (150, 260)):
             got = stripe_snr(laser, plain, rows, cols, band)
             assert np.array_equal(got, reference_snr(laser, plain, rows, cols, band))
+        for w in (333, 501):  # other widths: OpenCV's row loops end elsewhere
+            narrow_l, narrow_p = (
+                np.ascontiguousarray(laser[:, :w]),
+                np.ascontiguousarray(plain[:, :w]),
+            )
+            band = (int(rows.min()) - 40, int(rows.max()) + 41)
+            assert np.array_equal(
+                stripe_snr(narrow_l, narrow_p, rows[:w], cols[:w], band),
+                reference_snr(narrow_l, narrow_p, rows[:w], cols[:w], band),
+            )
         some = cols[::3]  # a subset of the columns
         assert np.array_equal(
             stripe_snr(laser, plain, rows[some], some, (100, 300)),
