@@ -268,9 +268,14 @@ def analyse(
                 contrast_pts[face.start : face.stop],
             ):
                 faded[k] = False
-    near = np.concatenate(
-        [(edge_cols < BORDER_PX) | (edge_cols > sensor.width - 1 - BORDER_PX), faded]
-    ) | ~np.isfinite(np.concatenate([edge_cols, stripe_ends]))
+    at_border = (edge_cols < BORDER_PX) | (edge_cols > sensor.width - 1 - BORDER_PX)
+    # a seam or a groove that close to the border may be the book's edge or lie a few
+    # pixels inside it (the edges' errors, as above): the book is not taken as whole
+    fixed = np.array([k != "gap" for k in (*ends.kind_left, *ends.kind_right)], bool)
+    at_border |= fixed & ~clear
+    near = np.concatenate([at_border, faded]) | ~np.isfinite(
+        np.concatenate([edge_cols, stripe_ends])
+    )
     cut_l = near[:n] | near[2 * n : 3 * n]
     cut_r = near[n : 2 * n] | near[3 * n :]
     rows_total = 2 * (HALF_ROWS - SKIP_ROWS)

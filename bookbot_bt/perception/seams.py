@@ -11,11 +11,14 @@ stretches of rows: a profile across the face per stretch, the paper's differenti
 filter and Hough transform reduced to the one direction that matters.
 
 A seam candidate is a column where a dark line (the profile's valley: the mean of its
-neighbours ``WIDTH_PX`` away minus itself) stands out of the face's noise in most
-stretches, or where the cover changes (a step) in all of them: a title, a printed rule or
-a panel spans part of the height, a seam all of it. The stripe adds its own evidence:
-a dent in depth (a groove of any depth, down to the noise) or a break at that column.
-Accepted seams split the face; the seam's column at the stripe gives both books' edges.
+neighbours ``WIDTH_PX`` away minus itself, its largest within ``SHIFT_PX`` columns in each
+stretch: the edges' slope may be off by a pixel over the rows sampled) stands out of the
+face's noise in most stretches, or where the cover changes (a step) in all of them, or a
+weaker line runs through every stretch along a change of cover of one sign: a title, a
+printed rule or a panel spans part of the height, a seam all of it. The stripe adds its
+own evidence: a dent in depth (a groove of any depth, down to the noise) or a break at
+that column. Accepted seams split the face; the seam's column at the stripe gives both
+books' edges.
 """
 
 from __future__ import annotations
@@ -48,6 +51,10 @@ MIN_SPACING_M = 0.0045
 LINE_SIGMAS = 3.5
 STEP_SIGMAS = 5.0
 DENT_SIGMAS = 3.0
+#: A weaker line in every stretch, backed by a change of cover of one sign along it.
+WEAK_LINE_SIGMAS = 1.5
+WEAK_STEP_SIGMAS = 3.0
+WEAK_END_M = 0.007
 #: A seam's line may run this many pixels off the face's slope in a stretch.
 SHIFT_PX = 1
 
@@ -249,6 +256,40 @@ def face_evidence(
     return out
 
 
+def _decide(ev: FaceEvidence, face: Face, points: FloatArray) -> tuple[FloatArray, ...]:
+    """Per candidate of one face: the evidence of an accepted seam (0 where none), the
+    line's score (placement), and its weakest and median stretch (noise sigmas)."""
+    z_v, z_s, on, dent_z, broken = ev.z_v, ev.z_s, ev.on, ev.dent_z, ev.broken
+    finite_v, finite_s = np.isfinite(z_v), np.isfinite(z_s)
+    lines = (z_v >= LINE_SIGMAS).sum(axis=0)
+    # placed by the line's own columns (the shifted maxima are flat over 2 SHIFT_PX)
+    score = np.nansum(clamp(ev.z_raw, -2.0, 8.0), axis=0)
+    zmin = np.min(np.where(finite_v, z_v, np.inf), axis=0)
+    zmed = median(np.where(finite_v, z_v, -np.inf), axis=0)
+    steps = ((z_s >= STEP_SIGMAS).sum(axis=0) == on) | ((z_s <= -STEP_SIGMAS).sum(axis=0) == on)
+    step_score = np.min(np.where(finite_s, np.abs(z_s), np.inf), axis=0)
+    step_score = np.where(np.isfinite(step_score), step_score, 0.0)
+    # a seam spans every stretch; a title, a rule or a panel only some of them
+    strong = (on >= 4) & (lines == on)
+    backed = (on >= 4) & (lines >= on - 1) & (zmed >= 2 * LINE_SIGMAS)
+    backed &= (dent_z >= DENT_SIGMAS + 2) | broken
+    stepped = (on >= 4) & steps & ((dent_z >= DENT_SIGMAS) | (step_score >= 2 * STEP_SIGMAS))
+    # or a weaker line in every stretch along a change of cover of one sign (a pattern's
+    # edges change sign, a letter's stroke is a line without a step) ...
+    one_sign = ((z_s > 0) | ~finite_s).all(axis=0) | ((z_s < 0) | ~finite_s).all(axis=0)
+    mean_v = np.nansum(z_v, axis=0) / np.maximum(finite_v.sum(axis=0), 1)
+    step_med = median(np.where(finite_s, np.abs(z_s), -np.inf), axis=0)
+    weak = (on >= SEGMENTS - 1) & (zmin >= WEAK_LINE_SIGMAS) & (mean_v >= LINE_SIGMAS)
+    weak &= one_sign & (step_med >= WEAK_STEP_SIGMAS)
+    # ... clear of the face's ends by more than a rounded edge's arc: where the arc
+    # begins, the cover's shading turns along the whole spine as at a seam
+    y_first, y_last = points[face.start, 1], points[face.stop - 1, 1]
+    weak &= (y_first - ev.y >= WEAK_END_M) & (ev.y - y_last >= WEAK_END_M)
+    accepted = strong | backed | stepped | weak
+    evidence = np.where(accepted, score + step_score + 2.0 * dent_z, 0.0)
+    return evidence, score, zmin, zmed
+
+
 def find_seams(
     rect: NDArray[np.float32],
     row0: int,
@@ -264,22 +305,8 @@ def find_seams(
     out: list[Seam] = []
     for ev in face_evidence(rect, row0, points, pixels, faces, slopes, fx):
         face = faces[ev.face]
-        z_v, z_s, on, dent_z, broken = ev.z_v, ev.z_s, ev.on, ev.dent_z, ev.broken
+        evidence, score, zmin, zmed = _decide(ev, face, points)
         centre, y_c = ev.centre, ev.y
-        lines = (z_v >= LINE_SIGMAS).sum(axis=0)
-        # placed by the line's own columns (the shifted maxima are flat over 2 SHIFT_PX)
-        score = np.nansum(clamp(ev.z_raw, -2.0, 8.0), axis=0)
-        zmin = np.min(np.where(np.isfinite(z_v), z_v, np.inf), axis=0)
-        zmed = median(np.where(np.isfinite(z_v), z_v, -np.inf), axis=0)
-        steps = ((z_s >= STEP_SIGMAS).sum(axis=0) == on) | ((z_s <= -STEP_SIGMAS).sum(axis=0) == on)
-        step_score = np.min(np.where(np.isfinite(z_s), np.abs(z_s), np.inf), axis=0)
-        step_score = np.where(np.isfinite(step_score), step_score, 0.0)
-        # a seam spans every stretch; a title, a rule or a panel only some of them
-        strong = (on >= 4) & (lines == on)
-        backed = (on >= 4) & (lines >= on - 1) & (zmed >= 2 * LINE_SIGMAS)
-        backed &= (dent_z >= DENT_SIGMAS + 2) | broken
-        stepped = (on >= 4) & steps & ((dent_z >= DENT_SIGMAS) | (step_score >= 2 * STEP_SIGMAS))
-        evidence = np.where(strong | backed | stepped, score + step_score + 2.0 * dent_z, 0.0)
         chosen: list[int] = []
         for k in np.argsort(-evidence):
             if evidence[k] <= 0:

@@ -120,3 +120,31 @@ def test_a_seam_a_pixel_off_the_faces_slope_still_splits_it() -> None:
     image += np.random.default_rng(3).normal(0, 1.0, image.shape)
     (seam,) = find_seams(image.astype(np.float32), 0, points, pixels, [face], np.zeros(1), 490.0)
     assert abs(seam.col - 241.0) < 1.0
+
+
+def _weak_seam_image(col: float, line_grey: float, step_grey: float) -> np.ndarray:
+    """A 440 x 512 frame of two flush covers ``step_grey`` apart meeting along a faint
+    crack ``line_grey`` deep at ``col`` (upright), under noise of 2 grey levels."""
+    cols = np.mgrid[0:440, 0:512][1].astype(np.float64)
+    image = np.where(cols < col, 100.0 + step_grey, 100.0)
+    image -= line_grey * np.exp(-0.5 * ((cols - col) / 0.9) ** 2)
+    image += np.random.default_rng(6).normal(0, 2.0, image.shape)
+    return image.astype(np.float32)
+
+
+def test_a_faint_crack_along_a_change_of_cover_splits_a_face_but_not_near_its_end() -> None:
+    pixels, points = _stripe(150.0, 330.0)
+    face = fit_face(points, 0, len(points))
+
+    def seams(col: float, step_grey: float) -> list[float]:
+        image = _weak_seam_image(col, 1.0, step_grey)
+        return [s.col for s in find_seams(image, 0, points, pixels, [face], np.zeros(1), 490.0)]
+
+    # a crack a few noise sigmas deep in every stretch, where the cover changes: a seam
+    (col,) = seams(241.0, 3.0)
+    assert abs(col - 241.0) < 1.0
+    # the same crack without a change of cover (a letter's stroke, a rule): no seam
+    assert seams(241.0, 0.0) == []
+    # the same 5 mm from the face's end: where a rounded edge's arc begins, the shading
+    # turns along the whole spine as at a seam
+    assert seams(160.0, 3.0) == []
