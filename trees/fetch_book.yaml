@@ -23,6 +23,7 @@ parameters:
   attempts: {type: int, default: 3, low: 1, description: attempts before giving up}
   verify: {type: bool, default: true, description: check what was taken (false = the paper's sequence unchecked)}
   margin_m: {type: float, default: 0.010, unit: m, low: 0.0, description: opening beyond the thickness (within the gripper's 70 mm)}
+  tipped_look: {type: bool, default: false, description: "after a failed attempt, look for books that tipped and re-plan (off: it cost caught faults on the paper suite)"}
   speed_mps: {type: float, default: 0.3, unit: m/s, low: 0.01, high: 0.3, description: driving speed}
 root:
   sequence:
@@ -120,7 +121,7 @@ root:
                                   - check: {name: Cause is another book, key: /fetch/cause, in: [wrong_width, still_there]}
                                   - subtree: {tree: recover_put_back_wrong_book}
                             - subtree: {tree: recover_rescan_after_push, name: "Missed, pushed or lost"}
-                      - subtree: {tree: recover_replan_after_tipped}
+                      - subtree: {tree: recover_replan_after_tipped, with: {look: $tipped_look}}
                       - failure: {name: Attempt failed}
       - subtree: {tree: carry_to_desk, with: {speed_mps: $speed_mps}}
       - still_holding: {name: Book still held}

@@ -3,6 +3,8 @@ description: >-
   After any failure but a drop, look at the target's place again with the hand clear; when a
   book there tipped over (its lean changed: cause tipped), forget the old target's pose so
   that the next attempt re-scans, re-locates and re-plans at the books' new lean.
+parameters:
+  look: {type: bool, default: true, description: "look at all (false: never re-plans)"}
 blackboard:
   /fetch/abort: {type: bool, description: true once the run stops trying (after a drop)}
   /plan/extraction: {description: the failed attempt's plan (back_off retraces it)}
@@ -20,7 +22,7 @@ root:
           name: Look at the neighbours
           children:
             - back_off: {name: Hand clear}
-            - look_for_tipped: {name: Look for a tipped book}
+            - look_for_tipped: {name: Look for a tipped book, look: $look}
             - check: {name: None tipped, key: /fetch/tipped, equals: 0}
       - sequence:
           name: Re-plan

@@ -81,6 +81,12 @@ class LookForTipped(ScanningSkill):
             "settle_s": Param(
                 float, 0.05, unit="s", low=0.0, high=1.0, description="wait after a laser switch"
             ),
+            "look": Param(
+                bool,
+                True,
+                description="false: do not look (nothing is found tipped; fetch_book's default,"
+                " docs/skills.md)",
+            ),
         },
         reads={
             "/target/book": "the target's pose-feature",
@@ -101,6 +107,9 @@ class LookForTipped(ScanningSkill):
         self.write(TIPPED_KEY, 0)
         target = self.read("/target/book")
         before = tuple(self.read(AROUND_KEY, ()) or ())
+        if not bool(self.params["look"]):
+            self.feedback_message = "not looked (look: false)"
+            return
         if not isinstance(target, ShelfBook) or not before:
             self.feedback_message = "no earlier look to compare with"
             return

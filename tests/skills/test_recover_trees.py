@@ -58,8 +58,8 @@ def test_fetch_book_provides_every_key_its_recoveries_declare() -> None:
     assert calls == set(RECOVERIES)
 
 
-def loaded(rig: Rig) -> py_trees.behaviour.Behaviour:
-    tree = load_tree("fetch_book", {"shelf": "A1", "book": 2})
+def loaded(rig: Rig, **params: object) -> py_trees.behaviour.Behaviour:
+    tree = load_tree("fetch_book", {"shelf": "A1", "book": 2, **params})
     for behaviour in tree.root.iterate():
         behaviour.setup(clock=rig.clock, drivers=rig.drivers, robot=rig.planner, config=None)
     return tree.root
@@ -116,7 +116,7 @@ BRANCHES = [
 def test_a_book_that_tipped_at_a_missed_grasp_is_looked_for_and_re_planned(rig: Rig) -> None:
     rig.books = shelf_of(SPANS)
     rig.gripper.contacts = [None, 0.0302]  # the first close finds nothing
-    root = loaded(rig)
+    root = loaded(rig, tipped_look=True)
     take = taking_the_book(rig, root)
     grasp = named(root, "Grasp")
 
@@ -136,7 +136,7 @@ def test_a_book_that_tipped_at_a_missed_grasp_is_looked_for_and_re_planned(rig: 
 def test_a_missed_grasp_with_every_book_standing_does_not_re_plan(rig: Rig) -> None:
     rig.books = shelf_of(SPANS)
     rig.gripper.contacts = [None, 0.0302]
-    root = loaded(rig)
+    root = loaded(rig, tipped_look=True)
     status, ended = run(
         rig, root, [*BRANCHES, "Look for a tipped book"], taking_the_book(rig, root)
     )
@@ -145,6 +145,24 @@ def test_a_missed_grasp_with_every_book_standing_does_not_re_plan(rig: Rig) -> N
     assert ended["Look for a tipped book"] == [Status.SUCCESS]
     assert ended["Re-plan"] == []
     assert blackboard("/fetch/tipped") == 0
+
+
+def test_by_default_fetch_book_does_not_look_for_tipped_books(rig: Rig) -> None:
+    rig.books = shelf_of(SPANS)
+    rig.gripper.contacts = [None, 0.0302]
+    root = loaded(rig)
+    grasp = named(root, "Grasp")
+    take = taking_the_book(rig, root)
+
+    def hook() -> None:
+        if grasp.status == Status.FAILURE:
+            rig.books[3].lean = math.radians(10.0)
+        take()
+
+    status, ended = run(rig, root, BRANCHES, hook)
+    assert status == Status.SUCCESS
+    assert ended["Missed, pushed or lost"] == [Status.SUCCESS]
+    assert ended["Re-plan"] == [] and blackboard("/fetch/tipped") == 0
 
 
 def test_a_stall_opens_wider_next_time(rig: Rig) -> None:
