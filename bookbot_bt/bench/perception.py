@@ -6,11 +6,12 @@ ghosts, blur, lighting, noise, calibration error), each on ``--scenes`` shelves 
 factor alone on, plus the nominal shelf (no factor) and the all-factors mix on
 ``--mix-scenes`` shelves. Every row scores the default method against the renderer's
 ground truth: recall, precision, boundary, thickness and lean errors (median, 95th
-percentile). On the mix, the paper's method and the laser frame alone are scored too,
-and all three are timed per frame pair against the bare image passes they cannot avoid
-(undistorting both frames and one Sobel pass), in the same run, on one core (CPU time,
-OpenCV on one thread). Books whose stripe the frames do not show (black spines, burnt
-out white ones) are counted apart (``unlit``) and left out of recall. The shelves are
+percentile), and the strict figures (one-to-one matches, merged and split books counted
+as failures: `perception.evaluate`). On the mix, the paper's method and the laser frame
+alone are scored too, and all three are timed per frame pair against the bare image passes
+they cannot avoid (undistorting both frames and one Sobel pass), in the same run, on one
+core (CPU time, OpenCV on one thread). Books whose stripe the frames do not show (black
+spines, burnt out white ones) are counted apart (``unlit``) and left out of recall. The shelves are
 drawn from ``np.random.default_rng([1000 + seed, row, i])``: seeds the tests never use.
 It also measures the stripe-centre estimators on flat boards at known distances.
 """
@@ -118,18 +119,30 @@ MEASURES = (
     ("lean_p95_deg", "{:.2f}", "<= 2"),
 )
 
+#: The strict figures (perception.evaluate): merged and split books counted as failures.
+STRICT = (
+    ("strict_recall", "{:.1%}", ""),
+    ("strict_precision", "{:.1%}", ""),
+    ("merged", "{:.0f}", ""),
+    ("split", "{:.0f}", ""),
+)
 
-def _rows(args: argparse.Namespace) -> list[tuple[str, tuple[str, ...]]]:
+
+def _rows(args: argparse.Namespace) -> list[tuple[int, str, tuple[str, ...]]]:
+    """The rows to run: (index in the full list, which seeds its shelves; name; factors).
+    ``--rows`` picks some; each keeps its index, so it draws the same shelves as in a
+    full run."""
     from bookbot_bt.perception.render import FACTORS
 
     rows = [("nominal", ()), *((name, (name,)) for name in FACTORS), ("all", tuple(FACTORS))]
+    indexed = [(r, name, factors) for r, (name, factors) in enumerate(rows)]
     if args.rows:
         wanted = [r.strip() for r in args.rows.split(",") if r.strip()]
         unknown = sorted(set(wanted) - {name for name, _ in rows})
         if unknown:
             raise SystemExit(f"bookbot bench perception: unknown row(s) {unknown}")
-        rows = [row for row in rows if row[0] in wanted]
-    return rows
+        indexed = [row for row in indexed if row[1] in wanted]
+    return indexed
 
 
 def run(args: argparse.Namespace) -> int:
@@ -144,7 +157,7 @@ def run(args: argparse.Namespace) -> int:
     sensor = SensorModel.from_yaml(args.sensor or DATA_DIR / "sensor.yaml")
     report: dict[str, Any] = {"seed": args.seed, "rows": {}}
     times: dict[str, list[float]] = {"bare": [], **{m: [] for m, _, _ in METHODS}}
-    for r, (name, factors) in enumerate(_rows(args)):
+    for r, name, factors in _rows(args):
         mix = name == "all"
         count = max(args.mix_scenes if mix else args.scenes, 1)
         scores = {m: Score() for m, _, _ in METHODS} if mix else {"fit": Score()}
@@ -195,6 +208,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _print(report: dict[str, Any]) -> None:
     labels = ["recall", "prec.", "bnd med", "bnd p95", "thk med", "thk p95", "lean med", "p95"]
+    labels += ["strict R", "strict P", "merged", "split"]
     print(f"perception on randomised shelves (seed {report['seed']}), method fit (default)")
     print(
         f"  {'row':12} {'shelves':>7} {'books':>6} {'unlit':>5} "
@@ -202,9 +216,10 @@ def _print(report: dict[str, Any]) -> None:
     )
     for name, row in report["rows"].items():
         fit = row["fit"]
-        values = " ".join(f"{fmt.format(fit[key]):>8}" for key, fmt, _ in MEASURES)
+        values = " ".join(f"{fmt.format(fit[key]):>8}" for key, fmt, _ in (*MEASURES, *STRICT))
         print(f"  {name:12} {row['scenes']:>7} {fit['books']:>6.0f} {fit['unlit']:>5.0f} {values}")
-    print("  (mm and deg; unlit: books whose stripe the frames do not show, left out of recall)")
+    print("  (mm and deg; unlit: books whose stripe the frames do not show, left out of recall;")
+    print("   strict: one-to-one matches by the spans' overlap, so merged and split books count)")
     print("  targets: " + ", ".join(f"{key} {target}" for key, _, target in MEASURES))
     mix = report["rows"].get("all")
     if mix and "paper" in mix:
@@ -214,6 +229,7 @@ def _print(report: dict[str, Any]) -> None:
         print(f"    {'measure':22} {'fit':>10} {'paper':>10} {'laser only':>11}")
         for key, fmt, _ in (
             *MEASURES,
+            *STRICT,
             ("ms_per_frame_pair", "{:.2f}", ""),
             ("ratio_to_bare", "{:.2f}", ""),
         ):

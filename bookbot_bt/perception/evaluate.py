@@ -8,6 +8,15 @@ are left out of the boundary and thickness errors (SENSOR.md).
 A book the stripe does not measure (it is missing on a black spine or burnt out on a
 white one: :func:`stripe_seen` on the frames) may be skipped or flagged: it is left out of
 recall, and a located book over it is no phantom; its count is reported (``unlit``).
+
+These rules forgive two failures: a book merged with its neighbour covers more than half of
+each, so both count as found (with the merged edges' errors), and a book split in two
+leaves two pieces each inside it, neither a phantom. The strict figures count them:
+located and true books are matched one to one, greedily by the intersection over union of
+their spans, a match needing more than half (``strict_recall`` = matched / true books,
+``strict_precision`` = matched / located books); ``merged`` counts the true books under a
+located book that covers more than half of two or more of them, ``split`` the true books
+with two or more located books each mostly inside them.
 """
 
 from __future__ import annotations
@@ -32,6 +41,41 @@ def _overlap(a: tuple[float, float], b: tuple[float, float]) -> float:
     return max(hi - lo, 0.0) / max(width, 1e-9)
 
 
+def _iou(a: tuple[float, float], b: tuple[float, float]) -> float:
+    common = max(min(a[0], b[0]) - max(a[1], b[1]), 0.0)
+    union = (a[0] - a[1]) + (b[0] - b[1]) - common
+    return common / max(union, 1e-9)
+
+
+def _within(inner: tuple[float, float], outer: tuple[float, float]) -> float:
+    """The share of ``inner``'s span that lies inside ``outer``."""
+    common = max(min(inner[0], outer[0]) - max(inner[1], outer[1]), 0.0)
+    return common / max(inner[0] - inner[1], 1e-9)
+
+
+def match_one_to_one(
+    located: Sequence[tuple[float, float]], true: Sequence[tuple[float, float]]
+) -> list[tuple[int, int]]:
+    """Pairs (located index, true index), each used once, greedily by the spans'
+    intersection over union, best first; a pair needs more than half."""
+    pairs = sorted(
+        ((_iou(a, b), i, j) for i, a in enumerate(located) for j, b in enumerate(true)),
+        reverse=True,
+    )
+    used_a: set[int] = set()
+    used_b: set[int] = set()
+    out = []
+    for iou, i, j in pairs:
+        if iou <= 0.5:
+            break
+        if i in used_a or j in used_b:
+            continue
+        used_a.add(i)
+        used_b.add(j)
+        out.append((i, j))
+    return out
+
+
 @dataclass
 class Score:
     """Running counts and errors over many frames (m and rad)."""
@@ -41,6 +85,9 @@ class Score:
     reported: int = 0
     phantoms: int = 0
     unlit: int = 0
+    matched: int = 0
+    merged: int = 0
+    split: int = 0
     boundary_m: list[float] = field(default_factory=list)
     lean_rad: list[float] = field(default_factory=list)
     thickness_m: list[float] = field(default_factory=list)
@@ -59,6 +106,7 @@ class Score:
         mine = [b for b in books if not b.partial]
         self.truths += len(whole)
         self.unlit += len(dark)
+        scored: list[tuple[float, float]] = []
         for book in mine:
             span = (book.y_left, book.y_right)
             if any(_overlap(span, (t.y_left, t.y_right)) > 0.5 for t in dark) and not any(
@@ -66,8 +114,16 @@ class Score:
             ):
                 continue  # over a book the stripe does not measure: not scored
             self.reported += 1
+            scored.append(span)
             if not any(_overlap(span, (t.y_left, t.y_right)) > 0.5 for t in whole):
                 self.phantoms += 1
+        true_spans = [(t.y_left, t.y_right) for t in whole]
+        self.matched += len(match_one_to_one(scored, true_spans))
+        for span in scored:
+            under = sum(_within(t, span) > 0.5 for t in true_spans)
+            self.merged += under if under >= 2 else 0
+        for t in true_spans:
+            self.split += sum(_within(span, t) > 0.5 for span in scored) >= 2
         for truth in whole:
             span = (truth.y_left, truth.y_right)
             best = max(mine, key=lambda b: _overlap((b.y_left, b.y_right), span), default=None)
@@ -90,6 +146,14 @@ class Score:
     def precision(self) -> float:
         return 1.0 - self.phantoms / self.reported if self.reported else math.nan
 
+    @property
+    def strict_recall(self) -> float:
+        return self.matched / self.truths if self.truths else math.nan
+
+    @property
+    def strict_precision(self) -> float:
+        return self.matched / self.reported if self.reported else math.nan
+
     def summary(self) -> dict[str, float]:
         """Recall, precision and the median / 95th percentile errors (mm, deg)."""
 
@@ -101,6 +165,10 @@ class Score:
             "precision": self.precision,
             "books": float(self.truths),
             "unlit": float(self.unlit),
+            "strict_recall": self.strict_recall,
+            "strict_precision": self.strict_precision,
+            "merged": float(self.merged),
+            "split": float(self.split),
             "boundary_median_mm": q(self.boundary_m, 50, 1e3),
             "boundary_p95_mm": q(self.boundary_m, 95, 1e3),
             "lean_median_deg": q(self.lean_rad, 50, 180 / math.pi),
