@@ -34,28 +34,30 @@ from bookbot_bt.perception.render.shading import RenderOptions
 from bookbot_bt.perception.render.shelves import random_shelf, scan_pose
 from bookbot_bt.perception.render.truth import BookTruth
 
-
-def _overlap(a: tuple[float, float], b: tuple[float, float]) -> float:
-    lo, hi = max(a[1], b[1]), min(a[0], b[0])
-    width = min(a[0] - a[1], b[0] - b[1])
-    return max(hi - lo, 0.0) / max(width, 1e-9)
+Span = tuple[float, float]  # (y_left, y_right), y_left > y_right (m)
 
 
-def _iou(a: tuple[float, float], b: tuple[float, float]) -> float:
-    common = max(min(a[0], b[0]) - max(a[1], b[1]), 0.0)
-    union = (a[0] - a[1]) + (b[0] - b[1]) - common
-    return common / max(union, 1e-9)
+def _common(a: Span, b: Span) -> float:
+    """The length two spans share (0 when apart)."""
+    return max(min(a[0], b[0]) - max(a[1], b[1]), 0.0)
 
 
-def _within(inner: tuple[float, float], outer: tuple[float, float]) -> float:
+def _overlap(a: Span, b: Span) -> float:
+    """The shared length over the narrower span's width."""
+    return _common(a, b) / max(min(a[0] - a[1], b[0] - b[1]), 1e-9)
+
+
+def _iou(a: Span, b: Span) -> float:
+    common = _common(a, b)
+    return common / max((a[0] - a[1]) + (b[0] - b[1]) - common, 1e-9)
+
+
+def _within(inner: Span, outer: Span) -> float:
     """The share of ``inner``'s span that lies inside ``outer``."""
-    common = max(min(inner[0], outer[0]) - max(inner[1], outer[1]), 0.0)
-    return common / max(inner[0] - inner[1], 1e-9)
+    return _common(inner, outer) / max(inner[0] - inner[1], 1e-9)
 
 
-def match_one_to_one(
-    located: Sequence[tuple[float, float]], true: Sequence[tuple[float, float]]
-) -> list[tuple[int, int]]:
+def match_one_to_one(located: Sequence[Span], true: Sequence[Span]) -> list[tuple[int, int]]:
     """Pairs (located index, true index), each used once, greedily by the spans'
     intersection over union, best first; a pair needs more than half."""
     pairs = sorted(
@@ -106,7 +108,7 @@ class Score:
         mine = [b for b in books if not b.partial]
         self.truths += len(whole)
         self.unlit += len(dark)
-        scored: list[tuple[float, float]] = []
+        scored: list[Span] = []
         for book in mine:
             span = (book.y_left, book.y_right)
             if any(_overlap(span, (t.y_left, t.y_right)) > 0.5 for t in dark) and not any(
