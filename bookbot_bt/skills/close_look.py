@@ -93,16 +93,7 @@ class CloseLook(ScanningSkill):
         target = self.read("/target/book")
         if not isinstance(target, ShelfBook):
             raise SkillFailed("no target book on the blackboard (locate_spine first)")
-        shelf, board = self.read("/shelf/id"), self.read("/shelf/board")
-        if shelf is None or board is None:
-            raise SkillFailed("no scanned shelf on the blackboard (scan_shelf first)")
-        shot = yield from self.look(
-            str(shelf),
-            int(board),
-            target.y_center_m,
-            float(self.params["distance_m"]),
-            float(self.params["settle_s"]),
-        )
+        shot = yield from self.look_again(target.y_center_m)
         here = [b for b in shot.books if not b.partial and b.overlap_m(target) > 0.0]
         if not here:
             raise fail(self, "lost", f"no book seen where the target was ({target.describe()})")
@@ -135,7 +126,7 @@ class CloseLook(ScanningSkill):
         scan: list[ShelfBook] = []
         measured = chosen
         if bool(self.params["fuse"]):
-            again = yield from self._again(str(shelf), int(board), target.y_center_m, chosen)
+            again = yield from self._again(target.y_center_m, chosen)
             scan = [target] if self._same(target, chosen) else []
             chosen = fused(chosen, [*again, *scan])
         self.write("/target/book", chosen)
@@ -154,21 +145,13 @@ class CloseLook(ScanningSkill):
         slack = float(self.params["thickness_slack_m"])
         return same_book(a, b) and abs(a.thickness_m - b.thickness_m) <= slack
 
-    def _again(
-        self, shelf: str, board: int, y_m: float, chosen: ShelfBook
-    ) -> Generator[None, None, list[ShelfBook]]:
+    def _again(self, y_m: float, chosen: ShelfBook) -> Generator[None, None, list[ShelfBook]]:
         """The target in ``looks - 1`` more views from here, ``spread_s`` apart (a view
         that sees it split or merged gives nothing)."""
         out: list[ShelfBook] = []
         for _ in range(int(self.params["looks"]) - 1):
             yield from self.wait_s(float(self.params["spread_s"]))
-            shot = yield from self.look(
-                shelf,
-                board,
-                y_m,
-                float(self.params["distance_m"]),
-                float(self.params["settle_s"]),
-            )
+            shot = yield from self.look_again(y_m)
             same = [b for b in shot.books if not b.partial and self._same(b, chosen)]
             if same:
                 out.append(max(same, key=lambda b: b.overlap_m(chosen)))

@@ -11,7 +11,7 @@ from bookbot_bt.skills.support.books import ShelfBook, whole
 from bookbot_bt.skills.support.causes import CAUSE_KEY, CAUSE_WRITES
 from bookbot_bt.skills.support.row import AROUND_KEY
 from bookbot_bt.skills.support.scan import ScanningSkill
-from bookbot_bt.skills.support.steps import SkillFailed, Steps
+from bookbot_bt.skills.support.steps import Steps
 
 #: Blackboard key of how many books the last look found tipped.
 TIPPED_KEY = "/fetch/tipped"
@@ -113,16 +113,7 @@ class LookForTipped(ScanningSkill):
         if not isinstance(target, ShelfBook) or not before:
             self.feedback_message = "no earlier look to compare with"
             return
-        shelf, board = self.read("/shelf/id"), self.read("/shelf/board")
-        if shelf is None or board is None:
-            raise SkillFailed("no scanned shelf on the blackboard (scan_shelf first)")
-        shot = yield from self.look(
-            str(shelf),
-            int(board),
-            target.y_center_m,
-            float(self.params["distance_m"]),
-            float(self.params["settle_s"]),
-        )
+        shot = yield from self.look_again(target.y_center_m)
         pairs = tipped_books(before, whole(shot.books), float(self.params["lean_rad"]))
         self.write(TIPPED_KEY, len(pairs))
         if not pairs:

@@ -113,6 +113,21 @@ class ScanningSkill(ArmSkill):
                 raise SkillFailed(f"the camera gives no frame with the laser {state}")
         return frame
 
+    def look_again(self, y_m: float) -> Generator[None, None, Shot]:
+        """Look at shelf y ``y_m`` of the shelf and board scanned (``/shelf/id``,
+        ``/shelf/board``), from the skill's ``distance_m`` with its ``settle_s``."""
+        shelf, board = self.read("/shelf/id"), self.read("/shelf/board")
+        if shelf is None or board is None:
+            raise SkillFailed("no scanned shelf on the blackboard (scan_shelf first)")
+        shot = yield from self.look(
+            str(shelf),
+            int(board),
+            y_m,
+            float(self.params["distance_m"]),
+            float(self.params["settle_s"]),
+        )
+        return shot
+
     def look(
         self, shelf: str, board: int, y_m: float, distance_m: float, settle_s: float
     ) -> Generator[None, None, Shot]:
