@@ -23,6 +23,7 @@ parameters:
   attempts: {type: int, default: 3, low: 1, description: attempts before giving up}
   verify: {type: bool, default: true, description: check what was taken (false = the paper's sequence unchecked)}
   margin_m: {type: float, default: 0.010, unit: m, low: 0.0, description: opening beyond the thickness (within the gripper's 70 mm)}
+  press_widen_m: {type: float, default: 0.0, unit: m, low: 0.0, high: 0.02, description: "after a finger pressed on a book, open this much wider next time (0: re-centre with the usual opening)"}
   tipped_look: {type: bool, default: false, description: "after a failed attempt, look for books that tipped and re-plan (off: it cost caught faults on the paper suite)"}
   speed_mps: {type: float, default: 0.3, unit: m/s, low: 0.01, high: 0.3, description: driving speed}
 root:
@@ -114,7 +115,7 @@ root:
                                 name: Finger on a spine
                                 children:
                                   - check: {name: Cause is a stall, key: /fetch/cause, equals: stall}
-                                  - subtree: {tree: recover_widen_after_stall}
+                                  - subtree: {tree: recover_recentre_after_press, with: {widen_m: $press_widen_m}}
                             - sequence:
                                 name: Wrong book held
                                 children:

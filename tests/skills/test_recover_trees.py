@@ -24,10 +24,10 @@ RECOVERIES = sorted(path.stem for path in project_trees_dir().glob("recover_*.ya
 def test_there_is_a_recovery_tree_for_each_cause() -> None:
     assert RECOVERIES == [
         "recover_put_back_wrong_book",
+        "recover_recentre_after_press",
         "recover_replan_after_tipped",
         "recover_rescan_after_push",
         "recover_stop_after_drop",
-        "recover_widen_after_stall",
     ]
 
 
@@ -106,7 +106,7 @@ def taking_the_book(rig: Rig, root: py_trees.behaviour.Behaviour) -> Callable[[]
 
 BRANCHES = [
     "Stop after a drop",
-    "Widen after a stall",
+    "Re-centre after a press",
     "Put the wrong book back",
     "Missed, pushed or lost",
     "Re-plan",
@@ -129,7 +129,7 @@ def test_a_book_that_tipped_at_a_missed_grasp_is_looked_for_and_re_planned(rig: 
     assert status == Status.SUCCESS
     assert ended["Missed, pushed or lost"] == [Status.SUCCESS]
     assert ended["Re-plan"] == [Status.SUCCESS]
-    assert not ended["Put the wrong book back"] and not ended["Widen after a stall"]
+    assert not ended["Put the wrong book back"] and not ended["Re-centre after a press"]
     assert blackboard("/fetch/attempts") == 2
 
 
@@ -165,10 +165,11 @@ def test_by_default_fetch_book_does_not_look_for_tipped_books(rig: Rig) -> None:
     assert ended["Re-plan"] == [] and blackboard("/fetch/tipped") == 0
 
 
-def test_a_stall_opens_wider_next_time(rig: Rig) -> None:
+def stalled_once(rig: Rig, **params: object) -> tuple[Status, dict[str, list[Status]], list[float]]:
+    """fetch_book with the first swing-down stopped by a stall; the openings commanded."""
     rig.books = shelf_of(SPANS)
     rig.gripper.contact_m = 0.0302
-    root = loaded(rig)
+    root = loaded(rig, **params)
     swing = named(root, "Swing down")
     take = taking_the_book(rig, root)
     stalls: list[object] = []
@@ -182,13 +183,26 @@ def test_a_stall_opens_wider_next_time(rig: Rig) -> None:
         take()
 
     status, ended = run(rig, root, BRANCHES, hook)
-    assert status == Status.SUCCESS
     assert stalls and stalls[0] == "stall"
-    assert ended["Widen after a stall"] == [Status.SUCCESS]
-    assert blackboard("/fetch/widen_m") == pytest.approx(0.003)
     openings = [
         float(str(width)) for command, width in rig.gripper.script.commands if command == "open_to"
     ]
+    return status, ended, openings
+
+
+def test_a_stall_recentres_with_the_usual_opening(rig: Rig) -> None:
+    status, ended, openings = stalled_once(rig)
+    assert status == Status.SUCCESS
+    assert ended["Re-centre after a press"] == [Status.SUCCESS]
+    assert blackboard("/fetch/widen_m") == pytest.approx(0.0)
+    assert len(openings) >= 2 and openings[-1] == pytest.approx(openings[0])
+
+
+def test_a_stall_opens_wider_next_time_when_asked(rig: Rig) -> None:
+    status, ended, openings = stalled_once(rig, press_widen_m=0.003)
+    assert status == Status.SUCCESS
+    assert ended["Re-centre after a press"] == [Status.SUCCESS]
+    assert blackboard("/fetch/widen_m") == pytest.approx(0.003)
     assert openings[-1] == pytest.approx(openings[0] + 0.003)  # the second attempt opened wider
 
 

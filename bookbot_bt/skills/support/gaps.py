@@ -1,7 +1,8 @@
-"""Where a book can go back: the gap left on a board, from a fresh scan."""
+"""Free space on a board: the gap a book can go back into, and the gaps beside a target."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -63,3 +64,50 @@ def slot_pose(view: View, y_center_m: float, width_m: float, spine_x_m: float) -
         lean=0.0,
         thickness=abs(ys[0] - ys[1]),
     )
+
+
+#: Height of the laser line above the board where books are measured (m): the scan and
+#: close-look poses put the camera 0.12 m up and the line crosses the spines about 0.11 m up.
+LASER_HEIGHT_M = 0.11
+
+#: The heights the finger plates occupy beside a book while they enter and hold it (m):
+#: from the grasp height up to the top of the shortest books.
+FINGER_HEIGHTS_M = (0.06, 0.21)
+
+
+def side_gaps(
+    target: ShelfBook, books: Sequence[ShelfBook], heights_m: Sequence[float] = FINGER_HEIGHTS_M
+) -> tuple[float | None, float | None]:
+    """The free space beside ``target`` on its left (+y) and right, from one view's books.
+
+    Each gap is measured across the shelf, perpendicular to the target's faces (the finger
+    plates are planned parallel to them), at the narrowest of ``heights_m``: a neighbour
+    leaning another way than the target leaves a gap that narrows toward the top or the
+    board. Measured within one view, the gaps are relative: the hand's displacement at the
+    view's instant moves the target and its neighbours alike and cancels. None on a side
+    where the view saw no book (the board's end, or the book beyond the image).
+    """
+    others = [b for b in books if b is not target and b.overlap_m(target) <= 0.0]
+    lefts = [b for b in others if b.y_center_m > target.y_center_m]
+    rights = [b for b in others if b.y_center_m < target.y_center_m]
+    cos = math.cos(target.lean)
+
+    def narrowest(near: ShelfBook, sign: float) -> float:
+        # y of an edge at height z: its laser-line y plus (z - laser) tan(lean)
+        gaps = []
+        for z in heights_m:
+            rise = z - LASER_HEIGHT_M
+            if sign > 0:
+                g = (near.y_right_m + rise * math.tan(near.lean)) - (
+                    target.y_left_m + rise * math.tan(target.lean)
+                )
+            else:
+                g = (target.y_right_m + rise * math.tan(target.lean)) - (
+                    near.y_left_m + rise * math.tan(near.lean)
+                )
+            gaps.append(g * cos)
+        return min(gaps)
+
+    left = narrowest(min(lefts, key=lambda b: b.y_right_m), 1.0) if lefts else None
+    right = narrowest(max(rights, key=lambda b: b.y_left_m), -1.0) if rights else None
+    return left, right
