@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from bookbot_bt.kinematics.errors import CollisionError
-from bookbot_bt.kinematics.robot import FloatArray, Robot
+from bookbot_bt.kinematics.robot import FloatArray, PerThread, Robot
 from bookbot_bt.kinematics.shelf import ShelfModel
 
 #: Largest joint change between two checked samples of a motion (rad or m).
@@ -71,11 +71,16 @@ class CollisionChecker:
             for robot_index in self.robot_geometries:
                 model.addCollisionPair(pin.CollisionPair(robot_index, index))
         self.model = model
-        self.data = model.createData()
+        self._data = PerThread(model.createData)
         self._pairs = [
             (model.geometryObjects[p.first].name, model.geometryObjects[p.second].name)
             for p in model.collisionPairs
         ]
+
+    @property
+    def data(self) -> Any:
+        """The calling thread's geometry data (see `PerThread`)."""
+        return self._data.get()
 
     def first_collision(self, q: FloatArray) -> tuple[str, str] | None:
         """(robot link, obstacle) of a collision at ``q``, or None."""

@@ -13,7 +13,8 @@ two finger joints (each finger's inner face from the mid-plane, so the opening i
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+import threading
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -64,14 +65,39 @@ class DeviceState:
         return iter((self.base, self.arm, self.gripper_width_m))
 
 
+class PerThread:
+    """One Pinocchio work buffer (``pin.Data``, ``pin.GeometryData``) per thread.
+
+    Pinocchio's algorithms write their results into the data they are given. The planners
+    run in worker threads while the tick thread reads the same robot's kinematics, so a
+    single shared buffer would let one call overwrite another's results half way (runs
+    that do not repeat under load). Each thread gets its own, made on first use.
+    """
+
+    def __init__(self, make: Callable[[], Any]) -> None:
+        self._make = make
+        self._local = threading.local()
+
+    def get(self) -> Any:
+        """This thread's buffer."""
+        data = getattr(self._local, "data", None)
+        if data is None:
+            data = self._local.data = self._make()
+        return data
+
+
 class Robot:
-    """The Pinocchio model of the robot with its collision geometry and named frames."""
+    """The Pinocchio model of the robot with its collision geometry and named frames.
+
+    ``data`` is the calling thread's own ``pin.Data`` (see `PerThread`): kinematics may be
+    called from the tick and from worker threads at once.
+    """
 
     def __init__(self, model: Any, collision_model: Any, source: str) -> None:
         self.model = model
         self.collision_model = collision_model
         self.source = source
-        self.data = model.createData()
+        self._data = PerThread(model.createData)
         self.joint_names: tuple[str, ...] = tuple(model.names[1:])
         for name in (*BASE_JOINTS, *ARM_JOINTS, *FINGER_JOINTS):
             if name not in self.joint_names:
@@ -105,6 +131,11 @@ class Robot:
 
         self.seeder = ArmSeeder(self)
         self.max_gripper_opening_m = self.finger_geometry.max_opening_m
+
+    @property
+    def data(self) -> Any:
+        """The calling thread's Pinocchio data of the model."""
+        return self._data.get()
 
     @classmethod
     def load(cls, path: str | Path | None = None) -> Robot:
