@@ -44,13 +44,11 @@ from bookbot_bt.perception.matched import (
 from bookbot_bt.perception.render import FACTORS
 from bookbot_bt.perception.rounding import (
     BEND_SIGMAS,
+    END_POINTS,
     MIN_BEND_M,
     RADII_M,
     SKIP_END,
-    _end_profiles,
-    _errors,
-    _smallest_fit,
-    face_residuals,
+    fit_ends,
     fit_rounding,
 )
 from bookbot_bt.perception.saturated import FULL_SCALE, SAT_REACH, SAT_RUN, saturated_centres
@@ -365,11 +363,73 @@ def test_the_faint_columns_equal_their_direct_form() -> None:
         assert np.array_equal(faint_runs(snr, ~none), reference_faint(snr, contrast, none))
 
 
+def reference_residuals(points: FloatArray, faces: list[Face]) -> tuple[FloatArray, FloatArray]:
+    """Depth residuals of every face's points to its line (points outside faces: 0), and
+    each face's depth noise (from neighbouring points' differences inside it, m)."""
+    n = len(faces)
+    starts = np.array([f.start for f in faces])
+    stops = np.array([f.stop for f in faces])
+    owner = np.full(len(points), -1)
+    for i in range(n):
+        owner[starts[i] : stops[i]] = i
+    inside = owner >= 0
+    o = np.where(inside, owner, 0)
+    x0 = np.array([f.x0_m for f in faces])[o]
+    slope = np.array([f.slope for f in faces])[o]
+    y_mid = np.array([f.y_mid_m for f in faces])[o]
+    resid = np.where(inside, points[:, 0] - (x0 + slope * (points[:, 1] - y_mid)), 0.0)
+    step = np.abs(np.diff(resid))
+    same = inside[1:] & (owner[1:] == owner[:-1])
+    step = np.minimum(step, 5e-4)  # rounded ends and outliers do not set the noise
+    total = np.bincount(owner[1:][same], weights=step[same], minlength=n)
+    count = np.bincount(owner[1:][same], minlength=n)
+    noise = np.maximum(0.627 * total / np.maximum(count, 1), 2e-5)
+    return resid, noise
+
+
+def reference_profiles(
+    points: FloatArray,
+    faces: list[Face],
+    left: NDArray[np.bool_],
+    resid: FloatArray,
+    noise: FloatArray,
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], FloatArray, FloatArray]:
+    """Per face end (face i's left end where ``left[i]``, else its right end): distances
+    inward from the end (n, K), depth residuals (n, K), validity, the residual noise and
+    the typical point spacing."""
+    starts = np.array([f.start for f in faces])
+    stops = np.array([f.stop for f in faces])
+    m = stops - starts
+    k = np.minimum(END_POINTS, np.maximum(m // 2, 1))
+    j = np.arange(END_POINTS)[None, :]
+    valid = j < k[:, None]
+    end = np.where(left, starts, stops - 1)
+    idx = np.clip(end[:, None] + np.where(left[:, None], j, -j), 0, len(points) - 1)
+    y = points[:, 1]
+    s = np.abs(y[end][:, None] - y[idx])
+    f = np.where(valid, resid[idx], 0.0)
+    spacing = np.abs(y[starts] - y[stops - 1]) / np.maximum(m - 1, 1)
+    return np.where(valid, s, 0.0), f, valid, noise, spacing
+
+
+def reference_smallest_fit(err: FloatArray, noise2: FloatArray) -> NDArray[np.intp]:
+    """Per row, a radius among those whose error is within the noise of the least one (a
+    short arc fits many): the best fitting, but no larger than a third into that range
+    (chosen on shelves of three renderers: larger radii overshoot the edge)."""
+    good = err <= 1.2 * err.min(axis=1, keepdims=True) + 4.0 * noise2
+    first = np.argmax(good, axis=1)
+    last = good.shape[1] - 1 - np.argmax(good[:, ::-1], axis=1)
+    best = np.argmin(err, axis=1)
+    third = first + (last - first) // 3
+    out: NDArray[np.intp] = np.minimum(third, np.maximum(best, first))
+    return out
+
+
 def reference_errors(
     points: FloatArray, faces: list[Face], lean: FloatArray, left: Any, resid: Any, noise_in: Any
 ) -> tuple[Any, ...]:
     """The rounding fit's errors per radius, its medians through NaN and take_along_axis."""
-    s, f, valid, noise, spacing = _end_profiles(points, faces, left, resid, noise_in)
+    s, f, valid, noise, spacing = reference_profiles(points, faces, left, resid, noise_in)
     cos = np.maximum(np.cos(lean), 0.3)[:, None, None]
     tau = np.maximum(BEND_SIGMAS * noise, MIN_BEND_M)
     bent = (valid & (f > tau[:, None]))[:, : SKIP_END + 4].sum(axis=1) >= 2
@@ -396,7 +456,7 @@ def reference_rounding(points: FloatArray, faces: list[Face], lean: FloatArray) 
     """The rounding of both ends of every face, every end fitted."""
     n = len(faces)
     cos = np.maximum(np.cos(lean), 0.3)
-    resid, noise = face_residuals(points, faces)
+    resid, noise = reference_residuals(points, faces)
     left = np.concatenate([np.ones(n, bool), np.zeros(n, bool)])
     err, st, bent, noise_end, sp = reference_errors(
         points,
@@ -410,7 +470,7 @@ def reference_rounding(points: FloatArray, faces: list[Face], lean: FloatArray) 
     noise2 = (np.maximum(noise_end[:n], noise_end[n:]) ** 2)[:, None]
     out = []
     for side in (slice(0, n), slice(n, 2 * n)):
-        best = _smallest_fit(np.where(both, err[:n] + err[n:], err[side]), noise2)
+        best = reference_smallest_fit(np.where(both, err[:n] + err[n:], err[side]), noise2)
         radius = RADII_M[best]
         offset = radius / cos - st[side][np.arange(n), best]
         out.append(
@@ -434,23 +494,23 @@ def test_the_rounding_fit_equals_its_direct_form(
         if not faces:
             continue
         points = result.points
-        resid, noise = face_residuals(points, faces)
+        resid, noise = reference_residuals(points, faces)
         n = len(faces)
-        lean = rng.uniform(-0.5, 0.5, 2 * n)
+        lean = rng.uniform(-0.5, 0.5, n)
         left = np.concatenate([np.ones(n, bool), np.zeros(n, bool)])
         noise2 = np.concatenate([noise, noise])
-        err, s_t, bent, noise_end, spacing = _errors(
-            points, faces + faces, lean, left, resid, noise2
+        err, s_t, bent, noise_end, spacing, _, _ = fit_ends(points, faces, lean)
+        want = reference_errors(
+            points, faces + faces, np.concatenate([lean, lean]), left, resid, noise2
         )
-        want = reference_errors(points, faces + faces, lean, left, resid, noise2)
         # the ends that bend are fitted as before; the others are sharp whatever their fit
         assert np.array_equal(err[bent], want[0][bent])
         assert np.array_equal(s_t[bent], want[1][bent])
         for got_part, want_part in zip((bent, noise_end, spacing), want[2:], strict=True):
             assert np.array_equal(got_part, want_part)
         for got_end, want_end in zip(
-            fit_rounding(points, faces, lean[:n]),
-            reference_rounding(points, faces, lean[:n]),
+            fit_rounding(points, faces, lean),
+            reference_rounding(points, faces, lean),
             strict=True,
         ):
             assert np.array_equal(got_end.radius_m, want_end[0])
@@ -458,3 +518,4 @@ def test_the_rounding_fit_equals_its_direct_form(
             assert np.array_equal(got_end.bent, want_end[2])
         checked += int(bent.sum())
     assert checked >= 5
+    assert END_POINTS >= SKIP_END + 4  # the bend test reads the end's first five points
