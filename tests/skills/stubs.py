@@ -248,6 +248,8 @@ class StubPlanner:
         self.T_world_shelf = np.eye(4)
         self.fail = ""
         self.extractions: list[object] = []
+        self.margins: list[float] = []
+        self.cameras: list[FloatArray] = []
         self.insertions: list[object] = []
 
     @property
@@ -291,6 +293,8 @@ class StubPlanner:
         shelf: object,
     ) -> ArmPlan:
         self.extractions.append(book)
+        self.margins.append(margin_m)
+        self.cameras.append(np.asarray(T_world_camera))
         phases = ("approach", "swing_down", "pull", "lift", "carry")
         return self._plan(phases, q_arm, "extraction")
 

@@ -477,3 +477,19 @@ def test_return_book_fails_when_the_gap_closed(rig: Rig, target: ShelfBook) -> N
     root = rig.tree(ReturnBook("return", {}))
     assert rig.tick(root) == Status.FAILURE
     assert "gap" in root.children[0].feedback_message
+
+
+def test_align_opens_by_the_gaps_seen_beside_the_book(rig: Rig, target: ShelfBook) -> None:
+    # the books seen around the target: 20 mm free on its left, 5 mm on its right
+    put("/target/around", tuple(blackboard("/shelf/books")))
+    assert rig.run(rig.tree(AlignHand("align", {"gap_entry": True}))) == [
+        Status.RUNNING,
+        Status.SUCCESS,
+    ]
+    # left: centred in the 20 mm gap, (20 + 6 - 1.5 - 2) / 2; right: half the 10 mm margin
+    assert rig.planner.margins == [pytest.approx(0.01625, abs=1e-6)]
+    assert rig.planner.extractions[-1] is target.pose  # the observation kept...
+    moved = rig.planner.cameras[-1][:3, 3] - target.view.T_world_camera[:3, 3]
+    assert float(np.linalg.norm(moved)) == pytest.approx(0.003125, abs=1e-6)  # ...3.1 mm left
+    assert rig.run(rig.tree(AlignHand("align", {}))) == [Status.RUNNING, Status.SUCCESS]
+    assert rig.planner.margins[-1] == pytest.approx(0.010)
