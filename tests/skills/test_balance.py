@@ -103,3 +103,20 @@ def test_slivers_are_not_weighed() -> None:
     after = [book(v, *span) for span in (ROW[0], ROW[1], ROW[3], ROW[4])]
     out = balance(rows, after, rows[2], 0.020, SEEN)
     assert out is not None and out.unheld_m == pytest.approx(0.0, abs=5e-4)
+
+
+def test_with_only_the_neighbours_seen_before_they_register_the_views() -> None:
+    """The close look saw only the target and its two neighbours whole; the left one (a
+    thin book) came out stuck to the target: the right one, seen again, registers the
+    views, and the thickness that left beyond the width held is the stack's."""
+    v = view_at(0.0)
+    rows = [book(v, 20, 10), book(v, 9, -9), book(v, -10, -50)]
+    later = view_at(0.0)
+    after = [book(later, -12, -52), book(later, 90, 60)]  # seen 2 mm to the right now
+    out = balance(rows, after, rows[1], 0.018, (-0.12, 0.12))
+    assert out is not None
+    assert out.unheld_m == pytest.approx(0.010, abs=1e-6) and out.stack(0.6, 0.005)
+    # the same, with the thin neighbour still there: nothing left beyond the book held
+    after.append(book(later, 18, 8))
+    out = balance(rows, after, rows[1], 0.018, (-0.12, 0.12))
+    assert out is not None and not out.stack(0.6, 0.005)

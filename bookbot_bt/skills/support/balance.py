@@ -19,9 +19,10 @@ neighbour's thickness (at least ``least_m``) is a second book. Only books that b
 saw whole count, within the part of the shelf both views take in, and slivers thinner than
 ``SLIVER_M`` (a seam found in a spine's decoration) do not; the two views, taken seconds
 apart by a wavering hand, are registered by the median shift of the books that match (the
-target's nearest neighbours left out: they are the ones that move), and are not compared
-unless at least ``MIN_ANCHORS`` books match (a later view that did not find the row again
-is no evidence).
+target's nearest neighbours left out: they are the ones that move, unless no other book
+matches, as when the close look saw only them whole), and are not compared unless at
+least ``MIN_ANCHORS`` books match (a later view that did not find the row again is no
+evidence).
 """
 
 from __future__ import annotations
@@ -135,7 +136,12 @@ def balance(
                 partners.append(rows[i].thickness_m)
     if not partners:
         return None
-    offset, anchors = shift_m(rows, [b for b in after if not b.partial], {t - 1, t, t + 1})
+    later = [b for b in after if not b.partial]
+    offset, anchors = shift_m(rows, later, {t - 1, t, t + 1})
+    if anchors < MIN_ANCHORS and all(abs(i - t) <= 1 for i in range(len(rows))):
+        # the close look saw only the target's neighbours whole (a thin book beside them
+        # missed, the rest cut by the image's edges): register by them, as a last resort
+        offset, anchors = shift_m(rows, later, {t})
     if anchors < MIN_ANCHORS:
         return None  # the later view did not find the row again: no evidence either way
     w_low = max(min(b.y_right_m for b in window) - REACH_M, low)
