@@ -1,0 +1,127 @@
+"""Ghosts of a clipped stripe: where two reflections both saturate, the brighter one wins.
+
+A ghost is a secondary reflection of the laser sheet (off the lens, the cover window or a
+glossy neighbour): a displaced copy of the stripe, weaker than the stripe it copies. Where
+the stripe is weak enough to stay unsaturated the summed profile's maximum tells them apart
+(:mod:`bookbot_bt.perception.stripe`); on a white cover under a strong laser both clip at
+full scale, their summed profiles tie, and the track takes one or the other column by
+column, breaking the face into pieces at two depths. A clipped profile still shows its
+strength in its width: a profile of the same shape that is brighter stays above full scale
+over more rows, and its unsaturated neighbours reach closer to full scale. So where a
+column's chosen row lies in one of two clipped runs that both hold the laser's light, the
+run whose width (its saturated rows plus the share of full scale its two neighbours reach,
+as :mod:`bookbot_bt.perception.saturated` refines its ends) is the larger, on average over
+neighbouring columns (the ghost's displacement keeps its direction along the stripe), is
+the stripe. A ghost so close that the stripe's own flank widens its run (within about two
+stripe widths) cannot be told apart this way.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from bookbot_bt.perception.order_stats import clamp
+from bookbot_bt.perception.saturated import FULL_SCALE, SAT_REACH, SAT_RUN
+
+#: The other clipped run wins when it is this many rows wider than the chosen one, on
+#: average over SMOOTH_COLS neighbouring columns.
+WIDER_ROWS = 0.25
+SMOOTH_COLS = 9
+#: No stripe's clipped run is longer (the clipped centres search SAT_REACH either side).
+MAX_RUN = 2 * SAT_REACH + 1
+#: A run is the laser's only where the laser adds this much to the laser-off frame at its
+#: middle (a cover burnt out without the laser is no stripe, however wide).
+MIN_SIGNAL = 20
+
+
+def run_widths(
+    laser: NDArray[np.uint8], cols: NDArray[np.intp]
+) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp], NDArray[np.float64]]:
+    """The runs of at least SAT_RUN saturated rows in the columns ``cols`` of ``laser``:
+    (index into ``cols``, first row, last row, width in rows), ordered by column then row.
+    The width is the run's length plus, at each end, the share of the way from the lower
+    neighbour's level to full scale the neighbour reaches."""
+    height = laser.shape[0]
+    sat = laser[:, cols] >= FULL_SCALE  # (rows, columns)
+    padded = np.zeros((len(cols), height + 2), np.int8)
+    padded[:, 1:-1] = sat.T
+    step = np.diff(padded, axis=1)
+    k_start, first = np.nonzero(step == 1)
+    _, stop = np.nonzero(step == -1)  # the same order: one end per start
+    last = stop - 1
+    long = last - first + 1 >= SAT_RUN
+    k, first, last = k_start[long], first[long], last[long]
+    c = cols[k]
+    above = laser[clamp(first - 1, 0, height - 1), c].astype(np.float64)
+    below = laser[clamp(last + 1, 0, height - 1), c].astype(np.float64)
+    floor = np.minimum(above, below)
+    span = np.maximum(FULL_SCALE - floor, 1.0)
+    width = (last - first + 1) + clamp((above - floor) / span, 0.0, 1.0)
+    width = width + clamp((below - floor) / span, 0.0, 1.0)
+    return k, first, last, width
+
+
+def brighter_clipped(
+    laser: NDArray[np.uint8],
+    signal: NDArray[Any],
+    rows: NDArray[np.intp],
+    cols: NDArray[np.intp],
+) -> NDArray[np.intp]:
+    """``rows`` (the stripe's chosen row per column of ``cols``, neighbours in the image)
+    with each column whose row lies in one of two clipped runs moved to the brighter run.
+    ``signal`` is what the laser adds (the laser frame minus the laser-off frame, or the
+    laser frame without one): a candidate run must hold MIN_SIGNAL of it at its middle and
+    be at most MAX_RUN rows long. Of a column's two widest runs, the upper one's width
+    minus the lower one's is averaged over the SMOOTH_COLS neighbouring columns that have
+    two runs too (a ghost's displacement keeps its direction along the stripe, and one
+    column's width is noisy by a few tenths of a row); the upper run wins when that mean
+    reaches WIDER_ROWS, the lower one when it reaches -WIDER_ROWS."""
+    height = laser.shape[0]
+    rows = np.asarray(rows, np.intp)
+    at = clamp(rows, 0, height - 1)
+    clipped = laser[at, cols] >= FULL_SCALE
+    if not clipped.any():
+        return rows
+    # only a column with more saturated pixels than one run around its row can hold two
+    sat_count = np.count_nonzero(laser[:, cols[clipped]] >= FULL_SCALE, axis=0)
+    todo = np.nonzero(clipped)[0][sat_count >= 2 * SAT_RUN]
+    if not len(todo):
+        return rows
+    k, first, last, width = run_widths(laser, cols[todo])
+    middle = (first + last) // 2
+    lit = (signal[middle, cols[todo][k]] >= MIN_SIGNAL) & (last - first + 1 <= MAX_RUN)
+    k, first, last, width, middle = k[lit], first[lit], last[lit], width[lit], middle[lit]
+    if not len(k):
+        return rows
+    # per column, its two widest runs (runs sorted by column, then width descending)
+    order = np.lexsort((-width, k))
+    k, first, last, width, middle = k[order], first[order], last[order], width[order], middle[order]
+    head = np.append(True, k[1:] != k[:-1])
+    rank = np.arange(len(k)) - np.maximum.accumulate(np.where(head, np.arange(len(k)), 0))
+    a = np.nonzero(rank == 0)[0]
+    b = np.nonzero(rank == 1)[0]
+    pair_a = a[np.isin(k[a], k[b])]  # the widest run of each column that has two
+    if not len(b):
+        return rows
+    a_upper = first[pair_a] < first[b]
+    upper = np.where(a_upper, pair_a, b)
+    lower = np.where(a_upper, b, pair_a)
+    diff = np.full(len(cols), np.nan)
+    where = todo[k[b]]
+    diff[where] = width[upper] - width[lower]
+    have = np.isfinite(diff)
+    kernel = np.ones(SMOOTH_COLS)
+    total = np.convolve(np.where(have, diff, 0.0), kernel, mode="same")
+    count = np.convolve(have.astype(np.float64), kernel, mode="same")
+    mean = (total / np.maximum(count, 1.0))[where]
+    in_upper = (first[upper] <= at[where]) & (at[where] <= last[upper])
+    in_lower = (first[lower] <= at[where]) & (at[where] <= last[lower])
+    out: NDArray[np.intp] = rows.copy()
+    to_upper = in_lower & (mean >= WIDER_ROWS)
+    to_lower = in_upper & (mean <= -WIDER_ROWS)
+    out[where[to_upper]] = middle[upper][to_upper]
+    out[where[to_lower]] = middle[lower][to_lower]
+    return out
