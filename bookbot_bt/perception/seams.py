@@ -55,6 +55,11 @@ DENT_SIGMAS = 3.0
 WEAK_LINE_SIGMAS = 1.5
 WEAK_STEP_SIGMAS = 3.0
 WEAK_END_M = 0.007
+#: A line or a step of one sign in every stretch, at least EITHER_SIGMAS (mean
+#: EITHER_MEAN_SIGMAS).
+EITHER_SIGMAS = 3.0
+EITHER_MEAN_SIGMAS = 4.5
+EITHER_BORDER_PX = 12
 #: A seam's line may run this many pixels off the face's slope in a stretch.
 SHIFT_PX = 1
 
@@ -256,7 +261,9 @@ def face_evidence(
     return out
 
 
-def _decide(ev: FaceEvidence, face: Face, points: FloatArray) -> tuple[FloatArray, ...]:
+def _decide(
+    ev: FaceEvidence, face: Face, points: FloatArray, width_px: int = 0
+) -> tuple[FloatArray, ...]:
     """Per candidate of one face: the evidence of an accepted seam (0 where none), the
     line's score (placement), and its weakest and median stretch (noise sigmas)."""
     z_v, z_s, on, dent_z, broken = ev.z_v, ev.z_s, ev.on, ev.dent_z, ev.broken
@@ -285,7 +292,19 @@ def _decide(ev: FaceEvidence, face: Face, points: FloatArray) -> tuple[FloatArra
     # begins, the cover's shading turns along the whole spine as at a seam
     y_first, y_last = points[face.start, 1], points[face.stop - 1, 1]
     weak &= (y_first - ev.y >= WEAK_END_M) & (ev.y - y_last >= WEAK_END_M)
-    accepted = strong | backed | stepped | weak
+    # or, in every stretch, a line or a step of the side's one sign (a seam between two
+    # covers of one colour shows its crack; between two colours, a change), clear of the
+    # face's ends as above: a title, a rule or a pattern's edge does not span every
+    # stretch of the height with one sign
+    step_part = np.where(finite_s, np.abs(z_s), np.nan) * np.where(one_sign, 1.0, 0.0)[None, :]
+    either = np.fmax(np.where(finite_v, z_v, np.nan), step_part)
+    e_min = np.min(np.where(np.isfinite(either), either, np.inf), axis=0)
+    e_mean = np.nansum(either, axis=0) / np.maximum(np.isfinite(either).sum(axis=0), 1)
+    both = (on == SEGMENTS) & (e_min >= EITHER_SIGMAS) & (e_mean >= EITHER_MEAN_SIGMAS)
+    both &= (y_first - ev.y >= WEAK_END_M) & (ev.y - y_last >= WEAK_END_M)
+    if width_px:  # the frame's own border is a step in every stretch
+        both &= (ev.centre >= EITHER_BORDER_PX) & (ev.centre <= width_px - 1 - EITHER_BORDER_PX)
+    accepted = strong | backed | stepped | weak | both
     evidence = np.where(accepted, score + step_score + 2.0 * dent_z, 0.0)
     return evidence, score, zmin, zmed
 
@@ -305,7 +324,7 @@ def find_seams(
     out: list[Seam] = []
     for ev in face_evidence(rect, row0, points, pixels, faces, slopes, fx):
         face = faces[ev.face]
-        evidence, score, zmin, zmed = _decide(ev, face, points)
+        evidence, score, zmin, zmed = _decide(ev, face, points, rect.shape[1])
         centre, y_c = ev.centre, ev.y
         chosen: list[int] = []
         for k in np.argsort(-evidence):

@@ -148,3 +148,35 @@ def test_a_faint_crack_along_a_change_of_cover_splits_a_face_but_not_near_its_en
     # the same 5 mm from the face's end: where a rounded edge's arc begins, the shading
     # turns along the whole spine as at a seam
     assert seams(160.0, 3.0) == []
+
+
+def _crack_image(
+    col: float, crack_grey: float, *, weak_rows: tuple[int, int] = (0, 0), weak_grey: float = 0.0
+) -> np.ndarray:
+    """Two flush covers of one grey (no change of cover) meeting along an upright crack
+    ``crack_grey`` deep (``weak_grey`` in ``weak_rows``), under noise of 2 grey levels."""
+    rows, cols = np.mgrid[0:440, 0:512].astype(np.float64)
+    depth = np.where((rows >= weak_rows[0]) & (rows < weak_rows[1]), weak_grey, crack_grey)
+    image = 100.0 - depth * np.exp(-0.5 * ((cols - col) / 0.9) ** 2)
+    image = image + np.random.default_rng(7).normal(0, 2.0, image.shape)
+    out: np.ndarray = image.astype(np.float32)
+    return out
+
+
+def test_a_crack_over_the_whole_height_splits_flush_covers_of_one_grey() -> None:
+    pixels, points = _stripe(150.0, 330.0)
+    face = fit_face(points, 0, len(points))
+
+    def seams(image: np.ndarray) -> list[float]:
+        return [s.col for s in find_seams(image, 0, points, pixels, [face], np.zeros(1), 490.0)]
+
+    # a crack of about 5 noise sigmas, fainter (about 3.3) in one stretch of rows below
+    # the stripe: no change of cover, and not every stretch reaches the strong line's
+    # 3.5 sigmas; it runs over the whole height, so it is a seam
+    image = _crack_image(241.0, 4.0, weak_rows=(330, 360), weak_grey=2.9)
+    (col,) = seams(image)
+    assert abs(col - 241.0) < 1.0
+    # the same crack missing from one stretch (a print over part of the height): none
+    assert seams(_crack_image(241.0, 4.0, weak_rows=(330, 360), weak_grey=0.0)) == []
+    # fainter still in that stretch (under 3 sigmas): a print, not a seam
+    assert seams(_crack_image(241.0, 4.0, weak_rows=(330, 360), weak_grey=1.5)) == []
