@@ -14,8 +14,6 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from bookbot_bt.perception.order_stats import clamp
-
 FloatArray = NDArray[np.float64]
 
 #: A pixel at or above this level is saturated.
@@ -29,6 +27,7 @@ SAT_REACH = 20
 
 #: Seeds tried in turn, from the estimated row: the first whose run is long enough wins.
 SHIFTS = (0, -1, 1, -2, 2)
+_SHIFTS = np.array(SHIFTS, np.int64)
 
 
 def leading(values: NDArray[np.bool_]) -> NDArray[np.intp]:
@@ -43,32 +42,17 @@ def saturated_centres(
 ) -> FloatArray:
     """Per column, the middle of the run of saturated rows that holds the estimated
     stripe row ``rows`` (or a row next to it: SHIFTS in turn); NaN where there is no run
-    of SAT_RUN."""
-    height, width = laser.shape
-    out = np.full(len(cols), np.nan)
-    # only columns with a saturated pixel on one of the seed rows can have a run
-    start = clamp(np.rint(rows).astype(np.intp), 0, height - 1)
-    sat = (laser >= FULL_SCALE).ravel()
-    seeds = clamp(start[None, :] + np.array(SHIFTS)[:, None], 0, height - 1)
-    seeded = np.take(sat, seeds * width + cols)  # (shift, column)
-    if not seeded.any():
-        return out
-    reach = np.arange(SAT_REACH + 1)[:, None]
-    for k in range(len(SHIFTS)):
-        todo = seeded[k] & np.isnan(out)
-        if not todo.any():
-            continue
-        s, c = seeds[k, todo], cols[todo]
-        up = leading(np.take(sat, clamp(s[None, :] - reach, 0, height - 1) * width + c)) - 1
-        down = leading(np.take(sat, clamp(s[None, :] + reach, 0, height - 1) * width + c)) - 1
-        first, last = s - up, s + down
-        run = last - first + 1
-        # each end moves out by the share of full scale its unsaturated neighbour reaches
-        above = laser[clamp(first - 1, 0, height - 1), c].astype(np.float64)
-        below = laser[clamp(last + 1, 0, height - 1), c].astype(np.float64)
-        floor = np.minimum(above, below)
-        span = np.maximum(FULL_SCALE - floor, 1.0)
-        top = first - clamp((above - floor) / span, 0.0, 1.0)
-        bottom = last + clamp((below - floor) / span, 0.0, 1.0)
-        out[np.nonzero(todo)[0]] = np.where(run >= SAT_RUN, 0.5 * (top + bottom), np.nan)
+    of SAT_RUN. One compiled pass over the columns
+    (:mod:`bookbot_bt.perception.kernels.saturated`)."""
+    from bookbot_bt.perception.kernels.saturated import saturated_kernel
+
+    out: FloatArray = saturated_kernel(
+        np.ascontiguousarray(laser, np.uint8),
+        np.ascontiguousarray(rows, np.float64),
+        np.ascontiguousarray(cols, np.int64),
+        _SHIFTS,
+        FULL_SCALE,
+        SAT_RUN,
+        SAT_REACH,
+    )
     return out
