@@ -27,7 +27,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bookbot_bt.perception.order_stats import clamp
-from bookbot_bt.perception.seams import row_median
 
 FloatArray = NDArray[np.float64]
 
@@ -181,22 +180,32 @@ def stripe_snr(
     rows = clamp(rows - lo, 0, hi - lo - 1)
     last = hi - lo - 1
     at = np.stack([rows, clamp(rows - FLANK_ROWS, 0, last), clamp(rows + FLANK_ROWS, 0, last)])
+    from bookbot_bt.perception.kernels.matched import snr_kernel
+
+    at = np.ascontiguousarray(at, np.int64)
+    cols_i = np.ascontiguousarray(cols, np.int64)
     best = np.zeros(len(cols))
     for width in MATCH_WIDTHS:
         own = np.asarray(
             cv2.boxFilter(diff, cv2.CV_32F, (1, width), borderType=cv2.BORDER_REFLECT),
             np.float32,
         )
-        sampled = np.ascontiguousarray(own[::NOISE_ROW_STEP])
-        wide_sampled = cv2.boxFilter(
-            sampled, cv2.CV_32F, (MATCH_COLS, 1), borderType=cv2.BORDER_REFLECT
+        # the column box, the noise and the prominences in one compiled pass
+        best = snr_kernel(
+            own,
+            at,
+            cols_i,
+            np.ascontiguousarray(inside, np.bool_),
+            best,
+            NOISE_ROW_STEP,
+            NOISE_COL_STEP,
+            NOISE_BLOCK_COLS,
+            MATCH_COLS,
+            MAD_TO_SIGMA,
+            MIN_SIGMA,
+            OWN_SNR,
+            OWN_SHARE,
         )
-        own_prom = _prominence(own[at, cols])
-        wide_prom = _prominence(wide_at(own, at, cols))
-        snr = wide_prom / sampled_noise(np.abs(wide_sampled))[cols]
-        alone = own_prom >= OWN_SNR * sampled_noise(np.abs(sampled))[cols]
-        alone &= own_prom >= OWN_SHARE * wide_prom
-        best = np.maximum(best, np.where(alone & inside, snr, 0.0))
     return best
 
 
@@ -232,22 +241,21 @@ def faint_columns(
 ) -> NDArray[np.bool_]:
     """The columns found only by the matched filter: runs of faint columns of their own
     (:func:`faint_runs`), and faint columns among ``strong`` ones (found by the fixed
-    levels) of about their own contrast, in runs of at least MIN_FAINT_RUN columns of
-    both (a dark cover whose stripe dips in and out of the fixed levels)."""
-    candidate = ~strong
-    out = faint_runs(snr, candidate)
-    low = candidate & (snr >= FAINT_LOW)
-    half = LOCAL_COLS
-    padded = np.full(len(strong) + 2 * half, np.nan)  # np.pad's set-up costs 10 x this
-    padded[half : half + len(strong)] = np.where(strong, contrast, np.nan)
-    windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1)
-    local = np.full(len(strong), np.inf)
-    ask = np.nonzero(low)[0]
-    if len(ask):
-        near = windows[ask]
-        local[ask] = np.where(np.isfinite(near).any(axis=1), row_median(near), np.inf)
-    similar = low & (contrast >= LOCAL_SHARE * local)
-    idx, run, length = _runs(strong | similar)
-    joined = idx[length[run] >= MIN_FAINT_RUN]
-    out[joined] |= similar[joined]
+    levels) of about their own contrast (the median of the strong columns' within
+    LOCAL_COLS), in runs of at least MIN_FAINT_RUN columns of both (a dark cover whose
+    stripe dips in and out of the fixed levels). One compiled pass
+    (:func:`bookbot_bt.perception.kernels.matched.faint_kernel`)."""
+    from bookbot_bt.perception.kernels.matched import faint_kernel
+
+    out: NDArray[np.bool_] = faint_kernel(
+        np.ascontiguousarray(snr, np.float64),
+        np.ascontiguousarray(contrast, np.float64),
+        np.ascontiguousarray(strong, np.bool_),
+        FAINT_LOW,
+        FAINT_SNR,
+        FAINT_BRIDGE,
+        MIN_FAINT_RUN,
+        LOCAL_COLS,
+        LOCAL_SHARE,
+    )
     return out

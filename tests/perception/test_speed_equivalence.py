@@ -361,6 +361,7 @@ def test_the_faint_columns_equal_their_direct_form() -> None:
         # the runs alone: no strong columns to join
         none = np.zeros(n, bool)
         assert np.array_equal(faint_runs(snr, ~none), reference_faint(snr, contrast, none))
+        assert np.array_equal(faint_columns(snr, contrast, none), faint_runs(snr, ~none))
 
 
 def reference_residuals(points: FloatArray, faces: list[Face]) -> tuple[FloatArray, FloatArray]:
