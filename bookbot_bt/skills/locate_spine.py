@@ -7,6 +7,7 @@ from collections.abc import Sequence
 
 import py_trees
 
+from bookbot_bt.errors import BookbotError
 from bookbot_bt.skills.base import Skill
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.books import ShelfBook, View, same_book, whole
@@ -16,9 +17,14 @@ from bookbot_bt.skills.support.causes import (
     LAST_CAUSE_KEY,
     REJECTED_KEY,
 )
-from bookbot_bt.skills.support.context import sensor_model
+from bookbot_bt.skills.support.context import library_map, sensor_model
 from bookbot_bt.skills.support.held import EXPECTED_KEY
-from bookbot_bt.skills.support.row import ROW_INDEX_KEY, ROW_KEY, anchor_costs
+from bookbot_bt.skills.support.row import ROW_INDEX_KEY, ROW_KEY
+from bookbot_bt.skills.support.row_choice import RowRule, choose
+
+#: A book whose middle is this far beyond a board's end is on the next shelf (m): the map's
+#: shelf may be a few millimetres off.
+END_SLACK_M = 0.02
 
 
 class LocateSpine(Skill):
@@ -114,6 +120,22 @@ class LocateSpine(Skill):
                 description="by: position with row_m: a worse fit is taken if it beats every"
                 " other book by this and the book has the catalogue's thickness",
             ),
+            "row_evidence": Param(
+                float,
+                1.0,
+                low=0.0,
+                high=50.0,
+                description="by: position with row_m: the neighbours (the target's own"
+                " thickness left out) must fit the row by at least this",
+            ),
+            "row_lead": Param(
+                float,
+                1.0,
+                low=0.0,
+                high=50.0,
+                description="by: position with row_m: the fit taken must beat the best fit of"
+                " any other book by this",
+            ),
             "follow": Param(bool, True, description="on a retry, keep the earlier target"),
             "thickness_tolerance_m": Param(
                 float,
@@ -126,6 +148,7 @@ class LocateSpine(Skill):
         },
         reads={
             "/shelf/books": "the merged books, left to right",
+            "/shelf/id": "the shelf scanned (books beyond its boards' ends are another shelf's)",
             REJECTED_KEY: "books that proved not to be the target (never taken again)",
             "/shelf/views": "the views of the scan",
             LAST_CAUSE_KEY: "why the previous attempt failed (a retry after a press may keep"
@@ -142,15 +165,20 @@ class LocateSpine(Skill):
         },
     )
 
-    _seen: tuple[ShelfBook, ...] = ()
+    _board: tuple[ShelfBook, ...] = ()
+    _rejected: tuple[ShelfBook, ...] = ()
     _row_note = ""
 
     def update(self) -> py_trees.common.Status:
         self._row_note = ""
-        rejected = tuple(self.read(REJECTED_KEY, ()) or ())
-        self._seen = tuple(whole(self.read("/shelf/books", ()) or ()))
+        self._rejected = rejected = tuple(self.read(REJECTED_KEY, ()) or ())
+        self._board = on_board(
+            self.config, self.read("/shelf/id"), tuple(self.read("/shelf/books", ()) or ())
+        )
         books = tuple(
-            book for book in self._seen if not any(same_book(book, other) for other in rejected)
+            book
+            for book in whole(self._board)
+            if not any(same_book(book, other) for other in rejected)
         )
         if not books:
             return self._fail("no books on the blackboard (scan_shelf first)")
@@ -192,7 +220,8 @@ class LocateSpine(Skill):
                 )
         elif not isinstance(first, ShelfBook):
             self.write("/target/first", chosen)
-        index = books.index(chosen)
+        # a book re-split at the catalogue's thickness is a part of one seen
+        index = books.index(chosen) if chosen in books else _holder(books, chosen)
         self.write("/target/book", chosen)
         self.write("/target/index", index)
         self.feedback_message = f"book {index}: {chosen.describe()}{self._row_note}"
@@ -245,7 +274,7 @@ class LocateSpine(Skill):
             return min(near, key=lambda book: _distance_m(book, y))
         row = self._row()
         if row:
-            return self._by_row(near, row)
+            return self._by_row(row)
         matching = self._matching(near)
         if not matching:
             seen = ", ".join(f"{book.thickness_m * 1e3:.0f}" for book in near)
@@ -260,31 +289,38 @@ class LocateSpine(Skill):
             key=lambda book: (round(abs(book.thickness_m - expected) * 2e3), _distance_m(book, y)),
         )
 
-    def _by_row(self, near: Sequence[ShelfBook], row: tuple[float, ...]) -> ShelfBook | str:
+    def _by_row(self, row: tuple[float, ...]) -> ShelfBook | str:
         """The book in the window around which the books seen fit the catalogue's row best
-        (its own thickness is one term of the fit, so a book the camera measured a few
-        millimetres off is still found by its neighbours)."""
-        costs = anchor_costs(
-            [book.thickness_m for book in self._seen], row, int(self.params["row_index"])
+        (`bookbot_bt.skills.support.row_choice`: its own thickness is one term of the fit,
+        so a book the camera measured a few millimetres off is still found by its
+        neighbours, but never by its own thickness alone)."""
+        y = float(self.params["position_m"])
+        window = float(self.params["tolerance_m"])
+        rule = RowRule(
+            accept=float(self.params["row_accept"]),
+            clear=float(self.params["row_margin"]),
+            evidence=float(self.params["row_evidence"]),
+            lead=float(self.params["row_lead"]),
         )
-        cost = {id(book): c for book, c in zip(self._seen, costs, strict=True)}
-        ranked = sorted(near, key=lambda book: cost[id(book)])
-        best = cost[id(ranked[0])]
-        second = f" against {cost[id(ranked[1])]:.1f}" if len(ranked) > 1 else ""
-        # taken when the fit is evidence of itself (about -2 a book that fits), or when it
-        # beats every other book in the window by ``row_margin`` and the book measures the
-        # catalogue's thickness (a target near the view's edge has few neighbours in view)
-        runner_up = cost[id(ranked[1])] if len(ranked) > 1 else math.inf
-        clear = runner_up - best >= float(self.params["row_margin"]) and bool(
-            self._matching([ranked[0]])
-        )
-        if best > float(self.params["row_accept"]) and not clear:
-            return (
-                f"no book within {float(self.params['tolerance_m']) * 1e3:.0f} mm fits the"
-                f" catalogue's row (best fit {best:.1f}{second}, {ranked[0].describe()})"
+
+        def allowed(book: ShelfBook) -> bool:
+            return _distance_m(book, y) <= window and not any(
+                same_book(book, other) for other in self._rejected
             )
-        self._row_note = f"; row fit {best:.1f}{second}"
-        return ranked[0]
+
+        found = choose(
+            self._board,
+            row,
+            int(self.params["row_index"]),
+            float(self.params["thickness_m"]),
+            allowed,
+            lambda book: bool(self._matching([book])),
+            rule,
+        )
+        if isinstance(found, str):
+            return found
+        self._row_note = "; row fit " + found.summary()
+        return found.book
 
     def _row(self) -> tuple[float, ...]:
         """The catalogue's row (empty when none, or when it does not hold the target)."""
@@ -329,6 +365,24 @@ class LocateSpine(Skill):
         if best is None or best_px > 3.0:
             return f"no book under column {column:.0f}"
         return best
+
+
+def on_board(config: object, shelf: object, books: Sequence[object]) -> tuple[ShelfBook, ...]:
+    """The books seen that stand on the scanned board: a view near a board's end also
+    sees the next shelf across the gap between them, whose books are no neighbours."""
+    seen = tuple(b for b in books if isinstance(b, ShelfBook))
+    if not isinstance(shelf, str) or not shelf:
+        return seen
+    try:
+        half = 0.5 * float(library_map(config).shelf(shelf).length_m)
+    except BookbotError:
+        return seen
+    return tuple(b for b in seen if abs(b.y_center_m) <= half + END_SLACK_M)
+
+
+def _holder(books: Sequence[ShelfBook], part: ShelfBook) -> int:
+    """Index of the book seen that holds most of ``part``."""
+    return max(range(len(books)), key=lambda i: books[i].overlap_m(part))
 
 
 def _distance_m(book: ShelfBook, y_m: float) -> float:

@@ -1,32 +1,49 @@
-"""Which book seen is the catalogue's: matching the row of thicknesses along a board.
+"""Which book seen is the catalogue's: aligning the row of thicknesses along a board.
 
 A library shelves by call number, so its catalogue knows the target's neighbours in order
 and their thicknesses (each to a few millimetres). One thickness does not single a book
 out: on a full board another book of the same thickness stands within the catalogue's
 +-0.15 m window more often than not. The sequence of thicknesses around it does.
 
-`anchor_costs` aligns the catalogue's row with the books seen, left to right, once for
-every seen book taken as the target, and returns the cost of each: a sum of negative
-log-likelihood ratios, so that every pair that fits is evidence (a pair costs
-``0.5 (d / sigma)^2``, capped, less ``MATCH_BONUS``: the log of how much likelier a
-difference d is for the same book than for any book of the shelf's spread), with the
-errors a real shelf and a real camera make priced in:
+The books seen are a sequence of `Seen` items, left to right (`seen_row`): the books seen
+whole, each with the confidence of its two boundaries (perception's, `BookPose`), and the
+**holes** between them, stretches of the board wider than a few millimetres where no book
+was seen (empty board, or a book perception lost: a faint stripe, a spine pushed back out
+of the laser's line). `candidates` aligns the catalogue's row with that sequence once for
+every way a seen book can be the target, and prices each alignment as a sum of negative
+log-likelihood ratios, so that every pair that fits is evidence (``0.5 (d / sigma)^2``,
+capped, less ``MATCH_BONUS``: the log of how much likelier a difference d is for the same
+book than for any book of the shelf's spread), with the errors a shelf and a camera make:
 
-- a listed book that is not on the board (a reader took it), or a book on the board the
-  list does not have (misshelved): ``gap_cost`` each;
-- two listed books seen as one (a seam the camera missed), or one seen as two (a seam
-  found in a spine's decoration): ``merge_cost`` plus the mismatch of the sums;
-- the row running past what was seen (the view's edge) costs nothing, nor do seen books
-  beyond the row's end.
+- a listed book not on the board (a reader took it), or a book on the board the list does
+  not have (misshelved): ``GAP_COST`` each;
+- a listed book in a hole wide enough for it (seen by nobody, but there is room):
+  ``HIDDEN_COST``; an empty hole costs nothing;
+- two listed books seen as one (a seam the camera missed): ``MERGE_COST`` plus the sums'
+  mismatch;
+- one book seen as two (a seam found in a spine's decoration): ``SPLIT_COST`` plus
+  ``SPLIT_PER_CONFIDENCE`` times the confidence of the boundary that would be false, plus
+  the sums' mismatch (a strong gap is almost never inside a book, a faint seam may be);
+- the row running past what was seen (the views' end, a book cut by the image border)
+  costs nothing, nor do seen books beyond the row's end.
 
-The alignment is a small dynamic programme outward from the anchor on each side
-(Needleman-Wunsch with free end gaps), O(row x seen) per anchor.
+The target itself may be a seen book, the part of a seen book that holds it and a
+neighbour (`Candidate.part` "left"/"right": the skill re-splits it at the catalogue's
+thickness), or two seen books that are one. Each side is a small dynamic programme outward
+from the target (Needleman-Wunsch with free end gaps), O(row x seen) per candidate. What
+the sides contribute (`Candidate.sides`) is the evidence beyond the target's own thickness:
+a fit that rests on that alone is no fit (`bookbot_bt.skills.support.row_choice`).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from bookbot_bt.skills.support.books import ShelfBook
 
 #: Blackboard key of the catalogue's row around the target (thicknesses left to right, m).
 ROW_KEY = "/target/row_m"
@@ -47,25 +64,145 @@ MISMATCH_CAP = 4.5
 MATCH_BONUS = 2.0
 #: Cost of a listed book missing from the board, or an unlisted book on it.
 GAP_COST = 2.5
-#: Cost of two books seen as one, or one as two, on top of the sums' mismatch.
-MERGE_COST = 2.0
+#: Cost of a listed book standing unseen in a hole wide enough for it.
+HIDDEN_COST = 0.7
+#: Cost of two books seen as one, on top of the sum's mismatch.
+MERGE_COST = 1.5
+#: Cost of one book seen as two: this plus SPLIT_PER_CONFIDENCE times the confidence of the
+#: false boundary, on top of the sum's mismatch.
+SPLIT_COST = 0.0
+SPLIT_PER_CONFIDENCE = 3.0
+#: A stretch of board this wide with no book seen is a hole (narrower: a gap between books).
+HOLE_MIN_M = 0.004
+#: A listed book fits a hole this much narrower than itself (edges placed a little inside).
+HOLE_SLACK_M = 0.004
+#: At most this many listed books stand unseen in one hole.
+HIDDEN_MAX = 3
+#: An alignment reads at most this many seen items per listed book (plus SEEN_EXTRA) on
+#: a side: past them every listed book would be gone or unlisted ones in the way.
+SEEN_PER_LISTED = 3
+SEEN_EXTRA = 3
+#: The common offsets tried between the thicknesses seen in a scan and the catalogue's, m:
+#: perception reads rounded spines a little thin from farther off (a few millimetres at
+#: 0.32 m, measured on the hard suite), the same for every book of a scan.
+OFFSETS_M = (-0.004, -0.003, -0.002, -0.001, 0.0, 0.001)
+
+
+@dataclass(frozen=True)
+class Seen:
+    """One item of the row as seen, left to right: a book seen whole, or a hole.
+
+    Attributes:
+        thickness_m: the book's measured thickness (nan for a hole).
+        width_m: its extent along the board (for a hole, the hole's width).
+        confidence_left, confidence_right: its boundaries' evidence in [0, 1] (BookPose).
+    """
+
+    thickness_m: float
+    width_m: float
+    confidence_left: float = 1.0
+    confidence_right: float = 1.0
+
+    @property
+    def hole(self) -> bool:
+        return not math.isfinite(self.thickness_m)
+
+
+def book(thickness_m: float, confidence_left: float = 1.0, confidence_right: float = 1.0) -> Seen:
+    """A seen book (its width taken as its thickness)."""
+    return Seen(thickness_m, thickness_m, confidence_left, confidence_right)
+
+
+def hole(width_m: float) -> Seen:
+    """A stretch of board with no book seen."""
+    return Seen(math.nan, width_m, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One way the catalogue's target maps onto the seen row.
+
+    Attributes:
+        first, last: the seen items that hold the target (equal unless one book was seen
+            as two).
+        part: "whole"; "left" or "right" when item ``first`` is the target and a listed
+            neighbour seen as one, the target being its left (right) part.
+        cost: the whole alignment's cost (lower is better; negative is evidence).
+        sides: what the neighbours contribute to it (the target's own term left out).
+    """
+
+    first: int
+    last: int
+    part: str
+    cost: float
+    sides: float
 
 
 def mismatch(seen_m: float, listed_m: float, sigma_m: float = SIGMA_M) -> float:
     """The cost of taking a book seen ``seen_m`` thick for one listed ``listed_m`` thick."""
     if not math.isfinite(seen_m):
-        return 0.0  # a book seen cut by the image's border: no evidence either way
+        return 0.0  # no measurement: no evidence either way
     return min(0.5 * ((seen_m - listed_m) / sigma_m) ** 2, MISMATCH_CAP) - MATCH_BONUS
 
 
-def align(listed: Sequence[float], seen: Sequence[float], sigma_m: float = SIGMA_M) -> float:
+def split_cost(confidence: float) -> float:
+    """The cost of a seen boundary being false (a book seen as two)."""
+    return SPLIT_COST + SPLIT_PER_CONFIDENCE * min(max(confidence, 0.0), 1.0)
+
+
+def seen_row(
+    books: Sequence[ShelfBook], hole_min_m: float = HOLE_MIN_M
+) -> tuple[list[Seen], list[ShelfBook | None]]:
+    """The books seen (left to right) as a row with the holes between them, and the book
+    of each item (None for a hole). A book never seen whole is a hole of its visible
+    width (its thickness is unknown)."""
+    items: list[Seen] = []
+    owners: list[ShelfBook | None] = []
+    ordered = sorted(books, key=lambda b: -b.y_center_m)
+    for i, b in enumerate(ordered):
+        if i > 0:
+            gap_m = ordered[i - 1].y_right_m - b.y_left_m
+            if gap_m >= hole_min_m:
+                items.append(hole(gap_m))
+                owners.append(None)
+        if b.partial:
+            items.append(hole(b.width_m))
+            owners.append(None)
+        else:
+            pose = b.pose
+            items.append(
+                Seen(b.thickness_m, b.width_m, pose.confidence_left, pose.confidence_right)
+            )
+            owners.append(b)
+    return items, owners
+
+
+def align(
+    listed: Sequence[float],
+    seen: Sequence[Seen],
+    joins: Sequence[float] | None = None,
+    sigma_m: float = SIGMA_M,
+    offset_m: float = 0.0,
+) -> float:
     """Least cost of aligning ``listed`` with ``seen``, both read outward from the target
-    (the first of each is the target's nearest neighbour); either may end early for free."""
-    n, m = len(listed), len(seen)
+    (the first of each is nearest it); either may end early for free. ``joins[j]`` is the
+    confidence of the boundary between ``seen[j]`` and ``seen[j + 1]`` (default: from the
+    items' own confidences, ``seen`` read left to right). Every book is taken as seen
+    ``offset_m`` thicker than it is."""
+    n = len(listed)
+    seen = seen[: SEEN_PER_LISTED * n + SEEN_EXTRA]  # beyond: every listed book is gone
+    m = len(seen)
+    if joins is None:
+        joins = [min(seen[j].confidence_right, seen[j + 1].confidence_left) for j in range(m - 1)]
     inf = math.inf
     cost = [[inf] * (m + 1) for _ in range(n + 1)]
     cost[0][0] = 0.0
     best = inf
+
+    def relax(i: int, j: int, value: float) -> None:
+        if value < cost[i][j]:
+            cost[i][j] = value
+
     for i in range(n + 1):
         for j in range(m + 1):
             here = cost[i][j]
@@ -75,39 +212,113 @@ def align(listed: Sequence[float], seen: Sequence[float], sigma_m: float = SIGMA
                 best = min(best, here)  # one side ran out: the rest is unseen or unlisted
                 if i == n and j == m:
                     continue
-            if i < n and j < m:
-                step = here + mismatch(seen[j], listed[i], sigma_m)
-                cost[i + 1][j + 1] = min(cost[i + 1][j + 1], step)
             if i < n:
-                cost[i + 1][j] = min(cost[i + 1][j], here + GAP_COST)
-            if j < m:
-                cost[i][j + 1] = min(cost[i][j + 1], here + GAP_COST)
-            if i + 1 < n and j < m:
-                both = listed[i] + listed[i + 1]
-                step = here + MERGE_COST + mismatch(seen[j], both, sigma_m)
-                cost[i + 2][j + 1] = min(cost[i + 2][j + 1], step)
-            if i < n and j + 1 < m:
-                step = here + MERGE_COST + mismatch(seen[j] + seen[j + 1], listed[i], sigma_m)
-                cost[i + 1][j + 2] = min(cost[i + 1][j + 2], step)
+                relax(i + 1, j, here + GAP_COST)  # listed, not on the board
+            if j == m:
+                continue
+            item = seen[j]
+            if item.hole:
+                relax(i, j + 1, here)  # empty board
+                room, k = item.width_m + HOLE_SLACK_M, 0
+                while i + k < n and k < HIDDEN_MAX and room >= listed[i + k]:
+                    room -= listed[i + k]
+                    k += 1
+                    relax(i + k, j + 1, here + k * HIDDEN_COST)
+                continue
+            relax(i, j + 1, here + GAP_COST)  # on the board, not listed
+            t = item.thickness_m - offset_m
+            if i < n:
+                relax(i + 1, j + 1, here + mismatch(t, listed[i], sigma_m))
+            if i + 1 < n:
+                step = MERGE_COST + mismatch(t, listed[i] + listed[i + 1], sigma_m)
+                relax(i + 2, j + 1, here + step)
+            if i < n and j + 1 < m and not seen[j + 1].hole:
+                pair = t + seen[j + 1].thickness_m
+                step = split_cost(joins[j]) + mismatch(pair, listed[i], sigma_m)
+                relax(i + 1, j + 2, here + step)
     return best
+
+
+def candidates(
+    seen: Sequence[Seen],
+    row_m: Sequence[float],
+    row_index: int,
+    sigma_m: float = SIGMA_M,
+    anchors: Sequence[int] | None = None,
+    offsets_m: Sequence[float] = OFFSETS_M,
+) -> list[Candidate]:
+    """Every way the catalogue's target (``row_m[row_index]``) maps onto a seen book (or
+    a part of one, or two seen as one) at the items ``anchors`` (default: every book),
+    with the cost of the best alignment of the rest of the row around it, at the common
+    reading offset of ``offsets_m`` that fits it best."""
+    if not 0 <= row_index < len(row_m):
+        raise ValueError(f"row_index {row_index} outside a row of {len(row_m)}")
+    best: dict[tuple[int, int, str], Candidate] = {}
+    for offset in offsets_m:
+        for c in _candidates(seen, row_m, row_index, sigma_m, anchors, offset):
+            key = (c.first, c.last, c.part)
+            if key not in best or c.cost < best[key].cost:
+                best[key] = c
+    return list(best.values())
+
+
+def _candidates(
+    seen: Sequence[Seen],
+    row_m: Sequence[float],
+    row_index: int,
+    sigma_m: float,
+    anchors: Sequence[int] | None,
+    offset_m: float,
+) -> list[Candidate]:
+    target = row_m[row_index]
+    left_listed = list(reversed(row_m[:row_index]))
+    right_listed = list(row_m[row_index + 1 :])
+    m = len(seen)
+    # confidence of the boundary between items k and k + 1, left to right
+    joins = [min(seen[k].confidence_right, seen[k + 1].confidence_left) for k in range(m - 1)]
+
+    def sides(first: int, last: int, skip_left: int, skip_right: int) -> float:
+        left = align(
+            left_listed[skip_left:],
+            list(reversed(seen[:first])),
+            list(reversed(joins[: max(first - 1, 0)])),
+            sigma_m,
+            offset_m,
+        )
+        right = align(
+            right_listed[skip_right:], list(seen[last + 1 :]), joins[last + 1 :], sigma_m, offset_m
+        )
+        return left + right
+
+    out: list[Candidate] = []
+    for a in range(m) if anchors is None else anchors:
+        item = seen[a]
+        if item.hole:
+            continue
+        t = item.thickness_m - offset_m
+        own = mismatch(t, target, sigma_m)
+        out.append(Candidate(a, a, "whole", own + (s := sides(a, a, 0, 0)), s))
+        if left_listed:  # the target and its left neighbour seen as one: the right part
+            own = MERGE_COST + mismatch(t, target + left_listed[0], sigma_m)
+            out.append(Candidate(a, a, "right", own + (s := sides(a, a, 1, 0)), s))
+        if right_listed:
+            own = MERGE_COST + mismatch(t, target + right_listed[0], sigma_m)
+            out.append(Candidate(a, a, "left", own + (s := sides(a, a, 0, 1)), s))
+        if a + 1 < m and not seen[a + 1].hole:
+            pair = t + seen[a + 1].thickness_m
+            own = split_cost(joins[a]) + mismatch(pair, target, sigma_m)
+            out.append(Candidate(a, a + 1, "whole", own + (s := sides(a, a + 1, 0, 0)), s))
+    return out
 
 
 def anchor_costs(
     seen_m: Sequence[float], row_m: Sequence[float], row_index: int, sigma_m: float = SIGMA_M
 ) -> list[float]:
-    """For every book seen (thicknesses left to right), the cost of the row with the
-    catalogue's target (``row_m[row_index]``) anchored on it."""
-    if not 0 <= row_index < len(row_m):
-        raise ValueError(f"row_index {row_index} outside a row of {len(row_m)}")
-    left_listed = list(reversed(row_m[:row_index]))
-    right_listed = list(row_m[row_index + 1 :])
-    out = []
-    for j, thickness in enumerate(seen_m):
-        left_seen = list(reversed(seen_m[:j]))
-        right_seen = list(seen_m[j + 1 :])
-        out.append(
-            mismatch(thickness, row_m[row_index], sigma_m)
-            + align(left_listed, left_seen, sigma_m)
-            + align(right_listed, right_seen, sigma_m)
-        )
-    return out
+    """For every book seen (thicknesses left to right, no holes), the cost of the row
+    with the catalogue's target anchored on it as a whole book."""
+    items = [book(t) for t in seen_m]
+    best = [math.inf] * len(items)
+    for c in candidates(items, row_m, row_index, sigma_m, offsets_m=(0.0,)):
+        if c.part == "whole" and c.first == c.last:
+            best[c.first] = c.cost
+    return best
