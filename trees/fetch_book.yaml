@@ -14,11 +14,12 @@ parameters:
   row_index: {type: int, default: 0, low: 0, description: "the target's place in row_m"}
   column_px: {type: float, default: 256.0, description: image column of the book in the middle view (by column)}
   stand_m: {type: float, default: 0.85, unit: m, low: 0.3, description: base centre to the shelf's front edge}
-  views: {type: int, default: 3, low: 1, description: "views per scan along the shelf (3 from 0.25 m, 0.12 m apart, see +-0.25 m: the catalogue's window and the target's neighbours)"}
+  views: {type: int, default: 1, low: 1, description: views per scan along the shelf}
   wide_views: {type: int, default: 3, low: 1, description: "views of the scan along the shelf when the first finds no book that fits"}
   wide_spacing_m: {type: float, default: 0.15, unit: m, low: 0.01, description: distance between the wide scan's views}
+  wide_distance_m: {type: float, default: 0.25, unit: m, low: 0.15, description: "camera to spines in the wide scan (from 0.25 m the stripe is 1.6 times as bright as from 0.32 m: fewer faint spines lost)"}
   spacing_m: {type: float, default: 0.12, unit: m, low: 0.01, description: distance between the views}
-  scan_distance_m: {type: float, default: 0.25, unit: m, low: 0.15, description: "camera to spines when scanning (from 0.32 m the stripe is 0.6 times as bright and perception loses faint spines)"}
+  scan_distance_m: {type: float, default: 0.32, unit: m, low: 0.15, description: "camera to spines when scanning (0.32 m sees +-0.17 m: the catalogue's window)"}
   closer_m: {type: float, default: 0.0, unit: m, low: 0.0, description: second look from this distance (0 = none)}
   attempts: {type: int, default: 3, low: 1, description: attempts before giving up}
   verify: {type: bool, default: true, description: check what was taken (false = the paper's sequence unchecked)}
@@ -81,7 +82,7 @@ root:
                                       board: $board
                                       around: true
                                       position_m: $position_m
-                                      distance_m: $scan_distance_m
+                                      distance_m: $wide_distance_m
                                       views: $wide_views
                                       spacing_m: $wide_spacing_m
                                   - locate_spine: *locate

@@ -54,7 +54,14 @@ class LocateSpine(Skill):
             "by": Param(
                 str, "index", choices=("index", "position", "column"), description="how to choose"
             ),
-            "book": Param(int, 0, low=0, high=200, description="index from the left (by: index)"),
+            "book": Param(
+                int,
+                0,
+                low=0,
+                high=200,
+                description="index from the left (by: index; among the books wholly in the"
+                " middle view when there are several)",
+            ),
             "position_m": Param(
                 float, 0.0, unit="m", low=-2.0, high=2.0, description="shelf y (by: position)"
             ),
@@ -250,6 +257,7 @@ class LocateSpine(Skill):
         by = self.params["by"]
         if by == "index":
             index = int(self.params["book"])
+            books = self._in_middle_view(books)
             if index >= len(books):
                 return f"book {index} asked, {len(books)} books seen whole"
             return books[index]
@@ -343,6 +351,24 @@ class LocateSpine(Skill):
             for book in books
             if _distance_m(book, y) <= window and abs(book.thickness_m - expected) <= slack
         ]
+
+    def _in_middle_view(self, books: Sequence[ShelfBook]) -> Sequence[ShelfBook]:
+        """With several views, the books wholly inside the middle one's image (what a user
+        counts on the view at the scan's centre); with one, all of them."""
+        views = tuple(self.read("/shelf/views", ()) or ())
+        if len(views) < 2:
+            return books
+        sensor = sensor_model(self.config)
+        matrix = sensor.camera_matrix
+        fx, cx = float(matrix[0, 0]), float(matrix[0, 2])
+        width = float(sensor.image_size[0])
+        view = views[len(views) // 2]
+        inside = []
+        for book in books:
+            left, right = _columns(book, view, fx, cx)
+            if left >= 0.0 and right <= width - 1.0:
+                inside.append(book)
+        return inside
 
     def _by_column(self, books: Sequence[ShelfBook]) -> ShelfBook | str:
         views = tuple(self.read("/shelf/views", ()) or ())
