@@ -54,14 +54,7 @@ class LocateSpine(Skill):
             "by": Param(
                 str, "index", choices=("index", "position", "column"), description="how to choose"
             ),
-            "book": Param(
-                int,
-                0,
-                low=0,
-                high=200,
-                description="index from the left (by: index; among the books wholly in the"
-                " middle view when there are several)",
-            ),
+            "book": Param(int, 0, low=0, high=200, description="index from the left (by: index)"),
             "position_m": Param(
                 float, 0.0, unit="m", low=-2.0, high=2.0, description="shelf y (by: position)"
             ),
@@ -238,14 +231,15 @@ class LocateSpine(Skill):
         """On a retry after the fingers pressed on a spine or closed on nothing (causes
         "stall", "empty": the target was found, the fingers came down beside it), when the
         fresh scan does not single the target out by the row (a book pushed back a few
-        millimetres is seen differently): the book of the catalogue's thickness that
-        overlaps the earlier target most, if one does (a push moves books, it does not
-        reorder the row)."""
+        millimetres is seen differently): the book of the catalogue's thickness that is
+        the earlier target seen again (their spans overlap by half the narrower: a press
+        pushes a book back, not a width aside; a neighbour that merely touches the old
+        span is not it), if one is (a push moves books, it does not reorder the row)."""
         if not bool(self.params["follow"]) or not isinstance(previous, ShelfBook):
             return None
         if self.read(LAST_CAUSE_KEY, "") not in ("stall", "empty"):
             return None
-        near = [book for book in self._matching(books) if book.overlap_m(previous) > 0.0]
+        near = [book for book in self._matching(books) if same_book(book, previous)]
         return max(near, key=lambda book: book.overlap_m(previous)) if near else None
 
     def _fail(self, message: str) -> py_trees.common.Status:
@@ -257,7 +251,6 @@ class LocateSpine(Skill):
         by = self.params["by"]
         if by == "index":
             index = int(self.params["book"])
-            books = self._in_middle_view(books)
             if index >= len(books):
                 return f"book {index} asked, {len(books)} books seen whole"
             return books[index]
@@ -351,24 +344,6 @@ class LocateSpine(Skill):
             for book in books
             if _distance_m(book, y) <= window and abs(book.thickness_m - expected) <= slack
         ]
-
-    def _in_middle_view(self, books: Sequence[ShelfBook]) -> Sequence[ShelfBook]:
-        """With several views, the books wholly inside the middle one's image (what a user
-        counts on the view at the scan's centre); with one, all of them."""
-        views = tuple(self.read("/shelf/views", ()) or ())
-        if len(views) < 2:
-            return books
-        sensor = sensor_model(self.config)
-        matrix = sensor.camera_matrix
-        fx, cx = float(matrix[0, 0]), float(matrix[0, 2])
-        width = float(sensor.image_size[0])
-        view = views[len(views) // 2]
-        inside = []
-        for book in books:
-            left, right = _columns(book, view, fx, cx)
-            if left >= 0.0 and right <= width - 1.0:
-                inside.append(book)
-        return inside
 
     def _by_column(self, books: Sequence[ShelfBook]) -> ShelfBook | str:
         views = tuple(self.read("/shelf/views", ()) or ())

@@ -11,6 +11,7 @@ from bookbot_bt.skills.locate_spine import LocateSpine
 from bookbot_bt.skills.navigate import Navigate
 from bookbot_bt.skills.scan_shelf import ScanShelf
 from bookbot_bt.skills.support.books import ShelfBook
+from bookbot_bt.skills.support.row_choice import resplit
 from tests.skills.rig import Rig, Status, blackboard, put, shelf_of
 
 # Ten books from shelf y +250 mm to -250 mm, 40 to 50 mm wide, with gaps.
@@ -295,3 +296,21 @@ def test_a_retry_after_a_press_keeps_the_pressed_book_when_the_row_does_not_fit(
     assert status == Status.SUCCESS, node.feedback_message
     assert blackboard("/target/book") is earlier
     assert "pressed on" in node.feedback_message
+
+
+def test_a_retry_after_a_press_does_not_take_a_book_that_only_touches_the_old_target(
+    rig: Rig, shelf: tuple[ShelfBook, ...]
+) -> None:
+    """A press pushes a book back, not a width aside: a book of the catalogue's thickness
+    that overlaps the earlier target by a sliver is its neighbour, never taken for it."""
+    row = [0.012, 0.060, 0.043, 0.009, 0.055]
+    fours = [b for b in shelf if not b.partial and round(b.thickness_m * 1e3) == 43]
+    earlier = min(fours, key=lambda b: abs(b.y_center_m))
+    # the earlier target: a span over the gap right of this book, 2 mm into it
+    put("/target/book", resplit(earlier, earlier.y_right_m + 0.002, earlier.y_right_m - 0.004))
+    put("/fetch/last_cause", "stall")
+    status, node = locate(
+        rig, by="position", position_m=0.0, thickness_m=0.043, row_m=row, row_index=2
+    )
+    assert status == Status.FAILURE, node.feedback_message
+    assert blackboard("/fetch/cause") == "lost"
