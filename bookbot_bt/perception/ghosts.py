@@ -13,7 +13,9 @@ run whose width (its saturated rows plus the share of full scale its two neighbo
 as :mod:`bookbot_bt.perception.saturated` refines its ends) is the larger, on average over
 neighbouring columns (the ghost's displacement keeps its direction along the stripe), is
 the stripe. A ghost so close that the stripe's own flank widens its run (within about two
-stripe widths) cannot be told apart this way.
+stripe widths) cannot be told apart this way. The stripe runs this step only with the
+laser-off frame: without it, a cover burnt out by the room's light clips as wide as the
+stripe and nothing tells it from the laser's light.
 """
 
 from __future__ import annotations

@@ -147,8 +147,10 @@ def extract_stripe(
     summed_t = cv2.boxFilter(signal_t, cv2.CV_32F, (5, 1), normalize=False)
     cols = np.arange(width)
     peak_rows = _strongest_track(signal_t, summed_t, cols)
-    # two clipped reflections tie in the sums: the wider (brighter) run is the stripe
-    peak_rows = brighter_clipped(laser, signal, peak_rows, cols)
+    if plain is not None:
+        # two clipped reflections tie in the sums: the wider (brighter) run is the stripe
+        # (only where the laser-off frame shows which saturated runs are the laser's)
+        peak_rows = brighter_clipped(laser, signal, peak_rows, cols)
     # a wide or burnt-out stripe has a flat top: argmax finds its first row, so the
     # window moves to the middle of the run of rows near the top
     reach = np.arange(-PLATEAU_ROWS, PLATEAU_ROWS + 1)
