@@ -56,6 +56,10 @@ MIN_THICKNESS_M = 0.003
 SEEN_BORDER_PX = 7
 #: Stripe points past a face's end (off its depth line) that show the end is real.
 MIN_BEYOND = 3
+#: A sharp end (no rounding found) moves SHARP_SHARE of the way to the image's edge when
+#: the two lie within SHARP_AGREE_M.
+SHARP_SHARE = 0.5
+SHARP_AGREE_M = 0.001
 
 
 @dataclass(frozen=True)
@@ -111,13 +115,41 @@ def abrupt_ends(snr: FloatArray) -> tuple[bool, bool]:
     return left >= ABRUPT_SHARE * middle, right >= ABRUPT_SHARE * middle
 
 
-def faint_edges(
+def sharp_edges(
     edges: Edges, left: NDArray[np.bool_], right: NDArray[np.bool_]
+) -> tuple[FloatArray, FloatArray]:
+    """The edges' y with the sharp ends marked in ``left`` / ``right`` (no rounding found)
+    moved SHARP_SHARE of the way to where the image shows the edge (its line's crossing of
+    the stripe), when that line is supported and lies within SHARP_AGREE_M of the stripe's
+    estimate: two measurements of one edge. The stripe's end alone is placed half a point
+    spacing past its last point, which the lens blur (it carries the stripe past the
+    edge) makes an overshoot; the image's edge of a rounded edge whose bend the stripe
+    does not show lies inside it (its shading): the mean of the two errs least on both."""
+    y_left, y_right = edges.y_left.copy(), edges.y_right.copy()
+    if edges.image_left is None or edges.image_right is None:
+        return y_left, y_right
+    for y, image, support, radius, marked in (
+        (y_left, edges.image_left, edges.support_left, edges.radius_left, left),
+        (y_right, edges.image_right, edges.support_right, edges.radius_right, right),
+    ):
+        use = marked & (radius == 0.0) & np.isfinite(image) & (support >= MIN_EDGE_ROWS)
+        use &= np.abs(np.where(np.isfinite(image), image, y) - y) <= SHARP_AGREE_M
+        y[use] = y[use] + SHARP_SHARE * (image[use] - y[use])
+    return y_left, y_right
+
+
+def faint_edges(
+    edges: Edges,
+    left: NDArray[np.bool_],
+    right: NDArray[np.bool_],
+    y_left: FloatArray | None = None,
+    y_right: FloatArray | None = None,
 ) -> tuple[FloatArray, FloatArray]:
     """The edges' y with the ends marked in ``left`` / ``right`` moved to where the image
     shows the edge (the edge line's crossing of the laser line): a faint stripe fades out
     on a rounded edge well before the edge, so its end and rounding say little there."""
-    y_left, y_right = edges.y_left.copy(), edges.y_right.copy()
+    y_left = edges.y_left.copy() if y_left is None else y_left.copy()
+    y_right = edges.y_right.copy() if y_right is None else y_right.copy()
     if edges.image_left is not None and edges.image_right is not None:
         use_l = left & np.isfinite(edges.image_left) & (edges.support_left >= MIN_EDGE_ROWS)
         use_r = right & np.isfinite(edges.image_right) & (edges.support_right >= MIN_EDGE_ROWS)
@@ -236,9 +268,14 @@ def analyse(
     faint_face = np.array([bool(faint_pts[f.start : f.stop].mean() > 0.5) for f in faces])
     gap_l = np.array([k == "gap" for k in ends.kind_left])
     gap_r = np.array([k == "gap" for k in ends.kind_right])
+    if method == "fit":
+        # a sharp end (no arc found): halfway to the image edge line where it crosses the stripe
+        y_left, y_right = sharp_edges(edges, ~faint_face & gap_l, ~faint_face & gap_r)
     if method == "fit" and faint_face.any():
-        y_left, y_right = faint_edges(edges, faint_face & gap_l, faint_face & gap_r)
-        a_l, a_r = anchors(sensor, faces, y_left), anchors(sensor, faces, y_right)
+        y_left, y_right = faint_edges(
+            edges, faint_face & gap_l, faint_face & gap_r, y_left, y_right
+        )
+    a_l, a_r = anchors(sensor, faces, y_left), anchors(sensor, faces, y_right)
     # cut by the border: the stripe reaches it, or an edge lies within BORDER_PX of it
     # (the stripe often fades in the frame's corners: within STRIPE_BORDER_PX of the
     # border, more of the book may lie beyond its end)

@@ -14,8 +14,10 @@ A seam candidate is a column where a dark line (the profile's valley: the mean o
 neighbours ``WIDTH_PX`` away minus itself, its largest within ``SHIFT_PX`` columns in each
 stretch: the edges' slope may be off by a pixel over the rows sampled) stands out of the
 face's noise in most stretches, or where the cover changes (a step) in all of them, or a
-weaker line runs through every stretch along a change of cover of one sign: a title, a
-printed rule or a panel spans part of the height, a seam all of it. The stripe adds its
+weaker line runs through every stretch along a change of cover of one sign, or every
+stretch shows a line or a step of one sign (two covers of one grey meet at a crack, two
+greys at a change): a title, a printed rule or a panel spans part of the height, a seam
+all of it. The stripe adds its
 own evidence: a dent in depth (a groove of any depth, down to the noise) or a break at
 that column. Accepted seams split the face; the seam's column at the stripe gives both
 books' edges.
