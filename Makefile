@@ -4,6 +4,8 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+# perception's numba kernels, compiled once into their cache (again when they change)
+KERNELS := $(VENV)/.kernels
 
 .PHONY: run test lint format bench clean
 
@@ -13,10 +15,14 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
-run: $(STAMP)
+$(KERNELS): $(STAMP) $(wildcard bookbot_bt/perception/kernels/*.py)
+	$(BIN)/python -m bookbot_bt.perception.kernels
+	touch $(KERNELS)
+
+run: $(KERNELS)
 	$(BIN)/bookbot run fetch_book
 
-test: $(STAMP) lint
+test: $(KERNELS) lint
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)

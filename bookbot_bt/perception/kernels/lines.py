@@ -45,6 +45,32 @@ def _pairwise(a: Any, lo: int, n: int) -> Any:
 
 
 @njit(cache=True, nogil=True)
+def _kth(values: Any, k: int) -> Any:
+    """The k-th smallest of ``values`` (no NaN; reordered in place): Wirth's selection,
+    the value numpy's partition puts at k."""
+    lo, hi = 0, values.shape[0] - 1
+    while lo < hi:
+        x = values[k]
+        i, j = lo, hi
+        while True:
+            while values[i] < x:
+                i += 1
+            while x < values[j]:
+                j -= 1
+            if i <= j:
+                values[i], values[j] = values[j], values[i]
+                i += 1
+                j -= 1
+            if i > j:
+                break
+        if j < k:
+            lo = i
+        if k < i:
+            hi = j
+    return values[k]
+
+
+@njit(cache=True, nogil=True)
 def _sample(grad: Any, r: int, c: int) -> Any:
     """The gradient at integer pixel (r, c), 0 off the image."""
     h, w = grad.shape
@@ -130,8 +156,10 @@ def fit_lines_kernel(
                 edge_col[j] = (centre + np.float64(k - half_window)) + shift
                 peak[j] = mid
                 pos[j] = max(mid, 0.0)
-            pos.sort()
-            med = (pos[m // 2 - 1] + pos[m // 2]) / 2.0 if m % 2 == 0 else pos[m // 2]
+            if m % 2 == 0:  # numpy's median: the two middle values' mean
+                med = (_kth(pos, m // 2 - 1) + _kth(pos, m // 2)) / 2.0
+            else:
+                med = _kth(pos, m // 2)
             floor = 0.3 * max(med, 1.0)
             for j in range(m):
                 use[j] = peak[j] > floor and peak[j] > 8.0

@@ -185,11 +185,11 @@ def snr_kernel(
 
 
 @njit(cache=True, nogil=True)
-def _median_sorted(values: Any) -> Any:
-    """The median of ``values`` (float64, no NaN) as 0.5 * (lower + upper middle)."""
-    ordered = np.sort(values)
-    n = ordered.shape[0]
-    return 0.5 * (ordered[(n - 1) // 2] + ordered[n // 2])
+def _median(values: Any) -> Any:
+    """The median of ``values`` (float64, no NaN; reordered in place) as
+    0.5 * (lower + upper middle), as numpy's sort-based forms take it."""
+    n = values.shape[0]
+    return 0.5 * (_kth(values, (n - 1) // 2) + _kth(values, n // 2))
 
 
 @njit(cache=True, nogil=True)
@@ -211,7 +211,7 @@ def _long_runs(mask: Any, bridge: int, min_run: int, values: Any, min_median: fl
                 run_values = np.empty(stop - start)
                 for k in range(start, stop):
                     run_values[k - start] = values[idx[k]]
-                ok = _median_sorted(run_values) >= min_median
+                ok = _median(run_values) >= min_median
             if ok:
                 for k in range(start, stop):
                     out[idx[k]] = True
@@ -249,7 +249,7 @@ def faint_kernel(
             if strong[c] and np.isfinite(contrast[c]):
                 near[count] = contrast[c]
                 count += 1
-        local = _median_sorted(near[:count]) if count else np.inf
+        local = _median(near[:count]) if count else np.inf
         similar[j] = contrast[j] >= local_share * local
     both = np.empty(n, np.bool_)
     for j in range(n):

@@ -45,6 +45,32 @@ def _pairwise(a: Any, lo: int, n: int) -> Any:
 
 
 @njit(cache=True, nogil=True)
+def _kth(values: Any, k: int) -> Any:
+    """The k-th smallest of ``values`` (no NaN; reordered in place): Wirth's selection,
+    the value numpy's partition puts at k."""
+    lo, hi = 0, values.shape[0] - 1
+    while lo < hi:
+        x = values[k]
+        i, j = lo, hi
+        while True:
+            while values[i] < x:
+                i += 1
+            while x < values[j]:
+                j -= 1
+            if i <= j:
+                values[i], values[j] = values[j], values[i]
+                i += 1
+                j -= 1
+            if i > j:
+                break
+        if j < k:
+            lo = i
+        if k < i:
+            hi = j
+    return values[k]
+
+
+@njit(cache=True, nogil=True)
 def _residuals(points: Any, starts: Any, stops: Any, x0: Any, slope: Any, y_mid: Any) -> Any:
     """Depth residuals of the faces' points to their lines (0 outside faces) and each
     face's depth noise (numpy's bincount sums: in point order)."""
@@ -167,11 +193,7 @@ def rounding_kernel(
                     if not np.isnan(implied):
                         buf[counted] = implied
                         counted += 1
-            if counted == 0:
-                tangent = 0.0
-            else:
-                ordered = np.sort(buf[:counted])
-                tangent = ordered[(counted - 1) // 2]
+            tangent = 0.0 if counted == 0 else _kth(buf[:counted], (counted - 1) // 2)
             s_t[e, k] = tangent
             for j in range(end_points):
                 if valid[j]:
