@@ -22,8 +22,8 @@ class CloseLook(ScanningSkill):
     look, with the target in the middle of the image and the arm where the extraction
     starts from, measures its edges, depth and lean again (relative to the camera on the
     hand, so the arm's own errors at this pose cancel), and the plan is made from it.
-    Among the books seen overlapping the target, the one of the catalogue's thickness
-    (when it gives one) or the one overlapping most is taken. FAILURE when none is there
+    Among the books seen overlapping the target, the one overlapping most of those of the
+    catalogue's thickness (when it gives one), or of all, is taken. FAILURE when none is there
     (the target was pushed, or the scan took two books for one) or none has the
     catalogue's thickness.
     """
@@ -107,7 +107,12 @@ class CloseLook(ScanningSkill):
                 # perhaps a few millimetres off the catalogue's thickness) may still be seen
                 fits = [b for b in here if abs(b.thickness_m - target.thickness_m) <= slack]
             if fits:
-                chosen = min(fits, key=lambda b: abs(b.thickness_m - expected))
+                # the same book as the scan's target first (the row match chose it by its
+                # neighbours); a flush neighbour of nearly the catalogue's thickness that
+                # overlaps the target's span a little is another book
+                chosen = max(
+                    fits, key=lambda b: (b.overlap_m(target), -abs(b.thickness_m - expected))
+                )
             elif bool(self.params["keep_scan"]):
                 # this look saw the spines differently (a seam missed or found); the scan's
                 # observation stands, measured from farther off
