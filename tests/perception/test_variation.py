@@ -26,6 +26,7 @@ from bookbot_bt.perception.render import (
 )
 from bookbot_bt.perception.render.shelves import _clearance, _section
 from bookbot_bt.perception.render.variation import PIXEL_AT_SPINE_M
+from tests.perception.conftest import SENSOR_PATH
 
 
 def _gaps_m(scene: ShelfScene) -> list[float]:
@@ -161,3 +162,17 @@ def test_glossy_spines_show_a_streak_and_murals_cross_seams(sensor: SensorModel)
     cols = np.nonzero(changed.any(axis=0))[0]
     centre = sensor.project(np.array([[0.25 + 0.0, 0.0, 0.16 - T[2, 3]]]))[0, 0]
     assert cols.min() < centre - 20 and cols.max() > centre + 20
+
+
+def test_the_true_sensor_is_made_once_per_variation_and_nominal_sensor(
+    sensor: SensorModel,
+) -> None:
+    v = RenderVariation.sample(np.random.default_rng(3))
+    true = v.true_sensor(sensor)
+    assert true is not sensor
+    assert v.true_sensor(sensor) is true  # its cached rays and maps are kept
+    other = SensorModel.from_yaml(SENSOR_PATH)
+    again = v.true_sensor(other)
+    assert again is not true  # another nominal sensor gets its own
+    assert np.array_equal(again.camera_matrix, true.camera_matrix)
+    assert v == dataclasses.replace(v)  # the memo is not a field

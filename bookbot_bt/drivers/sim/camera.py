@@ -82,7 +82,6 @@ class SimCamera(Camera):
         self.rng = rng
         self._boxes: dict[str, tuple[bytes, Any]] = {}
         self._variations: dict[tuple[str, int], Any] = {}
-        self._true_sensors: dict[tuple[str, int], Any] = {}
         self.captures = 0
         self._renderer: ThreadPoolExecutor | None = None
         self._lock = threading.Lock()
@@ -162,15 +161,6 @@ class SimCamera(Camera):
             self._variations[key] = RenderVariation.sample(rng, factors=FRAME_FACTORS)
         return self._variations[key]
 
-    def true_sensor(self, shelf_id: str, board: int) -> Any:
-        """The sensor as it really is for a board's frames (its variation's calibration
-        error), made once per board: a sensor caches its per-pixel rays, whose lens
-        undistortion costs about 0.1 s a frame when made anew."""
-        key = (shelf_id, board)
-        if key not in self._true_sensors:
-            self._true_sensors[key] = self.variation(shelf_id, board).true_sensor(self.world.sensor)
-        return self._true_sensors[key]
-
     def view(self, T_world_camera: FloatArray) -> tuple[Any, int] | None:
         """The shelf and board in front of a camera pose (None: nothing in view)."""
         ahead = T_world_camera[:3, 3] + VIEW_DISTANCE_M * T_world_camera[:3, 0]
@@ -223,7 +213,7 @@ class SimCamera(Camera):
             options = variation.exposed(scene)
             options = dataclasses.replace(options, noise_sigma=max(options.noise_sigma, sigma))
             return render_pair(
-                scene, T_shelf_camera, self.true_sensor(shelf.id, board), self.rng, options
+                scene, T_shelf_camera, variation.true_sensor(sensor), self.rng, options
             )
         options = RenderOptions(noise_sigma=sigma)
         laser, plain = render_pair(scene, T_shelf_camera, sensor, self.rng, options)

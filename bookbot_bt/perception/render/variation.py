@@ -178,7 +178,22 @@ class RenderVariation:
 
     def true_sensor(self, sensor: SensorModel) -> SensorModel:
         """The sensor as it really is when the nominal one is ``sensor`` (the same object
-        when there is no calibration error)."""
+        when there is no calibration error).
+
+        Made once per variation and nominal sensor: a sensor caches its per-pixel rays and
+        undistortion maps, whose lens undistortion of every pixel costs about 0.1 s, so a
+        sensor made anew for every frame would pay that every frame."""
+        made = self.__dict__.get("_true_sensor")
+        if made is not None and made[0] is sensor:
+            true: SensorModel = made[1]
+            return true
+        true = self._make_true_sensor(sensor)
+        # a frozen dataclass: the memo goes in the instance's dict, outside its fields
+        # (equality, hashing and repr are unchanged)
+        self.__dict__["_true_sensor"] = (sensor, true)
+        return true
+
+    def _make_true_sensor(self, sensor: SensorModel) -> SensorModel:
         if (
             self.camera_scale == (1.0, 1.0)
             and self.principal_shift_px == (0.0, 0.0)
