@@ -6,6 +6,7 @@ from collections.abc import Generator
 
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import WORK_WRITES
+from bookbot_bt.skills.support.balance import CUT_KEY
 from bookbot_bt.skills.support.books import ShelfBook, fused, same_book, whole
 from bookbot_bt.skills.support.causes import CAUSE_WRITES, fail
 from bookbot_bt.skills.support.held import EXPECTED_KEY
@@ -83,6 +84,7 @@ class CloseLook(ScanningSkill):
         writes={
             "/target/book": "the target, measured again (skills.support.books.ShelfBook)",
             AROUND_KEY: "the books this look saw whole, left to right (the target among them)",
+            CUT_KEY: "the books this look saw cut by its image's border",
             **WORK_WRITES,
             **CAUSE_WRITES,
         },
@@ -137,6 +139,7 @@ class CloseLook(ScanningSkill):
         self.write("/target/book", chosen)
         # the row as this look saw it, for verify_taken to compare with after the extraction
         self.write(AROUND_KEY, tuple(sorted(whole(shot.books), key=lambda b: -b.y_center_m)))
+        self.write(CUT_KEY, tuple(b for b in shot.books if b.partial))
         shift_mm = (chosen.y_center_m - target.y_center_m) * 1e3
         mean_mm = (chosen.y_center_m - measured.y_center_m) * 1e3
         self.feedback_message = (

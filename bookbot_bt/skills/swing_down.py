@@ -65,6 +65,15 @@ class SwingDown(ArmSkill):
                 " press that lasts (a finger riding a spine's top, pushing the book back),"
                 " not one that glances off into the gap",
             ),
+            "touch_least": Param(
+                int,
+                4,
+                low=1,
+                high=40,
+                description="... or fewer, down to this many, against touch_load scaled by"
+                " sqrt(touch_ticks / readings): a strong press felt sooner, before it drags"
+                " the book far back",
+            ),
             "max_load": Param(
                 float,
                 0.6,
@@ -101,6 +110,7 @@ class SwingDown(ArmSkill):
                 np.mean(free, axis=0),
                 threshold=touch_load,
                 window=int(self.params["touch_ticks"]),
+                least=int(self.params["touch_least"]),
             )
             if free
             else None

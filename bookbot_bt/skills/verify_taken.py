@@ -6,7 +6,7 @@ import numpy as np
 
 from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import WORK_WRITES
-from bookbot_bt.skills.support.balance import balance, visible_m
+from bookbot_bt.skills.support.balance import CUT_KEY, balance, common_span
 from bookbot_bt.skills.support.books import ShelfBook, View, same_book, whole
 from bookbot_bt.skills.support.causes import CAUSE_WRITES, REJECTED_KEY, fail
 from bookbot_bt.skills.support.context import sensor_model
@@ -14,9 +14,6 @@ from bookbot_bt.skills.support.held import EXPECTED_KEY, check_held
 from bookbot_bt.skills.support.row import AROUND_KEY
 from bookbot_bt.skills.support.scan import ScanningSkill
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
-
-#: The two views' common span is taken this much narrower on each side (m).
-SEEN_MARGIN_M = 0.01
 
 
 class VerifyTaken(ScanningSkill):
@@ -117,6 +114,7 @@ class VerifyTaken(ScanningSkill):
             "/target/book": "the target's pose-feature",
             EXPECTED_KEY: "the catalogue's thickness (m; 0 = none)",
             AROUND_KEY: "the books seen around the target before the extraction",
+            CUT_KEY: "the books that view saw cut by its image's border",
             "/shelf/id": "the shelf scanned",
             "/shelf/board": "the board scanned",
             "/target/index": "the target's index from the left",
@@ -190,10 +188,9 @@ class VerifyTaken(ScanningSkill):
         sensor = sensor_model(self.config)
         fx, width_px = float(sensor.camera_matrix[0, 0]), int(sensor.image_size[0])
         depth = float(book.pose.spine_x)
-        a = visible_m(around[0].view, depth, fx, width_px)
-        b = visible_m(view, depth, fx, width_px)
-        span = (max(a[0], b[0]) + SEEN_MARGIN_M, min(a[1], b[1]) - SEEN_MARGIN_M)
-        weighed = balance(around, seen, book, width_m, span)
+        span = common_span(around[0].view, view, depth, fx, width_px)
+        cut = tuple(b for b in (self.read(CUT_KEY, ()) or ()) if isinstance(b, ShelfBook))
+        weighed = balance(around, seen, book, width_m, span, cut)
         if weighed is None:
             return
         if weighed.stack(float(self.params["stack_share"]), float(self.params["stack_least_m"])):

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from bookbot_bt.drivers.interfaces import Pose2D
 from bookbot_bt.perception.pose import BookPose
-from bookbot_bt.skills.support.balance import balance, visible_m
+from bookbot_bt.skills.support.balance import balance, common_span, visible_m
 from bookbot_bt.skills.support.books import ShelfBook, View, to_shelf
 
 
@@ -120,3 +121,44 @@ def test_with_only_the_neighbours_seen_before_they_register_the_views() -> None:
     after.append(book(later, 18, 8))
     out = balance(rows, after, rows[1], 0.018, (-0.12, 0.12))
     assert out is not None and not out.stack(0.6, 0.005)
+
+
+def test_a_book_cut_by_the_earlier_views_border_is_weighed_in_both() -> None:
+    """The close look saw the book beyond the right neighbour cut by its image's border
+    (its left 12 mm); the later view sees it whole. Left out of the earlier view, its
+    share of the window weighed as having come back and hid the stack of the right
+    neighbour (paper seed 7014); weighed in both, the stack shows."""
+    v = view_at(0.0)
+    rows = [book(v, 44, 11), book(v, 10, -10), book(v, -11, -21)]
+    cut = [replace(book(v, -22, -34), partial=True)]  # 12 mm of a 38 mm book seen
+    after = [book(v, 44, 11), book(v, -22, -60)]  # the target and its right neighbour gone
+    seen = (-0.12, 0.12)
+    blind = balance(rows, after, rows[1], 0.020, seen)
+    assert blind is not None and not blind.stack(0.6, 0.005)
+    weighed = balance(rows, after, rows[1], 0.020, seen, cut)
+    assert weighed is not None and weighed.stack(0.6, 0.005)
+    assert weighed.unheld_m == pytest.approx(0.010, abs=1e-3)
+    # the target alone taken balances, the cut book weighed alike in both views
+    after.append(book(v, -11, -21))
+    alone = balance(rows, after, rows[1], 0.020, seen, cut)
+    assert alone is not None and alone.unheld_m == pytest.approx(0.0, abs=1e-3)
+
+
+def test_a_neighbour_seen_whole_near_the_earlier_views_border_is_weighed() -> None:
+    """The close look (centred 50 mm left of the target: the camera looks from beside the
+    hand) saw the right neighbour whole 7 mm inside its border; the later view, centred on
+    the target, takes in all of its place. The span both views weigh keeps it, so the
+    neighbour gone with the target shows (paper seed 7025); a 10 mm margin on the earlier
+    view too left it out of the window and the stack passed."""
+    earlier, later = view_at(0.050), view_at(0.0)
+    fx, width_px = 500.0, 500  # each view takes in +-125 mm at 0.25 m
+    low, high = common_span(earlier, later, 0.25, fx, width_px)
+    assert low == pytest.approx(-0.075 + 0.003) and high == pytest.approx(0.115)
+    rows = [book(earlier, 44, 11), book(earlier, 10, -10), book(earlier, -12, -68)]
+    after = [book(later, 44, 11)]  # the target and its 56 mm right neighbour gone
+    out = balance(rows, after, rows[1], 0.020, (low, high))
+    assert out is not None and out.stack(0.6, 0.005)
+    assert out.unheld_m == pytest.approx(0.056, abs=1e-3)
+    # the same views with the old margins: the neighbour is out of the window, unweighed
+    old = balance(rows, after, rows[1], 0.020, (low + 0.007, high))
+    assert old is None or not old.stack(0.6, 0.005)

@@ -67,3 +67,40 @@ def test_a_joint_the_plan_moves_is_not_watched() -> None:
         loads = np.zeros(6)
         loads[5] = 0.5 if k > 20 else 0.0
         assert watch.update(0.05 * k, loads, np.zeros(6)) is None
+
+
+def press_from_rest(watch: TouchWatch, press: float) -> float | None:
+    """Joint 2 feels ``press`` from the tick its joints come to rest (t 0), noise-free:
+    the trajectory time at which the watch feels it."""
+    for k in range(40):
+        loads = STEADY.copy()
+        loads[1] += press
+        if watch.update(0.05 * k, loads, np.zeros(6)) is not None:
+            return 0.05 * k
+    return None
+
+
+def test_a_strong_press_is_felt_before_the_whole_window_is_in() -> None:
+    """A press that starts as the joints come to rest: the full window of 10 readings
+    (half a second after the settle) is too late (the finger drags the book back all the
+    while); with ``least`` the last few readings' mean, against the threshold scaled up,
+    feels it within four readings."""
+    full = press_from_rest(TouchWatch(swing(), STEADY, threshold=0.07, window=10), 0.2)
+    early = press_from_rest(TouchWatch(swing(), STEADY, threshold=0.07, window=10, least=4), 0.2)
+    assert full is not None and early is not None
+    assert full >= 0.15 + 0.05 * 9 - 1e-9
+    assert early <= 0.15 + 0.05 * 3 + 1e-9
+    # a weak press (just over the threshold) needs nearly the whole window, as before
+    weak = press_from_rest(TouchWatch(swing(), STEADY, threshold=0.07, window=10, least=4), 0.08)
+    assert weak is not None and weak >= 0.15 + 0.05 * 6 - 1e-9
+
+
+def test_noise_is_no_press_with_the_shorter_windows() -> None:
+    """The shorter windows' scaled thresholds keep the noise's false alarms as rare."""
+    rng = np.random.default_rng(3)
+    free = np.mean([STEADY + 0.03 * rng.standard_normal(6) for _ in range(6)], axis=0)
+    alarms = sum(
+        run(TouchWatch(swing(), free, window=10, least=4), rng, press=0.0, from_s=0.0) is not None
+        for _ in range(300)
+    )
+    assert alarms <= 2

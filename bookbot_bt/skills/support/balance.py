@@ -15,9 +15,14 @@ is what survives the ways a shelf and a camera change a row:
 
 So the thickness that left is the sum before less the sum after; less the width the
 fingers hold, it is what came out unheld, and more than ``share`` of the thinner
-neighbour's thickness (at least ``least_m``) is a second book. Only books that both views
-saw whole count, within the part of the shelf both views take in, and slivers thinner than
-``SLIVER_M`` (a seam found in a spine's decoration) do not; the two views, taken seconds
+neighbour's thickness (at least ``least_m``) is a second book. Only the part of the shelf
+both views take in counts, and slivers thinner than ``SLIVER_M`` (a seam found in a spine's
+decoration) do not. A book cut by an image's border counts by the share of its seen span in
+the window, in either view (the cut lies outside the window, which both views take in):
+left out of the earlier view, a book beyond the window's outer books that the later view
+saw whole would weigh as having come back, hiding a stack (measured on `paper` seed 7014:
+a 34 mm book cut by the close look's border and seen whole after balanced away the 13.5 mm
+book stuck to the target). The two views, taken seconds
 apart by a wavering hand, are registered by the median shift of the books that match (the
 target's nearest neighbours left out: they are the ones that move, unless no other book
 matches, as when the close look saw only them whole), and are not compared unless at
@@ -34,6 +39,19 @@ import numpy as np
 
 from bookbot_bt.skills.support.books import ShelfBook, View
 
+#: Blackboard key of the books the close look saw cut by its image's border (`balance`'s
+#: ``cut``), beside the whole ones on ``/target/around``.
+CUT_KEY = "/target/around_cut"
+#: The later view's span is taken this much narrower on each side (m): a book counts as
+#: gone only where that view takes in its whole place, whatever the hand's wavering.
+LATER_MARGIN_M = 0.01
+#: ... and the earlier view's this much (m): a book it saw whole lies within it, and its
+#: cut books' seen edges come within a few millimetres of its border. With the later
+#: view's margin on both (as before), the close look's outer neighbour seen whole within
+#: 10 mm of its border was left out of the window, and a stack with it passed (`paper`
+#: seed 7025: the camera looks from beside the hand, so one of the target's neighbours is
+#: often near the close look's border).
+EARLIER_MARGIN_M = 0.003
 #: Books counted on each side of the target.
 SIDE_BOOKS = 2
 #: Books the two views must both find (away from the target) to be compared at all.
@@ -80,6 +98,20 @@ def visible_m(view: View, depth_m: float, fx: float, width_px: int) -> tuple[flo
     return ys[0], ys[1]
 
 
+def common_span(
+    earlier: View, later: View, depth_m: float, fx: float, width_px: int
+) -> tuple[float, float]:
+    """The span of shelf y the balance may weigh (low, high): what both views take in at
+    ``depth_m``, the later one's less ``LATER_MARGIN_M`` and the earlier one's less
+    ``EARLIER_MARGIN_M`` on each side."""
+    a = visible_m(earlier, depth_m, fx, width_px)
+    b = visible_m(later, depth_m, fx, width_px)
+    return (
+        max(a[0] + EARLIER_MARGIN_M, b[0] + LATER_MARGIN_M),
+        min(a[1] - EARLIER_MARGIN_M, b[1] - LATER_MARGIN_M),
+    )
+
+
 def shift_m(
     before: Sequence[ShelfBook], after: Sequence[ShelfBook], skip: set[int]
 ) -> tuple[float, int]:
@@ -108,14 +140,19 @@ def balance(
     target: ShelfBook,
     held_m: float,
     seen: tuple[float, float],
+    cut: Sequence[ShelfBook] = (),
 ) -> Balance | None:
     """The balance of the window around ``target`` (None when the views share too little).
 
     ``before``: the books seen whole around the target before the extraction; ``after``:
     the books seen at its place after it; ``seen``: the span of shelf y both views take
-    in (a book must lie wholly within it to count).
+    in (the window's books must lie wholly within it); ``cut``: the books the earlier view
+    saw cut by its image's border (weighed by their seen span's share of the window).
     """
-    rows = sorted((b for b in before if b.thickness_m >= SLIVER_M), key=lambda b: -b.y_center_m)
+    rows = sorted(
+        (b for b in before if not b.partial and b.thickness_m >= SLIVER_M),
+        key=lambda b: -b.y_center_m,
+    )
     if not rows:
         return None
     t = min(range(len(rows)), key=lambda i: abs(rows[i].y_center_m - target.y_center_m))
@@ -152,8 +189,11 @@ def balance(
         inside_m = min(book.y_left_m - shift, w_high) - max(book.y_right_m - shift, w_low)
         return book.thickness_m * max(0.0, inside_m) / max(book.width_m, 1e-6)
 
-    before_m = sum(share_m(b, 0.0) for b in rows)
-    after_m = sum(share_m(b, offset) for b in after if not b.partial and b.thickness_m >= SLIVER_M)
+    def weighed(book: ShelfBook) -> bool:
+        return book.partial or book.thickness_m >= SLIVER_M
+
+    before_m = sum(share_m(b, 0.0) for b in [*rows, *(b for b in cut if b.partial)])
+    after_m = sum(share_m(b, offset) for b in after if weighed(b))
     return Balance(
         before_m=before_m,
         after_m=after_m,

@@ -16,12 +16,20 @@ With the readings' noise sigma, the departure's noise is sigma sqrt(1/window + 1
 a threshold of 0.07 over 6 readings against 6 free ones is 4 sigma at the 0.03 of the
 simulated servos (a false alarm in a few hundred swings); `swing_down` uses 10 readings
 (half a second at 20 Hz: a press that lasts, not a finger glancing off a spine's edge into
-the gap). A press of 3 to 8 N at half a metre from the shoulder shows as 0.05 to 0.15:
-books over about 0.25 kg are felt, lighter ones may not be.
+the gap). Half a second is also how long a finger drags a book back at the swing's speed
+before the full window is in: measured on `paper` seed 7015, a press began as the joints
+came to rest and was felt 0.55 s later, the neighbour pushed 66 mm back into the shelf
+(beyond the 40 mm behind the row's front where perception looks for spines, so no later
+look saw it again). So with ``least`` the mean of the last ``k`` readings, for every ``k``
+from ``least`` to ``window``, is tested against the threshold scaled by ``sqrt(window / k)``:
+the same or fewer sigmas of noise (5.7 sigma for 4 readings at 0.07 over 10), a strong press
+felt in a fifth of a second, a weak one as before. A press of 3 to 8 N at half a metre
+from the shoulder shows as 0.05 to 0.15: books over about 0.25 kg are felt, lighter ones may not be.
 """
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from dataclasses import dataclass, field
 
@@ -48,6 +56,7 @@ class TouchWatch:
     free: FloatArray
     threshold: float = 0.07
     window: int = 6
+    least: int | None = None
     settle_s: float = 0.15
     _still_since: list[float | None] = field(default_factory=list)
     _recent: list[deque[float]] = field(default_factory=list)
@@ -79,8 +88,18 @@ class TouchWatch:
             if t_s - since < self.settle_s:
                 continue
             self._recent[i].append(float(load))
-            if len(self._recent[i]) == self.window:
-                departure = float(np.mean(self._recent[i])) - float(self.free[i])
-                if abs(departure) > self.threshold:
-                    return i, departure
+            felt = self._departure(i)
+            if felt is not None:
+                return i, felt
+        return None
+
+    def _departure(self, i: int) -> float | None:
+        """Joint ``i``'s departure from its free load when a window of its latest readings
+        (``window``, or with ``least`` any from ``least`` up) shows a press, else None."""
+        recent = list(self._recent[i])
+        shortest = self.window if self.least is None else max(1, min(self.least, self.window))
+        for k in range(shortest, len(recent) + 1):
+            departure = float(np.mean(recent[-k:])) - float(self.free[i])
+            if abs(departure) > self.threshold * math.sqrt(self.window / k):
+                return departure
         return None
