@@ -33,7 +33,7 @@ from bookbot_bt.perception.fit_cache import FitCache
 from bookbot_bt.perception.frames_check import check_frame
 from bookbot_bt.perception.fuse import Ends, resolve
 from bookbot_bt.perception.inclination import HALF_ROWS, SKIP_ROWS
-from bookbot_bt.perception.order_stats import clamp
+from bookbot_bt.perception.order_stats import clamp, median
 from bookbot_bt.perception.pose import BookPose
 from bookbot_bt.perception.seams import ROWS_DOWN, find_seams
 from bookbot_bt.perception.sensor import SensorModel
@@ -60,6 +60,8 @@ MIN_BEYOND = 3
 #: the two lie within SHARP_AGREE_M.
 SHARP_SHARE = 0.5
 SHARP_AGREE_M = 0.001
+#: Supported edge lines needed to take the row's slope from them.
+ROW_EDGES = 1
 
 
 @dataclass(frozen=True)
@@ -178,6 +180,23 @@ def ends_seen(
     return seen_l, seen_r
 
 
+def row_slope(edges: Edges) -> float | None:
+    """The image slope (d col / d row) of the row's books: the median over the frame's
+    edge lines that have MIN_EDGE_ROWS supporting rows (books in a row stand mostly
+    parallel); None when there are fewer than ROW_EDGES of them."""
+    slopes = [
+        line[1]
+        for pair, support in zip(
+            edges.lines, zip(edges.support_left, edges.support_right, strict=True), strict=True
+        )
+        for line, rows in zip(pair, support, strict=True)
+        if rows >= MIN_EDGE_ROWS
+    ]
+    if len(slopes) < ROW_EDGES:
+        return None
+    return float(median(np.array(slopes)))
+
+
 def analyse(
     laser_image: Any,
     sensor: SensorModel,
@@ -245,7 +264,9 @@ def analyse(
             edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True, cache=cache)
         seam_band = band.astype(np.float32)
         seam_band[~sensor.rectified_valid()[row0:row1]] = np.nan
-        seams = find_seams(seam_band, row0, points, pixels, faces, edges.slope, sensor.fx)
+        seams = find_seams(
+            seam_band, row0, points, pixels, faces, edges.slope, sensor.fx, row_slope(edges)
+        )
         before = len(faces)
         faces, ends = resolve(points, faces, seams)
         edges = fit_edges(

@@ -64,6 +64,9 @@ EITHER_MEAN_SIGMAS = 4.5
 EITHER_BORDER_PX = 12
 #: A seam's line may run this many pixels off the face's slope in a stretch.
 SHIFT_PX = 1
+#: A face whose slope (d col / d row) differs from the row's by more than this is also
+#: searched at the row's slope (0.02: 7 px over the 360 rows sampled, about 1 degree).
+ROW_SLOPE_DIFF = 0.02
 
 
 @dataclass(frozen=True)
@@ -211,11 +214,15 @@ def face_evidence(
     faces: list[Face],
     slopes: FloatArray,
     fx: float,
+    only: NDArray[np.bool_] | None = None,
 ) -> list[FaceEvidence]:
-    """The seam evidence inside every face (see :func:`find_seams`)."""
+    """The seam evidence inside every face (see :func:`find_seams`), or only inside the
+    faces marked in ``only``."""
     out: list[FaceEvidence] = []
     todo: list[tuple[int, FloatArray, FloatArray, FloatArray, FloatArray]] = []
     for i, face in enumerate(faces):
+        if only is not None and not only[i]:
+            continue
         pc = pixels[face.start : face.stop, 0]
         pr = pixels[face.start : face.stop, 1]
         py = points[face.start : face.stop, 1]
@@ -319,14 +326,41 @@ def find_seams(
     faces: list[Face],
     slopes: FloatArray,
     fx: float,
+    row_slope: float | None = None,
 ) -> list[Seam]:
     """The seams inside the faces, given the rectified laser-off band ``rect`` (its first
     row is image row ``row0``), the stripe's points and rectified pixels (sorted along y),
-    and each face's image slope d col / d row."""
+    and each face's image slope d col / d row.
+
+    ``row_slope``, the slope of the row's books (the median over the frame's faces), is
+    tried too inside every face whose own slope differs from it by more than
+    ROW_SLOPE_DIFF: a face that merges flush neighbours gets its slope from its outer
+    edges, which may be two books' edges or none (a dark cover beside a dark gap), while
+    the seams inside run parallel to the row's books; a seam's line sampled off its own
+    slope smears across the stretches. Per column, the slope with the larger evidence
+    counts."""
     out: list[Seam] = []
-    for ev in face_evidence(rect, row0, points, pixels, faces, slopes, fx):
+    evidences = face_evidence(rect, row0, points, pixels, faces, slopes, fx)
+    alt: dict[int, FaceEvidence] = {}
+    if row_slope is not None and len(faces):
+        differ = np.abs(np.asarray(slopes, np.float64) - row_slope) > ROW_SLOPE_DIFF
+        if differ.any():
+            alt_slopes = np.where(differ, row_slope, slopes)
+            for ev in face_evidence(rect, row0, points, pixels, faces, alt_slopes, fx, differ):
+                alt[ev.face] = ev
+    for ev in evidences:
         face = faces[ev.face]
         evidence, score, zmin, zmed = _decide(ev, face, points, rect.shape[1])
+        scores = [score]  # per column, the slope its evidence came from places it
+        source = np.zeros(len(evidence), np.intp)
+        if ev.face in alt:
+            evidence2, score2, zmin2, zmed2 = _decide(alt[ev.face], face, points, rect.shape[1])
+            better = evidence2 > evidence
+            evidence = np.where(better, evidence2, evidence)
+            zmin = np.where(better, zmin2, zmin)
+            zmed = np.where(better, zmed2, zmed)
+            scores.append(score2)
+            source[better] = 1
         centre, y_c = ev.centre, ev.y
         chosen: list[int] = []
         for k in np.argsort(-evidence):
@@ -338,7 +372,8 @@ def find_seams(
         for k in sorted(chosen, key=lambda j: centre[j]):
             col = float(centre[k])
             if 0 < k < len(centre) - 1:  # sub-pixel: the response's parabola vertex
-                a, b, c = score[k - 1], score[k], score[k + 1]
+                placed = scores[source[k]]
+                a, b, c = placed[k - 1], placed[k], placed[k + 1]
                 den = a - 2 * b + c
                 if den < 0:
                     col += float(clamp(0.5 * (a - c) / den, -0.5, 0.5))

@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 
 from bookbot_bt.perception.boundaries import fit_face
+from bookbot_bt.perception.edges import Edges
 from bookbot_bt.perception.fuse import resolve
+from bookbot_bt.perception.locate import row_slope
 from bookbot_bt.perception.rounding import fit_rounding
 from bookbot_bt.perception.seams import find_seams
 
@@ -78,6 +80,39 @@ def test_a_seam_of_known_contrast_and_angle_splits_a_face(slope: float) -> None:
     assert 0.5 < seam.confidence <= 1.0
     # at the wrong angle the line does not run along the samples: no seam
     assert find_seams(image, 0, points, pixels, [face], np.array([slope + 0.4]), 490.0) == []
+
+
+def test_a_seam_off_the_merged_faces_slope_is_found_at_the_rows_slope() -> None:
+    # two flush books standing upright (the seam vertical); the merged face's slope, from
+    # its outer edges, is 0.06 off (2 px per stretch of rows): at that slope the seam's
+    # line smears across the stretches; at the row's slope it runs along the samples
+    pixels, points = _stripe(150.0, 330.0)
+    face = fit_face(points, 0, len(points))
+    image = _seam_image(241.3, 0.0, 12.0)
+    wrong = np.array([0.06])
+    assert find_seams(image, 0, points, pixels, [face], wrong, 490.0) == []
+    (seam,) = find_seams(image, 0, points, pixels, [face], wrong, 490.0, row_slope=0.0)
+    assert abs(seam.col - 241.3) < 0.5
+    # a row's slope within ROW_SLOPE_DIFF of the face's own adds nothing
+    near = find_seams(image, 0, points, pixels, [face], wrong, 490.0, row_slope=0.05)
+    assert near == []
+
+
+def test_the_rows_slope_is_the_median_of_the_supported_edge_lines() -> None:
+    def edges(slopes: list[tuple[float, float]], support: list[tuple[int, int]]) -> Edges:
+        n = len(slopes)
+        lines = tuple(((0.0, a, 0.0), (0.0, b, 0.0)) for a, b in slopes)
+        z = np.zeros(n)
+        return Edges(
+            z, z, z, np.zeros((n, 2)), np.zeros((n, 2)), lines,
+            np.array([a for a, _ in support]), np.array([b for _, b in support]),
+            z, z, z,
+        )  # fmt: skip
+
+    # the leaning book's edges (0.3) and the unsupported line (0.9) are outvoted
+    e = edges([(0.01, 0.02), (0.3, 0.3), (0.9, 0.0)], [(72, 60), (55, 70), (10, 72)])
+    assert row_slope(e) == pytest.approx(0.02)
+    assert row_slope(edges([(0.4, 0.4)], [(10, 20)])) is None
 
 
 def test_a_print_over_part_of_the_height_is_no_seam() -> None:
