@@ -31,8 +31,11 @@ def test_a_slower_computer_gives_the_same_run(monkeypatch: pytest.MonkeyPatch) -
     quick = _run()
     assert quick.outcome == "SUCCESS"
     locate, render = scan.locate, SimCamera.render_snapshot
+    locates = 0
 
     def slow_locate(*args: Any) -> Any:
+        nonlocal locates
+        locates += 1
         time.sleep(0.2)  # longer than a look's 0.15 s charge: the world must wait for it
         return locate(*args)
 
@@ -44,5 +47,8 @@ def test_a_slower_computer_gives_the_same_run(monkeypatch: pytest.MonkeyPatch) -
     monkeypatch.setattr(SimCamera, "render_snapshot", slow_render)
     slow = _run()
     _same(quick, slow)
-    assert slow.lockstep_s > quick.lockstep_s  # it waited longer, between ticks
+    # it waited between ticks for each look's extra 0.05 s at least (a bound that a loaded
+    # machine only raises; comparing with the quick run's own waits was not: under load
+    # the quick run waits too)
+    assert locates > 0 and slow.lockstep_s >= 0.05 * locates
     assert slow.tick_stats is not None and slow.tick_stats.max_ms < 100.0  # never a 0.1 s tick
