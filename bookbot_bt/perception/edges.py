@@ -26,6 +26,7 @@ from bookbot_bt.perception.fit_cache import FitCache
 from bookbot_bt.perception.inclination import EdgeFit, edge_signs, paper_edge_slopes
 from bookbot_bt.perception.order_stats import clamp
 from bookbot_bt.perception.sensor import SensorModel
+from bookbot_bt.perception.spikes import across_lost
 
 FloatArray = NDArray[np.float64]
 Line = tuple[float, float, float]
@@ -315,22 +316,34 @@ def _place(
     )
 
 
-def join_unsupported(points: FloatArray, faces: list[Face], edges: Edges) -> list[Face]:
-    """Join neighbours whose facing edges have no image edge line and one depth line."""
+def join_unsupported(
+    points: FloatArray,
+    faces: list[Face],
+    edges: Edges,
+    cols: FloatArray | None = None,
+    lost: FloatArray | None = None,
+) -> list[Face]:
+    """Join neighbours whose facing edges have no image edge line and one depth line, or
+    (given the points' image ``cols`` and the ``lost`` columns: a burnt-out cover's, a
+    ghost's) whose break is only lost columns (:func:`spikes.across_lost`)."""
+    lost_set = set() if lost is None else {round(float(c)) for c in lost}
     out = [faces[0]]
+    support_right = int(edges.support_right[0])
     for i in range(1, len(faces)):
         left, right = out[-1], faces[i]
         y_a, y_b = points[left.stop - 1, 1], points[right.start, 1]
-        weak = max(edges.support_right[i - 1], edges.support_left[i]) < MIN_EDGE_ROWS
+        weak = max(support_right, edges.support_left[i]) < MIN_EDGE_ROWS
         between = points[left.stop : right.start]
         clear = not len(between) or bool(
             np.all(np.abs(between[:, 0] - left.depth_at(y_a)) < 0.0015)
         )
         one_line = abs(left.depth_at(y_b) - right.depth_at(y_b)) < 0.0015
-        if weak and clear and one_line and y_a - y_b < JOIN_GAP_M:
+        unmeasured = cols is not None and across_lost(points, cols, left, right, lost_set)
+        if weak and ((clear and one_line and y_a - y_b < JOIN_GAP_M) or unmeasured):
             out[-1] = fit_face(points, left.start, right.stop)
         else:
             out.append(right)
+        support_right = int(edges.support_right[i])
     return out
 
 

@@ -37,6 +37,7 @@ from bookbot_bt.perception.order_stats import clamp, median
 from bookbot_bt.perception.pose import BookPose
 from bookbot_bt.perception.seams import ROWS_DOWN, find_seams
 from bookbot_bt.perception.sensor import SensorModel
+from bookbot_bt.perception.spikes import in_front_spikes
 from bookbot_bt.perception.stripe import MIN_CONTRAST, Stripe, extract_stripe
 
 FloatArray = NDArray[np.float64]
@@ -235,6 +236,12 @@ def analyse(
     dropped_cols = stripe.cols[~usable]
     dropped_burnt = stripe.burnt[~usable]
     ok &= usable
+    # a ghost's few columns in front of the stripe on both sides: no book is that thin
+    kept = np.nonzero(ok)[0]
+    spikes = kept[in_front_spikes(stripe.cols[kept], points[kept])]
+    ok[spikes] = False
+    # columns that measure nothing (no gap between books there): a ghost's, a burnt cover's
+    lost_cols = np.concatenate([stripe.cols[spikes], dropped_cols[dropped_burnt]])
     order = surface_order(points[ok], pixels[ok])
     points, pixels = points[ok][order], pixels[ok][order]
     stripe_cols = stripe.cols[ok][order]
@@ -258,7 +265,7 @@ def analyse(
     if method == "fit":
         cache = FitCache()  # this frame pair's edge-line and rounding fits, reused
         edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True, cache=cache)
-        joined = join_unsupported(points, faces, edges)
+        joined = join_unsupported(points, faces, edges, stripe_cols, lost_cols)
         if len(joined) < len(faces):
             faces = joined
             edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True, cache=cache)
