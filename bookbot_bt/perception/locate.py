@@ -272,7 +272,15 @@ def analyse(
         seam_band = band.astype(np.float32)
         seam_band[~sensor.rectified_valid()[row0:row1]] = np.nan
         seams = find_seams(
-            seam_band, row0, points, pixels, faces, edges.slope, sensor.fx, row_slope(edges)
+            seam_band,
+            row0,
+            points,
+            pixels,
+            faces,
+            edges.slope,
+            sensor.fx,
+            row_slope(edges),
+            (edges.radius_left, edges.radius_right),
         )
         before = len(faces)
         faces, ends = resolve(points, faces, seams)

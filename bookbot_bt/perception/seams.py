@@ -57,6 +57,11 @@ DENT_SIGMAS = 3.0
 WEAK_LINE_SIGMAS = 1.5
 WEAK_STEP_SIGMAS = 3.0
 WEAK_END_M = 0.007
+#: ... or, given the ends' estimated roundings, their radius plus END_MARGIN_M, at least
+#: END_FLOOR_M (a book of 6 mm at a face's end keeps its seam).
+END_MARGIN_M = 0.0015
+END_FLOOR_M = 0.006
+MAX_ARC_M = 0.0065
 #: A line or a step of one sign in every stretch, at least EITHER_SIGMAS (mean
 #: EITHER_MEAN_SIGMAS).
 EITHER_SIGMAS = 3.0
@@ -271,7 +276,11 @@ def face_evidence(
 
 
 def _decide(
-    ev: FaceEvidence, face: Face, points: FloatArray, width_px: int = 0
+    ev: FaceEvidence,
+    face: Face,
+    points: FloatArray,
+    width_px: int = 0,
+    end_m: tuple[float, float] = (WEAK_END_M, WEAK_END_M),
 ) -> tuple[FloatArray, ...]:
     """Per candidate of one face: the evidence of an accepted seam (0 where none), the
     line's score (placement), and its weakest and median stretch (noise sigmas)."""
@@ -300,7 +309,7 @@ def _decide(
     # ... clear of the face's ends by more than a rounded edge's arc: where the arc
     # begins, the cover's shading turns along the whole spine as at a seam
     y_first, y_last = points[face.start, 1], points[face.stop - 1, 1]
-    weak &= (y_first - ev.y >= WEAK_END_M) & (ev.y - y_last >= WEAK_END_M)
+    weak &= (y_first - ev.y >= end_m[0]) & (ev.y - y_last >= end_m[1])
     # or, in every stretch, a line or a step of the side's one sign (a seam between two
     # covers of one colour shows its crack; between two colours, a change), clear of the
     # face's ends as above: a title, a rule or a pattern's edge does not span every
@@ -310,12 +319,25 @@ def _decide(
     e_min = np.min(np.where(np.isfinite(either), either, np.inf), axis=0)
     e_mean = np.nansum(either, axis=0) / np.maximum(np.isfinite(either).sum(axis=0), 1)
     both = (on == SEGMENTS) & (e_min >= EITHER_SIGMAS) & (e_mean >= EITHER_MEAN_SIGMAS)
-    both &= (y_first - ev.y >= WEAK_END_M) & (ev.y - y_last >= WEAK_END_M)
+    both &= (y_first - ev.y >= end_m[0]) & (ev.y - y_last >= end_m[1])
     if width_px:  # the frame's own border is a step in every stretch
         both &= (ev.centre >= EITHER_BORDER_PX) & (ev.centre <= width_px - 1 - EITHER_BORDER_PX)
     accepted = strong | backed | stepped | weak | both
     evidence = np.where(accepted, score + step_score + 2.0 * dent_z, 0.0)
     return evidence, score, zmin, zmed
+
+
+def end_reach(radii: tuple[FloatArray, FloatArray], face: int) -> tuple[float, float]:
+    """How far from face ``face``'s left and right stripe ends its weaker seam rules stay
+    (m): past the rounded edge's arc, whose beginning turns the cover's shading along the
+    whole spine as a seam does: the end's estimated radius (``radii``: left and right per
+    face) plus END_MARGIN_M, at least END_FLOOR_M (an arc the stripe does not show),
+    at most WEAK_END_M."""
+    out = []
+    for side in radii:
+        r = float(side[face]) if np.isfinite(side[face]) else MAX_ARC_M
+        out.append(min(max(r + END_MARGIN_M, END_FLOOR_M), WEAK_END_M))
+    return out[0], out[1]
 
 
 def find_seams(
@@ -327,6 +349,7 @@ def find_seams(
     slopes: FloatArray,
     fx: float,
     row_slope: float | None = None,
+    radii: tuple[FloatArray, FloatArray] | None = None,
 ) -> list[Seam]:
     """The seams inside the faces, given the rectified laser-off band ``rect`` (its first
     row is image row ``row0``), the stripe's points and rectified pixels (sorted along y),
@@ -350,11 +373,14 @@ def find_seams(
                 alt[ev.face] = ev
     for ev in evidences:
         face = faces[ev.face]
-        evidence, score, zmin, zmed = _decide(ev, face, points, rect.shape[1])
+        ends = (WEAK_END_M, WEAK_END_M) if radii is None else end_reach(radii, ev.face)
+        evidence, score, zmin, zmed = _decide(ev, face, points, rect.shape[1], ends)
         scores = [score]  # per column, the slope its evidence came from places it
         source = np.zeros(len(evidence), np.intp)
         if ev.face in alt:
-            evidence2, score2, zmin2, zmed2 = _decide(alt[ev.face], face, points, rect.shape[1])
+            evidence2, score2, zmin2, zmed2 = _decide(
+                alt[ev.face], face, points, rect.shape[1], ends
+            )
             better = evidence2 > evidence
             evidence = np.where(better, evidence2, evidence)
             zmin = np.where(better, zmin2, zmin)

@@ -115,6 +115,26 @@ def test_the_rows_slope_is_the_median_of_the_supported_edge_lines() -> None:
     assert row_slope(edges([(0.4, 0.4)], [(10, 20)])) is None
 
 
+def test_a_thin_book_at_a_sharp_face_end_keeps_its_seam() -> None:
+    # two covers 3 grey levels apart meet 6.3 mm from the face's right end (a 6 mm book
+    # there), no crack: the weaker rules kept 7 mm from every end; with the ends'
+    # roundings known (sharp: no arc), 6 mm is enough
+    pixels, points = _stripe(150.0, 330.0)
+    face = fit_face(points, 0, len(points))
+    col = 329.0 - 0.0063 * 490.0 / 0.25
+    cols = np.mgrid[0:440, 0:512][1].astype(np.float64)
+    noise = np.random.default_rng(0).normal(0, 1.0, cols.shape)
+    image = (np.where(cols < col, 103.0, 100.0) + noise).astype(np.float32)
+    slope = np.zeros(1)
+    assert find_seams(image, 0, points, pixels, [face], slope, 490.0) == []
+    sharp = (np.zeros(1), np.zeros(1))
+    (seam,) = find_seams(image, 0, points, pixels, [face], slope, 490.0, radii=sharp)
+    assert abs(seam.col - col) < 1.0
+    # an end rounded with 5 mm keeps the seams 6.5 mm away: none
+    rounded = (np.zeros(1), np.full(1, 0.005))
+    assert find_seams(image, 0, points, pixels, [face], slope, 490.0, radii=rounded) == []
+
+
 def test_a_print_over_part_of_the_height_is_no_seam() -> None:
     pixels, points = _stripe(150.0, 330.0)
     face = fit_face(points, 0, len(points))
