@@ -21,8 +21,10 @@ FloatArray = NDArray[np.float64]
 #: Rows sampled above and below the stripe (the nearest ones skipped: the laser's glow).
 ROWS_NEAR = 8
 ROWS_FAR = 48
-#: Rows needed on each side of the stripe (a leaning edge leaves the frame).
+#: Rows needed on each side of the stripe, or on one side where a leaning edge leaves
+#: the frame on the other.
 MIN_ROWS = 10
+ONE_SIDE_ROWS = 2 * MIN_ROWS
 #: Columns of the cover and of what lies beyond, each side of the edge (px).
 SIDE_PX = (1.5, 4.5)
 #: The step that shows the edge: grey levels, and the share of rows that agree in sign.
@@ -58,12 +60,15 @@ def edge_step(frame: NDArray[np.uint8], col: float, row: float, slope: float, in
             steps[k] = float(frame[r, cover].mean()) - float(frame[r, beyond].mean())
     upper, lower = steps[offsets < 0], steps[offsets > 0]
     upper, lower = upper[np.isfinite(upper)], lower[np.isfinite(lower)]
-    if len(upper) < MIN_ROWS or len(lower) < MIN_ROWS:
+    sides = [side for side in (upper, lower) if len(side) >= MIN_ROWS]
+    # a leaning edge near the border leaves the frame on one side of the stripe: the other
+    # side alone shows it, over ONE_SIDE_ROWS rows
+    if not sides or (len(sides) == 1 and len(sides[0]) < ONE_SIDE_ROWS):
         return 0.0
-    both = np.concatenate([upper, lower])
+    both = np.concatenate(sides)
     step = float(np.median(both))
     agree = float(np.mean(np.sign(both) == np.sign(step)))
-    if np.sign(np.median(upper)) != np.sign(np.median(lower)) or agree < MIN_AGREE:
+    if len({float(np.sign(np.median(side))) for side in sides}) > 1 or agree < MIN_AGREE:
         return 0.0
     return step
 

@@ -53,7 +53,7 @@ END_POINTS = 3
 ABRUPT_SHARE = 0.6
 #: No book is thinner (the thinnest are about 6 mm).
 MIN_THICKNESS_M = 0.003
-#: An edge this far inside the border whose stripe is seen to end is not cut by it.
+#: A seam or a groove this close to the border does not show the book whole.
 SEEN_BORDER_PX = 7
 #: Stripe points past a face's end (off its depth line) that show the end is real.
 MIN_BEYOND = 3
@@ -321,15 +321,15 @@ def analyse(
     stripe_ends = np.concatenate([stripe_cols[starts], stripe_cols[stops]])
     faded = (stripe_ends < STRIPE_BORDER_PX) | (stripe_ends > sensor.width - 1 - STRIPE_BORDER_PX)
     # a stripe end that the stripe is seen past (on another surface) is the face's end,
-    # if its edge is clear of the border by more than the edges' errors
-    clear = (edge_cols >= SEEN_BORDER_PX) & (edge_cols <= sensor.width - 1 - SEEN_BORDER_PX)
-    faded &= ~(np.concatenate(ends_seen(points, stripe_cols, faces, ends)) & clear)
+    # wherever it lies inside the border: the evidence decides, not a margin
+    inside = (edge_cols >= BORDER_PX) & (edge_cols <= sensor.width - 1 - BORDER_PX)
+    faded &= ~(np.concatenate(ends_seen(points, stripe_cols, faces, ends)) & inside)
     if method == "fit":
         # or the stripe ends abruptly and the laser-off frame shows the book's edge there
-        # (a stripe fading in the corner does neither)
-        # (the edge clear of the border by more than the edges' errors, as above)
+        # (a stripe fading in the corner does neither; edge_step needs the columns beyond
+        # the edge in the frame)
         edge_px = sensor.distort_pixels(np.vstack([a_l, a_r]))
-        for k in map(int, np.nonzero(faded[: 2 * n] & clear)[0]):
+        for k in map(int, np.nonzero(faded[: 2 * n] & inside)[0]):
             i, left = k % n, k < n
             face = faces[i]
             if edge_seen(
@@ -341,9 +341,11 @@ def analyse(
                 contrast_pts[face.start : face.stop],
             ):
                 faded[k] = False
-    at_border = (edge_cols < BORDER_PX) | (edge_cols > sensor.width - 1 - BORDER_PX)
-    # a seam or a groove that close to the border may be the book's edge or lie a few
-    # pixels inside it (the edges' errors, as above): the book is not taken as whole
+    at_border = ~inside
+    # a seam or a groove within SEEN_BORDER_PX of the border may be the frame's own border
+    # (a step in every stretch) or lie a few pixels inside the book's edge: the book is
+    # not taken as whole
+    clear = (edge_cols >= SEEN_BORDER_PX) & (edge_cols <= sensor.width - 1 - SEEN_BORDER_PX)
     fixed = np.array([k != "gap" for k in (*ends.kind_left, *ends.kind_right)], bool)
     at_border |= fixed & ~clear
     near = np.concatenate([at_border, faded]) | ~np.isfinite(

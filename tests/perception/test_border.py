@@ -30,6 +30,16 @@ def test_an_edge_near_the_border_is_seen_along_its_lean() -> None:
     assert edge_seen(flipped, 503.0, 240.0, 0.0, -1, STEADY)
 
 
+def test_a_leaning_edge_leaving_the_frame_is_seen_on_one_side() -> None:
+    # an edge 5 px inside the border leaning 15 deg leaves the frame above the stripe:
+    # the rows below show it alone
+    frame = _frame(5.0, 0.27, beyond=30.0)
+    assert abs(edge_step(frame, 5.0, 240.0, 0.27, 1) - 70.0) < 5.0
+    assert edge_seen(frame, 5.0, 240.0, 0.27, 1, STEADY)
+    # no step on the rows that remain: the cover runs on
+    assert edge_step(_frame(5.0, 0.27, beyond=100.0), 5.0, 240.0, 0.27, 1) == 0.0
+
+
 def test_a_cover_running_on_to_the_border_is_cut() -> None:
     frame = _frame(8.0, 0.0, beyond=100.0)  # no step: the book goes on past the stripe
     assert not edge_seen(frame, 8.0, 240.0, 0.0, 1, STEADY)

@@ -95,6 +95,34 @@ def test_a_book_cut_by_the_image_border_is_partial(sensor: SensorModel) -> None:
     assert len(found) == 4
 
 
+def test_a_book_ending_a_few_pixels_inside_the_border_is_whole(sensor: SensorModel) -> None:
+    """The partial mark comes from the evidence, not a margin: a book whose edge lies about
+    5 px inside the frame, with the frame's border beyond it, is whole; the same row slid
+    so that the first book runs into the border, partial."""
+    T = scan_pose(0.0)
+
+    def shelf(y0: float) -> ShelfScene:
+        return ShelfScene(
+            tuple(
+                BookBox(translation(0.0, y, 0.0), 0.03, 0.25, 0.18, title_seed=i)
+                for i, y in enumerate((y0, y0 - 0.045, y0 - 0.09))
+            )
+        )
+
+    for y0, cut in ((0.1185, False), (0.125, True)):
+        scene = shelf(y0)
+        truths = ground_truth(scene, T, sensor)
+        assert truths[0].partial == cut
+        if not cut:
+            assert 4.5 < truths[0].col_left < 7.0
+        laser, plain = render_pair(scene, T, sensor, np.random.default_rng(0))
+        found = locate_books(laser, sensor, plain)
+        assert len(found) == 3
+        assert found[0].partial == cut
+        assert (found[0].kind_left == "border") == cut
+        assert not any(b.partial for b in found[1:])
+
+
 def test_a_frame_with_no_stripe_gives_no_books(sensor: SensorModel) -> None:
     blank = np.full((sensor.height, sensor.width), 90, np.uint8)
     assert locate_books(blank, sensor) == []
