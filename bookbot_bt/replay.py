@@ -171,7 +171,10 @@ def _rebuild(recording: Recording) -> dict[str, py_trees.behaviour.Behaviour]:
         _, built = build(root, _StandInRegistry())  # type: ignore[arg-type]
     except Exception:  # settings this version cannot build (or none): draw what is known
         return _guess(recording)
-    return {str(node.id): node.behaviour for node in built}
+    behaviours = {str(node.id): node.behaviour for node in built}
+    if set(behaviours) != set(specs):  # a header whose parents do not give its own ids
+        return _guess(recording)  # (a leaf under a leaf, say): keep every listed node
+    return behaviours
 
 
 def _guess(recording: Recording) -> dict[str, py_trees.behaviour.Behaviour]:

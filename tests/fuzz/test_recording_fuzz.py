@@ -137,3 +137,22 @@ def test_mutated_node_fields(tmp_path: Path, real_lines: list[bytes], data: st.D
     node[key] = data.draw(json_values)
     lines = [(json.dumps(header) + "\n").encode(), *real_lines[1:]]
     read_or_refuse(tmp_path / "nodes.jsonl", b"".join(lines))
+
+
+def test_a_header_whose_parents_do_not_give_its_ids_keeps_every_listed_node(
+    tmp_path: Path, real_lines: list[bytes]
+) -> None:
+    # Found by test_mutated_node_fields: the wait (0.1) made a child of the set leaf (0.0).
+    # Parents come before children, so the header passes its check, but the tree built from
+    # it numbers the wait 0.0.0: the ghost tree keyed by the built ids lost node 0.1.
+    header = json.loads(real_lines[0])
+    assert [node["id"] for node in header["nodes"]] == ["0", "0.0", "0.1"]
+    header["nodes"][2]["parent"] = "0.0"
+    path = tmp_path / "reparented.jsonl"
+    path.write_bytes(b"".join([(json.dumps(header) + "\n").encode(), *real_lines[1:]]))
+    recording = read_recording(path)
+    ghost = ghost_tree(recording, recording.last_tick)
+    assert sorted(ghost.behaviours) == ["0", "0.0", "0.1"]
+    statuses = recording.statuses_at(recording.last_tick)
+    assert ghost.behaviours["0.1"].status.name == statuses.get("0.1", "INVALID")
+    assert "Sequence" in ghost.text()  # drawn; a leaf's child is not (a leaf has none)
