@@ -148,8 +148,8 @@ def test_a_neighbour_seen_whole_near_the_earlier_views_border_is_weighed() -> No
     """The close look (centred 50 mm left of the target: the camera looks from beside the
     hand) saw the right neighbour whole 7 mm inside its border; the later view, centred on
     the target, takes in all of its place. The span both views weigh keeps it, so the
-    neighbour gone with the target shows (paper seed 7025); a 10 mm margin on the earlier
-    view too left it out of the window and the stack passed."""
+    neighbour gone with the target shows; a 10 mm margin on the earlier view too left it
+    out of the window and the stack passed."""
     earlier, later = view_at(0.050), view_at(0.0)
     fx, width_px = 500.0, 500  # each view takes in +-125 mm at 0.25 m
     low, high = common_span(earlier, later, 0.25, fx, width_px)

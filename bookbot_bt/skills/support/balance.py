@@ -46,11 +46,10 @@ CUT_KEY = "/target/around_cut"
 #: gone only where that view takes in its whole place, whatever the hand's wavering.
 LATER_MARGIN_M = 0.01
 #: ... and the earlier view's this much (m): a book it saw whole lies within it, and its
-#: cut books' seen edges come within a few millimetres of its border. With the later
-#: view's margin on both (as before), the close look's outer neighbour seen whole within
-#: 10 mm of its border was left out of the window, and a stack with it passed (`paper`
-#: seed 7025: the camera looks from beside the hand, so one of the target's neighbours is
-#: often near the close look's border).
+#: cut books' seen edges come within a few millimetres of its border (with the later
+#: view's margin on both, as before, a neighbour the close look saw whole within 10 mm of
+#: its border was left out of the window; on `paper` seed 7025 the stack that passed was
+#: cut off by the later view's own margin, which this does not change).
 EARLIER_MARGIN_M = 0.003
 #: Books counted on each side of the target.
 SIDE_BOOKS = 2
