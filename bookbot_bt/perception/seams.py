@@ -25,7 +25,6 @@ books' edges.
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass
 
@@ -64,6 +63,9 @@ EITHER_MEAN_SIGMAS = 4.5
 EITHER_BORDER_PX = 12
 #: A seam's line may run this many pixels off the face's slope in a stretch.
 SHIFT_PX = 1
+#: The least noise sigma of a stretch's valleys and steps (grey levels).
+VALLEY_FLOOR = 0.4
+STEP_FLOOR = 0.6
 
 
 @dataclass(frozen=True)
@@ -91,16 +93,22 @@ def _offsets() -> FloatArray:
     return out
 
 
-def _profiles(
+#: The first row of each stretch among the rows sampled (``np.array_split``'s groups).
+GROUPS = np.cumsum(
+    [0] + [len(g) for g in np.array_split(np.arange(len(_offsets())), SEGMENTS)]
+).astype(np.int64)
+
+
+def samples(
     rect: NDArray[np.float32],
     row0: int,
     cols: FloatArray,
     rows: FloatArray,
     slope: FloatArray | float,
-) -> FloatArray:
-    """Mean grey level along lines of ``slope`` (one, or one per column) through (cols,
-    rows), per stretch of rows; (SEGMENTS, len(cols)); NaN where a stretch is off the
-    image. All faces of a frame go through one call (one remap)."""
+) -> NDArray[np.float32]:
+    """The grey level along lines of ``slope`` (one, or one per column) through (cols,
+    rows) at each row sampled (rows sampled, len(cols)); negative off the image. All faces
+    of a frame go through one call (one remap)."""
     offsets = _offsets().astype(np.float32)
     slopes = np.broadcast_to(np.asarray(slope, np.float64), cols.shape)
     mapx = (cols[None, :] + slopes[None, :] * offsets[:, None]).astype(np.float32)
@@ -108,67 +116,32 @@ def _profiles(
     values = cv2.remap(
         rect, mapx, mapy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=-1.0
     )
-    values = np.where(values < 0, np.nan, values)
-    groups = np.array_split(np.arange(len(offsets)), SEGMENTS)
-    out = np.full((SEGMENTS, len(cols)), np.nan)
-    for k, g in enumerate(groups):
-        part = values[g]
-        count = np.isfinite(part).sum(axis=0)
-        total = np.nansum(part, axis=0)
-        out[k] = np.where(count >= len(g) // 2, total / np.maximum(count, 1), np.nan)
+    out: NDArray[np.float32] = np.asarray(values, np.float32)
     return out
 
 
-def row_median(values: FloatArray) -> FloatArray:
-    """Per row, the median of the finite values (NaN where none)."""
-    finite = np.isfinite(values)
-    count = finite.sum(axis=1)
-    ordered = np.sort(np.where(finite, values, np.inf), axis=1)
-    lo = np.take_along_axis(ordered, np.maximum((count - 1) // 2, 0)[:, None], axis=1)[:, 0]
-    hi = np.take_along_axis(ordered, np.maximum(count // 2, 0)[:, None], axis=1)[:, 0]
-    out: FloatArray = np.where(count > 0, 0.5 * (lo + hi), np.nan)
-    return out
-
-
-def _robust_sigma(values: FloatArray, floor: float) -> FloatArray:
-    """Per row, 1.4826 times the median absolute deviation (NaN ignored), at least floor."""
-    mad = row_median(np.abs(values - row_median(values)[:, None]))
-    out: FloatArray = np.maximum(1.4826 * np.nan_to_num(mad, nan=floor), floor)
-    return out
-
-
-def _stacked(blocks: list[FloatArray]) -> FloatArray:
-    """The rows of equally tall blocks one after another, each row padded with NaN to
-    the widest block's width."""
-    width = max(b.shape[1] for b in blocks)
-    out = np.full((sum(b.shape[0] for b in blocks), width), np.nan)
-    row = 0
-    for b in blocks:
-        out[row : row + b.shape[0], : b.shape[1]] = b
-        row += b.shape[0]
-    return out
-
-
-def _dents(points: FloatArray, face: Face, y_seam: FloatArray) -> tuple[FloatArray, FloatArray]:
+def dents(points: FloatArray, face: Face, y_seam: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Per candidate y: the stripe's dent (m, how far its points within 1.2 mm lie behind
-    the face's line beyond those 2 to 5 mm away) in noise sigmas, and whether the stripe
-    breaks there (no point within 0.8 mm)."""
-    y = points[face.start : face.stop, 1]
-    resid = points[face.start : face.stop, 0] - (face.x0_m + face.slope * (y - face.y_mid_m))
-    sigma = max(1.4826 * float(median(np.abs(resid - median(resid)))), 2e-5)
-    dz = np.zeros(len(y_seam))
-    gap = np.zeros(len(y_seam), bool)
-    for k, ys in enumerate(y_seam):
-        d = np.abs(y - ys)
-        near = d < 0.0012
-        ring = (d > 0.002) & (d < 0.005)
-        if not near.any():
-            gap[k] = True
-            continue
-        base = float(median(resid[ring])) if ring.any() else 0.0
-        dz[k] = (float(resid[near].max()) - base) / sigma
-        gap[k] = not (d < 0.0008).any()
-    return dz, gap
+    the face's line beyond the median of those 2 to 5 mm away) in noise sigmas (the robust
+    sigma of the points' residuals to the face's line, at least 20 um), and whether the
+    stripe breaks there (no point within 0.8 mm). One compiled pass
+    (:func:`bookbot_bt.perception.kernels.seams.dents_kernel`)."""
+    from bookbot_bt.perception.kernels.seams import dents_kernel
+
+    out: tuple[FloatArray, FloatArray] = dents_kernel(
+        np.ascontiguousarray(points[face.start : face.stop, 0]),
+        np.ascontiguousarray(points[face.start : face.stop, 1]),
+        float(face.x0_m),
+        float(face.slope),
+        float(face.y_mid_m),
+        np.ascontiguousarray(y_seam, np.float64),
+        0.0012,
+        0.002,
+        0.005,
+        0.0008,
+        2e-5,
+    )
+    return out
 
 
 @dataclass(frozen=True)
@@ -190,17 +163,6 @@ class FaceEvidence:
     on: NDArray[np.intp]
     dent_z: FloatArray
     broken: NDArray[np.bool_]
-
-
-def _shift_max(z: FloatArray, reach: int) -> FloatArray:
-    """Per stretch, the largest response within ``reach`` columns: a seam's line may run
-    a pixel off the face's slope over the 210 rows sampled (the edges' slope error)."""
-    out = z.copy()
-    finite = np.where(np.isfinite(z), z, -np.inf)
-    for k in range(1, reach + 1):
-        out[:, k:] = np.fmax(out[:, k:], finite[:, :-k])
-        out[:, :-k] = np.fmax(out[:, :-k], finite[:, k:])
-    return np.where(np.isfinite(z), out, np.nan)
 
 
 def face_evidence(
@@ -232,33 +194,37 @@ def face_evidence(
         todo.append((i, pc, pr, py, cols))
     if not todo:
         return out
-    # every face's lines in one remap
+    # every face's lines in one remap, their evidence in one compiled pass
+    from bookbot_bt.perception.kernels.seams import evidence_kernel
+
     all_cols = np.concatenate([t[4] for t in todo])
     all_rows = np.concatenate([np.interp(t[4], t[1], t[2]) for t in todo])
     all_slopes = np.concatenate([np.full(len(t[4]), float(slopes[t[0]])) for t in todo])
-    profiles = _profiles(rect, row0, all_cols, all_rows, all_slopes)
-    bounds = np.cumsum([0] + [len(t[4]) for t in todo])
+    values = samples(rect, row0, all_cols, all_rows, all_slopes)
+    bounds = np.cumsum([0] + [len(t[4]) for t in todo]).astype(np.int64)
+    z_v_all, z_raw_all, z_s_all, on_all, maybe_all = evidence_kernel(
+        values,
+        GROUPS,
+        bounds,
+        WIDTH_PX,
+        SHIFT_PX,
+        VALLEY_FLOOR,
+        STEP_FLOOR,
+        LINE_SIGMAS,
+        STEP_SIGMAS,
+    )
     w = WIDTH_PX
-    profs = [profiles[:, a:b] for a, b in itertools.pairwise(bounds)]
-    valleys = [0.5 * (p[:, : -2 * w] + p[:, 2 * w :]) - p[:, w:-w] for p in profs]
-    steps_all = [p[:, 2 * w :] - p[:, : -2 * w] for p in profs]
-    # every face's stretches' noise in one batch (rows padded with NaN, which is ignored)
-    sigma_v = _robust_sigma(_stacked(valleys), 0.4).reshape(len(todo), SEGMENTS)
-    sigma_s = _robust_sigma(_stacked(steps_all), 0.6).reshape(len(todo), SEGMENTS)
-    for t, ((i, pc, _, py, cols), prof) in enumerate(zip(todo, profs, strict=True)):
+    for t, (i, pc, _, py, cols) in enumerate(todo):
+        a, b = int(bounds[t]) - 2 * w * t, int(bounds[t + 1]) - 2 * w * (t + 1)
         centre = cols[w:-w]
-        z_raw = valleys[t] / sigma_v[t][:, None]
-        z_v = _shift_max(z_raw, SHIFT_PX)
-        z_s = steps_all[t] / sigma_s[t][:, None]
-        on = np.isfinite(prof[:, w:-w]).sum(axis=0)
         y_c = np.interp(centre, pc, py)
-        lines = (z_v >= LINE_SIGMAS).sum(axis=0)
-        steps = ((z_s >= STEP_SIGMAS).sum(axis=0) == on) | ((z_s <= -STEP_SIGMAS).sum(axis=0) == on)
         dent_z = np.zeros(len(centre))
         broken = np.zeros(len(centre), bool)
-        maybe = np.nonzero((on >= 4) & ((lines >= on - 1) | steps))[0]
+        maybe = np.nonzero(maybe_all[a:b])[0]
         if len(maybe):
-            dent_z[maybe], broken[maybe] = _dents(points, faces[i], y_c[maybe])
+            dent_z[maybe], broken[maybe] = dents(points, faces[i], y_c[maybe])
+        z_v, z_raw, z_s = z_v_all[:, a:b], z_raw_all[:, a:b], z_s_all[:, a:b]
+        on = on_all[a:b]
         out.append(FaceEvidence(i, centre, y_c, pc, py, z_v, z_raw, z_s, on, dent_z, broken))
     return out
 

@@ -1,6 +1,6 @@
 """The pipeline's faster forms give the same values, bit for bit, as the direct forms
 they replace (kept here as references): the edge-line fit, the stripe's track, the
-matched filter, the clipped stripes' centres and the edges' rounding.
+matched filter, the clipped stripes' centres, the edges' rounding and the seams' evidence.
 
 Inputs are rendered shelves of every variation factor (seeds no benchmark uses) and
 anchors both inside the image and at or past its border, where the fast forms fall back
@@ -9,6 +9,7 @@ to clamping.
 
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import cv2
@@ -52,7 +53,18 @@ from bookbot_bt.perception.rounding import (
     fit_rounding,
 )
 from bookbot_bt.perception.saturated import FULL_SCALE, SAT_REACH, SAT_RUN, saturated_centres
-from bookbot_bt.perception.seams import row_median
+from bookbot_bt.perception.seams import (
+    LINE_SIGMAS,
+    MIN_SPACING_M,
+    SEGMENTS,
+    SHIFT_PX,
+    STEP_FLOOR,
+    STEP_SIGMAS,
+    VALLEY_FLOOR,
+    WIDTH_PX,
+    face_evidence,
+    samples,
+)
 from bookbot_bt.perception.stripe import TRACK_COLS, TRACK_ROWS, TRACK_SHARE, _strongest_track
 
 FloatArray = NDArray[np.float64]
@@ -151,6 +163,17 @@ def reference_track(signal: NDArray[Any]) -> NDArray[np.intp]:
     local = near[np.argmax(summed[near, cols[None, :]], axis=0), cols]
     keep = summed[local, cols] >= TRACK_SHARE * summed[own, cols]
     out: NDArray[np.intp] = np.where(keep, local, own)
+    return out
+
+
+def row_median(values: FloatArray) -> FloatArray:
+    """Per row, the median of the finite values (NaN where none)."""
+    finite = np.isfinite(values)
+    count = finite.sum(axis=1)
+    ordered = np.sort(np.where(finite, values, np.inf), axis=1)
+    lo = np.take_along_axis(ordered, np.maximum((count - 1) // 2, 0)[:, None], axis=1)[:, 0]
+    hi = np.take_along_axis(ordered, np.maximum(count // 2, 0)[:, None], axis=1)[:, 0]
+    out: FloatArray = np.where(count > 0, 0.5 * (lo + hi), np.nan)
     return out
 
 
@@ -520,3 +543,159 @@ def test_the_rounding_fit_equals_its_direct_form(
         checked += int(bent.sum())
     assert checked >= 5
     assert END_POINTS >= SKIP_END + 4  # the bend test reads the end's first five points
+
+
+# ------------------------------------------------------------------ the seams' evidence
+def _ref_profiles(values: NDArray[np.float32]) -> FloatArray:
+    """The stretches' mean grey levels of the remapped lines (NaN off the image)."""
+    values = np.where(values < 0, np.nan, values)
+    groups = np.array_split(np.arange(values.shape[0]), SEGMENTS)
+    out = np.full((SEGMENTS, values.shape[1]), np.nan)
+    for k, g in enumerate(groups):
+        part = values[g]
+        count = np.isfinite(part).sum(axis=0)
+        total = np.nansum(part, axis=0)
+        out[k] = np.where(count >= len(g) // 2, total / np.maximum(count, 1), np.nan)
+    return out
+
+
+def _ref_robust_sigma(values: FloatArray, floor: float) -> FloatArray:
+    mad = row_median(np.abs(values - row_median(values)[:, None]))
+    out: FloatArray = np.maximum(1.4826 * np.nan_to_num(mad, nan=floor), floor)
+    return out
+
+
+def _ref_stacked(blocks: list[FloatArray]) -> FloatArray:
+    width = max(b.shape[1] for b in blocks)
+    out = np.full((sum(b.shape[0] for b in blocks), width), np.nan)
+    row = 0
+    for b in blocks:
+        out[row : row + b.shape[0], : b.shape[1]] = b
+        row += b.shape[0]
+    return out
+
+
+def _ref_shift_max(z: FloatArray, reach: int) -> FloatArray:
+    out = z.copy()
+    finite = np.where(np.isfinite(z), z, -np.inf)
+    for k in range(1, reach + 1):
+        out[:, k:] = np.fmax(out[:, k:], finite[:, :-k])
+        out[:, :-k] = np.fmax(out[:, :-k], finite[:, k:])
+    return np.where(np.isfinite(z), out, np.nan)
+
+
+def _ref_dents(points: FloatArray, face: Face, y_seam: FloatArray) -> tuple[FloatArray, Any]:
+    y = points[face.start : face.stop, 1]
+    resid = points[face.start : face.stop, 0] - (face.x0_m + face.slope * (y - face.y_mid_m))
+    sigma = max(1.4826 * float(np.median(np.abs(resid - np.median(resid)))), 2e-5)
+    dz = np.zeros(len(y_seam))
+    gap = np.zeros(len(y_seam), bool)
+    for k, ys in enumerate(y_seam):
+        d = np.abs(y - ys)
+        near = d < 0.0012
+        ring = (d > 0.002) & (d < 0.005)
+        if not near.any():
+            gap[k] = True
+            continue
+        base = float(np.median(resid[ring])) if ring.any() else 0.0
+        dz[k] = (float(resid[near].max()) - base) / sigma
+        gap[k] = not (d < 0.0008).any()
+    return dz, gap
+
+
+def reference_evidence(
+    rect: NDArray[np.float32],
+    row0: int,
+    points: FloatArray,
+    pixels: FloatArray,
+    faces: list[Face],
+    slopes: FloatArray,
+    fx: float,
+) -> list[tuple[Any, ...]]:
+    """The seams' evidence per face in its direct form: (face, centre, y, z_v, z_raw,
+    z_s, on, dent_z, broken)."""
+    todo = []
+    for i, face in enumerate(faces):
+        pc = pixels[face.start : face.stop, 0]
+        pr = pixels[face.start : face.stop, 1]
+        py = points[face.start : face.stop, 1]
+        if len(pc) < 8:
+            continue
+        order = np.argsort(pc)
+        pc, pr, py = pc[order], pr[order], py[order]
+        depth = float(np.median(points[face.start : face.stop, 0]))
+        margin_px = MIN_SPACING_M * fx / depth
+        c0, c1 = pc[0] + margin_px, pc[-1] - margin_px
+        if c1 - c0 < 1:
+            continue
+        cols = np.arange(
+            int(np.floor(c0)) - WIDTH_PX, int(np.ceil(c1)) + WIDTH_PX + 1, dtype=np.float64
+        )
+        todo.append((i, pc, pr, py, cols))
+    if not todo:
+        return []
+    all_cols = np.concatenate([t[4] for t in todo])
+    all_rows = np.concatenate([np.interp(t[4], t[1], t[2]) for t in todo])
+    all_slopes = np.concatenate([np.full(len(t[4]), float(slopes[t[0]])) for t in todo])
+    profiles = _ref_profiles(samples(rect, row0, all_cols, all_rows, all_slopes))
+    bounds = np.cumsum([0] + [len(t[4]) for t in todo])
+    w = WIDTH_PX
+    profs = [profiles[:, a:b] for a, b in itertools.pairwise(bounds)]
+    valleys = [0.5 * (p[:, : -2 * w] + p[:, 2 * w :]) - p[:, w:-w] for p in profs]
+    steps_all = [p[:, 2 * w :] - p[:, : -2 * w] for p in profs]
+    sigma_v = _ref_robust_sigma(_ref_stacked(valleys), VALLEY_FLOOR).reshape(len(todo), -1)
+    sigma_s = _ref_robust_sigma(_ref_stacked(steps_all), STEP_FLOOR).reshape(len(todo), -1)
+    out = []
+    for t, ((i, pc, _, py, cols), prof) in enumerate(zip(todo, profs, strict=True)):
+        centre = cols[w:-w]
+        z_raw = valleys[t] / sigma_v[t][:, None]
+        z_v = _ref_shift_max(z_raw, SHIFT_PX)
+        z_s = steps_all[t] / sigma_s[t][:, None]
+        on = np.isfinite(prof[:, w:-w]).sum(axis=0)
+        y_c = np.interp(centre, pc, py)
+        lines = (z_v >= LINE_SIGMAS).sum(axis=0)
+        steps = ((z_s >= STEP_SIGMAS).sum(axis=0) == on) | ((z_s <= -STEP_SIGMAS).sum(axis=0) == on)
+        dent_z = np.zeros(len(centre))
+        broken = np.zeros(len(centre), bool)
+        maybe = np.nonzero((on >= 4) & ((lines >= on - 1) | steps))[0]
+        if len(maybe):
+            dent_z[maybe], broken[maybe] = _ref_dents(points, faces[i], y_c[maybe])
+        out.append((i, centre, y_c, z_v, z_raw, z_s, on, dent_z, broken))
+    return out
+
+
+def test_the_seams_evidence_equals_its_direct_form(
+    sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
+) -> None:
+    rng = np.random.default_rng(12)
+    asked = 0
+    for laser, plain in frames:
+        result = analyse(laser, sensor, plain)
+        faces = list(result.faces)
+        assert faces
+        rect = sensor.undistort(plain).astype(np.float32)
+        rect[~sensor.rectified_valid()] = np.nan
+        slopes = rng.uniform(-0.4, 0.4, len(faces))
+        slopes[::2] = 0.0
+        for face, slope in zip(faces, slopes, strict=True):
+            # a seam's dark line down the middle of every face, at the face's slope
+            col, row = result.pixels[(face.start + face.stop) // 2]
+            for r in range(sensor.height):
+                c = round(col + slope * (r - row))
+                if 0 <= c < sensor.width:
+                    rect[r, c] *= np.float32(0.5)
+        # the whole frame, and a band cut close to the stripe (lines run off it)
+        rows = result.pixels[:, 1]
+        row0 = max(int(rows.min()) - 30, 0)
+        for band, start in ((rect, 0), (rect[row0 : int(rows.max()) + 60], row0)):
+            args = (band, start, result.points, result.pixels, faces, slopes, sensor.fx)
+            got = face_evidence(*args)
+            want = reference_evidence(*args)
+            assert len(got) == len(want) > 0
+            for ev, ref in zip(got, want, strict=True):
+                assert ev.face == ref[0]
+                fields = (ev.centre, ev.y, ev.z_v, ev.z_raw, ev.z_s, ev.on, ev.dent_z, ev.broken)
+                for a, b in zip(fields, ref[1:], strict=True):
+                    assert np.array_equal(a, b, equal_nan=True)
+                asked += int(np.count_nonzero(ref[7])) + int(np.count_nonzero(ref[8]))
+    assert asked >= 5  # the stripe's dents were measured somewhere

@@ -1,0 +1,213 @@
+"""The seams' evidence (:func:`bookbot_bt.perception.seams.face_evidence`) as two kernels:
+the stretch means of the sampled lines, their valleys and steps, each face's robust noise
+per stretch and the responses in noise sigmas (one pass over every face of a frame); and
+the stripe's dent and break at candidate places of one face. The rules and their
+constants are described in :mod:`bookbot_bt.perception.seams`; this is its numpy form's
+arithmetic, value by value (numpy sums along the stretch's rows one row after another, in
+float32 as the samples are)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True, nogil=True)
+def _median_sorted(values: Any, n: int) -> Any:
+    """The median of the first ``n`` values of a sorted array as the numpy form (the
+    median of the finite values of a row) takes it: the mean of the two middle ones."""
+    lo = values[(n - 1) // 2]
+    hi = values[n // 2]
+    return 0.5 * (lo + hi)
+
+
+@njit(cache=True, nogil=True)
+def _robust_sigma(values: Any, floor: float) -> Any:
+    """1.4826 times the median absolute deviation of the finite ``values``, at least
+    ``floor`` (``seams._robust_sigma`` on one row)."""
+    n = values.shape[0]
+    finite = np.empty(n)
+    m = 0
+    for j in range(n):
+        if np.isfinite(values[j]):
+            finite[m] = values[j]
+            m += 1
+    if m == 0:
+        return max(1.4826 * floor, floor)
+    ordered = np.sort(finite[:m])
+    med = _median_sorted(ordered, m)
+    dev = np.empty(m)
+    for j in range(m):
+        dev[j] = abs(ordered[j] - med)
+    mad = _median_sorted(np.sort(dev), m)
+    return max(1.4826 * mad, floor)
+
+
+@njit(cache=True, nogil=True)
+def evidence_kernel(
+    values: Any,
+    groups: Any,
+    bounds: Any,
+    width: int,
+    reach: int,
+    floor_v: float,
+    floor_s: float,
+    line_sigmas: float,
+    step_sigmas: float,
+) -> Any:
+    """The seam responses of every face.
+
+    ``values`` (rows sampled, columns) float32: the remapped lines, negative or NaN off
+    the image;
+    ``groups`` (stretches + 1) int64: the stretches' first rows; ``bounds`` (faces + 1)
+    int64: each face's first column. Per face of m columns, its m - 2 ``width`` centres
+    (the centres of face f start at ``bounds[f] - 2 width f``). Returns (z_v, z_raw, z_s)
+    (stretches, centres) float64, ``on`` (centres) int64 (the stretches on the image) and
+    ``maybe`` (centres) bool (lines in all stretches but one, or a step of one sign in all
+    of them, on at least four stretches: where the stripe's dent is asked)."""
+    segments = groups.shape[0] - 1
+    n_cols = values.shape[1]
+    faces = bounds.shape[0] - 1
+    # the stretches' means per column (numpy: nansum in float32 row by row, over count)
+    prof = np.full((segments, n_cols), np.nan)
+    for k in range(segments):
+        g0, g1 = groups[k], groups[k + 1]
+        need = (g1 - g0) // 2
+        for c in range(n_cols):
+            total = np.float32(0.0)
+            count = 0
+            for r in range(g0, g1):
+                v = values[r, c]
+                if v >= 0 and np.isfinite(v):  # negative: off the image
+                    total += v
+                    count += 1
+                else:
+                    total += np.float32(0.0)
+            if count >= need:
+                prof[k, c] = np.float64(total) / np.float64(max(count, 1))
+    n_centres = n_cols - 2 * width * faces
+    z_v = np.full((segments, n_centres), np.nan)
+    z_raw = np.full((segments, n_centres), np.nan)
+    z_s = np.full((segments, n_centres), np.nan)
+    on = np.zeros(n_centres, np.int64)
+    maybe = np.zeros(n_centres, np.bool_)
+    w = width
+    for f in range(faces):
+        a, b = bounds[f], bounds[f + 1]
+        m = b - a - 2 * w
+        out0 = a - 2 * w * f
+        valley = np.empty(m)
+        step = np.empty(m)
+        for k in range(segments):
+            for j in range(m):
+                left = prof[k, a + j]
+                right = prof[k, a + j + 2 * w]
+                valley[j] = 0.5 * (left + right) - prof[k, a + j + w]
+                step[j] = right - left
+            sigma_v = _robust_sigma(valley, floor_v)
+            sigma_s = _robust_sigma(step, floor_s)
+            for j in range(m):
+                z_raw[k, out0 + j] = valley[j] / sigma_v
+                z_s[k, out0 + j] = step[j] / sigma_s
+            # the largest response within ``reach`` columns (finite ones only)
+            for j in range(m):
+                z = z_raw[k, out0 + j]
+                if not np.isfinite(z):
+                    continue
+                best = z
+                for d in range(1, reach + 1):
+                    if j - d >= 0:
+                        other = z_raw[k, out0 + j - d]
+                        if np.isfinite(other) and other > best:
+                            best = other
+                    if j + d < m:
+                        other = z_raw[k, out0 + j + d]
+                        if np.isfinite(other) and other > best:
+                            best = other
+                z_v[k, out0 + j] = best
+        for j in range(m):
+            count_on = 0
+            lines = 0
+            up = 0
+            down = 0
+            for k in range(segments):
+                if np.isfinite(prof[k, a + j + w]):
+                    count_on += 1
+                if z_v[k, out0 + j] >= line_sigmas:
+                    lines += 1
+                if z_s[k, out0 + j] >= step_sigmas:
+                    up += 1
+                if z_s[k, out0 + j] <= -step_sigmas:
+                    down += 1
+            on[out0 + j] = count_on
+            steps = up == count_on or down == count_on
+            maybe[out0 + j] = count_on >= 4 and (lines >= count_on - 1 or steps)
+    return z_v, z_raw, z_s, on, maybe
+
+
+@njit(cache=True, nogil=True)
+def _median(values: Any) -> Any:
+    """``order_stats.median`` of a non-empty float64 array (no NaN)."""
+    ordered = np.sort(values)
+    n = ordered.shape[0]
+    if n % 2:
+        return ordered[n // 2]
+    return (ordered[n // 2 - 1] + ordered[n // 2]) / 2.0
+
+
+@njit(cache=True, nogil=True)
+def dents_kernel(
+    x: Any,
+    y: Any,
+    x0: float,
+    slope: float,
+    y_mid: float,
+    y_seam: Any,
+    near_m: float,
+    ring_lo_m: float,
+    ring_hi_m: float,
+    touch_m: float,
+    sigma_floor: float,
+) -> Any:
+    """Per candidate ``y_seam``: the stripe's dent in noise sigmas (the largest residual
+    of the face's points within ``near_m`` beyond the median of those ``ring_lo_m`` to
+    ``ring_hi_m`` away) and whether it breaks there (no point within ``touch_m``)."""
+    n = y.shape[0]
+    resid = np.empty(n)
+    for i in range(n):
+        resid[i] = x[i] - (x0 + slope * (y[i] - y_mid))
+    centre = _median(resid)
+    dev = np.empty(n)
+    for i in range(n):
+        dev[i] = abs(resid[i] - centre)
+    sigma = max(1.4826 * _median(dev), sigma_floor)
+    m = y_seam.shape[0]
+    dz = np.zeros(m)
+    gap = np.zeros(m, np.bool_)
+    ring = np.empty(n)
+    for k in range(m):
+        ys = y_seam[k]
+        top = -np.inf
+        any_near = False
+        touch = False
+        n_ring = 0
+        for i in range(n):
+            d = abs(y[i] - ys)
+            if d < near_m:
+                if not any_near or resid[i] > top:
+                    top = resid[i]
+                any_near = True
+            if d > ring_lo_m and d < ring_hi_m:
+                ring[n_ring] = resid[i]
+                n_ring += 1
+            if d < touch_m:
+                touch = True
+        if not any_near:
+            gap[k] = True
+            continue
+        base = _median(ring[:n_ring]) if n_ring else 0.0
+        dz[k] = (top - base) / sigma
+        gap[k] = not touch
+    return dz, gap
