@@ -80,50 +80,37 @@ def brighter_clipped(
     minus the lower one's is averaged over the SMOOTH_COLS neighbouring columns that have
     two runs too (a ghost's displacement keeps its direction along the stripe, and one
     column's width is noisy by a few tenths of a row); the upper run wins when that mean
-    reaches WIDER_ROWS, the lower one when it reaches -WIDER_ROWS."""
+    reaches WIDER_ROWS, the lower one when it reaches -WIDER_ROWS. The runs of each column
+    in one compiled pass (:func:`bookbot_bt.perception.kernels.stripe.clipped_pairs_kernel`)."""
+    from bookbot_bt.perception.kernels.stripe import clipped_pairs_kernel
+
     height = laser.shape[0]
     rows = np.asarray(rows, np.intp)
-    at = clamp(rows, 0, height - 1)
-    clipped = laser[at, cols] >= FULL_SCALE
-    if not clipped.any():
+    pair, diff, runs = clipped_pairs_kernel(
+        np.ascontiguousarray(laser, np.uint8),
+        np.ascontiguousarray(signal),
+        np.ascontiguousarray(rows, np.int64),
+        np.ascontiguousarray(cols, np.int64),
+        FULL_SCALE,
+        SAT_RUN,
+        MAX_RUN,
+        MIN_SIGNAL,
+    )
+    where = np.nonzero(pair)[0]
+    if not len(where):
         return rows
-    # only a column with more saturated pixels than one run around its row can hold two
-    sat_count = np.count_nonzero(laser[:, cols[clipped]] >= FULL_SCALE, axis=0)
-    todo = np.nonzero(clipped)[0][sat_count >= 2 * SAT_RUN]
-    if not len(todo):
-        return rows
-    k, first, last, width = run_widths(laser, cols[todo])
-    middle = (first + last) // 2
-    lit = (signal[middle, cols[todo][k]] >= MIN_SIGNAL) & (last - first + 1 <= MAX_RUN)
-    k, first, last, width, middle = k[lit], first[lit], last[lit], width[lit], middle[lit]
-    if not len(k):
-        return rows
-    # per column, its two widest runs (runs sorted by column, then width descending)
-    order = np.lexsort((-width, k))
-    k, first, last, width, middle = k[order], first[order], last[order], width[order], middle[order]
-    head = np.append(True, k[1:] != k[:-1])
-    rank = np.arange(len(k)) - np.maximum.accumulate(np.where(head, np.arange(len(k)), 0))
-    a = np.nonzero(rank == 0)[0]
-    b = np.nonzero(rank == 1)[0]
-    pair_a = a[np.isin(k[a], k[b])]  # the widest run of each column that has two
-    if not len(b):
-        return rows
-    a_upper = first[pair_a] < first[b]
-    upper = np.where(a_upper, pair_a, b)
-    lower = np.where(a_upper, b, pair_a)
-    diff = np.full(len(cols), np.nan)
-    where = todo[k[b]]
-    diff[where] = width[upper] - width[lower]
+    at = clamp(rows[where], 0, height - 1)
     have = np.isfinite(diff)
     kernel = np.ones(SMOOTH_COLS)
     total = np.convolve(np.where(have, diff, 0.0), kernel, mode="same")
     count = np.convolve(have.astype(np.float64), kernel, mode="same")
     mean = (total / np.maximum(count, 1.0))[where]
-    in_upper = (first[upper] <= at[where]) & (at[where] <= last[upper])
-    in_lower = (first[lower] <= at[where]) & (at[where] <= last[lower])
+    upper, lower = runs[where, :3], runs[where, 3:]
+    in_upper = (upper[:, 0] <= at) & (at <= upper[:, 1])
+    in_lower = (lower[:, 0] <= at) & (at <= lower[:, 1])
     out: NDArray[np.intp] = rows.copy()
     to_upper = in_lower & (mean >= WIDER_ROWS)
     to_lower = in_upper & (mean <= -WIDER_ROWS)
-    out[where[to_upper]] = middle[upper][to_upper]
-    out[where[to_lower]] = middle[lower][to_lower]
+    out[where[to_upper]] = upper[to_upper, 2]
+    out[where[to_lower]] = lower[to_lower, 2]
     return out

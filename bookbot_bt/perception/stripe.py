@@ -38,7 +38,7 @@ from numpy.typing import NDArray
 from bookbot_bt.perception.ghosts import brighter_clipped
 from bookbot_bt.perception.matched import BAND_MARGIN, faint_columns, stripe_snr
 from bookbot_bt.perception.order_stats import clamp
-from bookbot_bt.perception.saturated import leading, saturated_centres
+from bookbot_bt.perception.saturated import saturated_centres
 
 ESTIMATORS = ("cog", "gauss", "parabola", "peak")
 HALF_WINDOW = 4
@@ -114,17 +114,17 @@ def _strongest_track(
     and saturation can make the two equal; at a depth step, the neighbours' row holds no
     comparable peak of the column's own and its own peak stays. ``signal_t`` and
     ``summed_t`` are transposed (a row per image column): numpy's reductions and OpenCV's
-    box filters run several times faster along rows than down columns."""
-    height = summed_t.shape[1]
-    own = np.argmax(summed_t, axis=1)
+    box filters run several times faster along rows than down columns. ``cols`` picks
+    from the frame's columns, all of which are searched (one compiled pass,
+    :func:`bookbot_bt.perception.kernels.stripe.track_kernel`)."""
+    from bookbot_bt.perception.kernels.stripe import track_kernel
+
     # integer sums (at most 9 x 5 x 255) are exact in 16 bits and cheaper than floats
     wide = cv2.boxFilter(signal_t, cv2.CV_16U, (5, TRACK_COLS), normalize=False)
+    own = np.argmax(summed_t, axis=1)
     centre = np.argmax(wide, axis=1)
-    reach = np.arange(-TRACK_ROWS, TRACK_ROWS + 1)
-    near = clamp(centre[None, :] + reach[:, None], 0, height - 1)
-    local = near[np.argmax(summed_t[cols[None, :], near], axis=0), cols]
-    keep = summed_t[cols, local] >= TRACK_SHARE * summed_t[cols, own]
-    out: NDArray[np.intp] = np.where(keep, local, own)
+    rows = track_kernel(summed_t, own, centre, TRACK_ROWS, TRACK_SHARE)
+    out: NDArray[np.intp] = rows[cols]
     return out
 
 
@@ -140,7 +140,7 @@ def extract_stripe(
         raise ValueError(f"unknown stripe estimator {estimator!r} (expected {ESTIMATORS})")
     # laser minus laser-off saturates at 0: negative differences vanish
     signal = cv2.subtract(laser, plain) if plain is not None else laser
-    height, width = signal.shape
+    width = signal.shape[1]
     # the frame transposed (a row per image column): the 5-row sums and the searches
     # down each column run along memory (exact integer sums, the same values)
     signal_t = cv2.transpose(signal)
@@ -152,32 +152,30 @@ def extract_stripe(
         # (only where the laser-off frame shows which saturated runs are the laser's)
         peak_rows = brighter_clipped(laser, signal, peak_rows, cols)
     # a wide or burnt-out stripe has a flat top: argmax finds its first row, so the
-    # window moves to the middle of the run of rows near the top
-    reach = np.arange(-PLATEAU_ROWS, PLATEAU_ROWS + 1)
-    near_rows = clamp(peak_rows[None, :] + reach[:, None], 0, height - 1)
-    top = summed_t[cols, peak_rows]
-    near = np.take(summed_t, cols[None, :] * height + near_rows)
-    flat = near >= PLATEAU_SHARE * top[None, :]
-    up = leading(flat[PLATEAU_ROWS::-1]) - 1
-    down = leading(flat[PLATEAU_ROWS:]) - 1
-    peak_rows = clamp(peak_rows + (down - up) // 2, 0, height - 1)
-    lo = clamp(peak_rows - HALF_WINDOW, 0, height - 2 * HALF_WINDOW - 1)
+    # window moves to the middle of the run of rows near the top; then the centre
+    # window's levels (one compiled pass: kernels.stripe.window_kernel)
+    from bookbot_bt.perception.kernels.stripe import window_kernel
+
+    peak_rows, lo, peak, found, contrast, burnt, win_all = window_kernel(
+        laser,
+        signal,
+        plain if plain is not None else laser,
+        summed_t,
+        np.ascontiguousarray(peak_rows, np.intp),
+        int(threshold),
+        plain is not None,
+        PLATEAU_ROWS,
+        PLATEAU_SHARE,
+        HALF_WINDOW,
+        float(MIN_DIFF),
+        MIN_RATIO,
+        float(BURNT_LEVEL),
+    )
     offsets = np.arange(2 * HALF_WINDOW + 1)
-    idx = lo[None, :] + offsets[:, None]  # (window, width)
-    at = idx * width + cols[None, :]  # the windows' pixels, flat
-    laser_win = np.take(laser, at)
-    peak = laser_win.max(axis=0).astype(np.float64)
-    found = peak >= threshold
     if plain is not None:
-        # the laser's share of the light, laser-off / laser-on: free of the cover's albedo
-        # and its title, so dark inks neither break the stripe nor pull its centre
-        diff = np.take(signal, at).astype(np.float64)
-        plain_win = np.take(plain, at)
-        ratio = diff / np.maximum(plain_win.astype(np.float64), 8.0)
-        found |= (diff.max(axis=0) >= MIN_DIFF) & (ratio.max(axis=0) >= MIN_RATIO)
-        win_all = ratio
-        contrast = diff.max(axis=0)
-        burnt = plain_win.max(axis=0) >= BURNT_LEVEL
+        # with the laser-off frame, the laser's share of the light, laser-off / laser-on:
+        # free of the cover's albedo and its title, so dark inks neither break the stripe
+        # nor pull its centre; a faint stripe is found by its shape
         strong_rows = peak_rows[found]
         band = (
             (int(strong_rows.min()) - BAND_MARGIN, int(strong_rows.max()) + BAND_MARGIN + 1)
@@ -188,18 +186,8 @@ def extract_stripe(
         faint = faint_columns(snr, contrast, found & (contrast >= MIN_CONTRAST))
         found |= faint
     else:
-        # no laser-off frame: the cover's level beside the stripe in the same column
-        flank = np.arange(HALF_WINDOW + 2, HALF_WINDOW + 6)
-        above = laser[clamp(peak_rows[None, :] - flank[:, None], 0, height - 1), cols]
-        below = laser[clamp(peak_rows[None, :] + flank[:, None], 0, height - 1), cols]
-        # both sides must be darker than a stripe: a title's edge is not one
-        background = np.maximum(above.mean(axis=0), below.mean(axis=0))
-        diff = np.maximum(laser_win.astype(np.float64) - background[None, :], 0.0)
-        ratio = diff / np.maximum(background[None, :], 8.0)
-        found |= (diff.max(axis=0) >= MIN_DIFF) & (ratio.max(axis=0) >= MIN_RATIO)
-        win_all = diff
-        contrast = diff.max(axis=0)
-        burnt = background >= BURNT_LEVEL
+        # no laser-off frame: the cover's level beside the stripe in the same column (both
+        # sides must be darker than a stripe: a title's edge is not one)
         snr = np.zeros(width)
         faint = np.zeros(width, bool)
     if not found.any():
