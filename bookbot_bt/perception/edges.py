@@ -82,9 +82,21 @@ def arc_correction(delta_m: FloatArray, radius_m: float) -> FloatArray:
     return out
 
 
+def depths(faces: list[Face], y: FloatArray) -> FloatArray:
+    """Each face's depth line at its own ``y`` (m): :meth:`Face.depth_at` of every face at
+    once (the same operations on each value)."""
+    if len(faces) != len(y):
+        raise ValueError(f"{len(faces)} faces but {len(y)} values of y")
+    x0 = np.array([f.x0_m for f in faces], np.float64)
+    slope = np.array([f.slope for f in faces], np.float64)
+    y_mid = np.array([f.y_mid_m for f in faces], np.float64)
+    out: FloatArray = x0 + slope * (np.asarray(y, np.float64) - y_mid)
+    return out
+
+
 def edge_points(faces: list[Face], sensor: SensorModel, y_edge: FloatArray) -> FloatArray:
     """3-D points of the faces at ``y_edge`` on the laser line, in C; (n, 3)."""
-    x_edge = np.array([f.depth_at(y) for f, y in zip(faces, y_edge, strict=True)])
+    x_edge = depths(faces, y_edge)
     out: FloatArray = np.column_stack([x_edge, y_edge, plane_z(sensor, x_edge, y_edge)])
     return out
 
@@ -222,8 +234,7 @@ def fit_edges(
         )
     n = len(faces)
     y_l, y_r, x_l, x_r = _ends(points, faces)
-    d_l = x_l - np.array([f.depth_at(y) for f, y in zip(faces, y_l, strict=True)])
-    d_r = x_r - np.array([f.depth_at(y) for f, y in zip(faces, y_r, strict=True)])
+    d_l, d_r = x_l - depths(faces, y_l), x_r - depths(faces, y_r)
     fix_l = np.full(n, np.nan) if fixed_left is None else np.asarray(fixed_left, np.float64)
     fix_r = np.full(n, np.nan) if fixed_right is None else np.asarray(fixed_right, np.float64)
     upright = np.zeros(n)
@@ -288,8 +299,7 @@ def _place(
     """The edges of faces whose lines and leans are known (``lines``)."""
     n = len(faces)
     y_l, y_r, x_l, x_r = _ends(points, faces)
-    d_l = x_l - np.array([f.depth_at(y) for f, y in zip(faces, y_l, strict=True)])
-    d_r = x_r - np.array([f.depth_at(y) for f, y in zip(faces, y_r, strict=True)])
+    d_l, d_r = x_l - depths(faces, y_l), x_r - depths(faces, y_r)
     fix_l = np.full(n, np.nan) if fixed_left is None else np.asarray(fixed_left, np.float64)
     fix_r = np.full(n, np.nan) if fixed_right is None else np.asarray(fixed_right, np.float64)
     off_l, off_r, rad_l, rad_r = _offsets(points, faces, lines.lean, edge_radius_m, d_l, d_r, cache)

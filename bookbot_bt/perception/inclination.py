@@ -85,6 +85,10 @@ SIGN_SKIP_ROWS = 6
 #: A book darker than what lies beyond its edge by this many grey levels there has that
 #: edge's gradient reversed (a dark spine beside a brighter one).
 SIGN_MIN_CONTRAST = 4.0
+#: The rows read, relative to the stripe's.
+SIGN_ROWS = np.array(
+    [r for r in range(-SIGN_HALF_ROWS, SIGN_HALF_ROWS + 1) if abs(r) > SIGN_SKIP_ROWS], np.int64
+)
 
 
 def edge_signs(
@@ -96,21 +100,24 @@ def edge_signs(
     brighter than its surroundings (``inside``) unless the book is clearly darker there.
 
     The sum of a Sobel x response over 2 w + 1 columns telescopes to 8 times the mean
-    intensity step across them, so the rows' sums over the window give the step."""
+    intensity step across them, so the rows' sums over the window give the step. One
+    compiled pass (:func:`bookbot_bt.perception.kernels.signs.signs_kernel`)."""
     cols = np.asarray(cols, np.float64)
     inside = np.asarray(inside, np.float64)
     if len(cols) == 0:
         empty: FloatArray = inside.copy()
         return empty
-    r = np.arange(-SIGN_HALF_ROWS, SIGN_HALF_ROWS + 1)
-    r = r[np.abs(r) > SIGN_SKIP_ROWS]
-    c = np.arange(-SIGN_HALF_COLS, SIGN_HALF_COLS + 1)
-    rr = np.rint(rows).astype(np.intp)[:, None, None] + r[None, :, None]
-    cc = np.rint(cols).astype(np.intp)[:, None, None] + c[None, None, :]
-    samples = _gather_int(grad, rr, np.broadcast_to(cc, (len(cols), len(r), len(c))))
-    step = samples.sum(axis=2).mean(axis=1) / 8.0  # right side minus left side
-    reversed_ = step * inside < -SIGN_MIN_CONTRAST
-    out: FloatArray = np.where(reversed_, -inside, inside)
+    from bookbot_bt.perception.kernels.signs import signs_kernel
+
+    out: FloatArray = signs_kernel(
+        np.ascontiguousarray(grad, np.float32),
+        np.ascontiguousarray(cols),
+        np.ascontiguousarray(rows, np.float64),
+        np.ascontiguousarray(inside),
+        SIGN_ROWS,
+        SIGN_HALF_COLS,
+        SIGN_MIN_CONTRAST,
+    )
     return out
 
 

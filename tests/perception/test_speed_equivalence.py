@@ -29,7 +29,14 @@ from bookbot_bt.perception.ghosts import (
     brighter_clipped,
     run_widths,
 )
-from bookbot_bt.perception.inclination import fit_edge_slopes
+from bookbot_bt.perception.inclination import (
+    SIGN_HALF_COLS,
+    SIGN_HALF_ROWS,
+    SIGN_MIN_CONTRAST,
+    SIGN_SKIP_ROWS,
+    edge_signs,
+    fit_edge_slopes,
+)
 from bookbot_bt.perception.locate import analyse
 from bookbot_bt.perception.matched import (
     FAINT_BRIDGE,
@@ -904,3 +911,54 @@ def test_the_brighter_clipped_run_equals_its_direct_form(
             reference_brighter(laser, signal, rows[some], some),
         )
     assert moved >= 10  # columns moved to the other run
+
+
+# ------------------------------------------------------------------ the edges' signs
+def reference_signs(
+    grad: NDArray[np.float32], cols: FloatArray, rows: FloatArray, inside: FloatArray
+) -> FloatArray:
+    """The edges' gradient signs in their numpy form."""
+    r = np.arange(-SIGN_HALF_ROWS, SIGN_HALF_ROWS + 1)
+    r = r[np.abs(r) > SIGN_SKIP_ROWS]
+    c = np.arange(-SIGN_HALF_COLS, SIGN_HALF_COLS + 1)
+    rr = np.rint(rows).astype(np.intp)[:, None, None] + r[None, :, None]
+    cc = np.rint(cols).astype(np.intp)[:, None, None] + c[None, None, :]
+    samples = _ref_gather_int(grad, rr, np.broadcast_to(cc, (len(cols), len(r), len(c))))
+    step = samples.sum(axis=2).mean(axis=1) / 8.0
+    reversed_ = step * inside < -SIGN_MIN_CONTRAST
+    out: FloatArray = np.where(reversed_, -inside, inside)
+    return out
+
+
+def test_the_edge_signs_equal_their_direct_form(
+    sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
+) -> None:
+    rng = np.random.default_rng(15)
+    flipped = 0
+    for laser, plain in frames:
+        for image in (plain, laser):
+            rect = sensor.undistort(image)
+            grad = np.asarray(cv2.Sobel(rect, cv2.CV_32F, 1, 0, ksize=3), np.float32)
+            cols, rows = _anchors(rng, sensor.width, sensor.height)
+            inside = np.where(rng.random(len(cols)) < 0.5, 1.0, -1.0)
+            got = edge_signs(grad, cols, rows, inside)
+            assert np.array_equal(got, reference_signs(grad, cols, rows, inside))
+            flipped += int(np.count_nonzero(got != inside))
+            one = edge_signs(grad, cols[:1], rows[:1], inside[:1])
+            assert np.array_equal(one, reference_signs(grad, cols[:1], rows[:1], inside[:1]))
+    assert flipped >= 3  # some edges' signs reversed
+
+
+def test_the_faces_depths_equal_each_faces_own(
+    sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
+) -> None:
+    from bookbot_bt.perception.edges import depths
+
+    rng = np.random.default_rng(16)
+    for laser, plain in frames:
+        faces = list(analyse(laser, sensor, plain).faces)
+        y = rng.uniform(-0.2, 0.2, len(faces))
+        want = np.array([f.depth_at(v) for f, v in zip(faces, y, strict=True)])
+        assert np.array_equal(depths(faces, y), want)
+    with pytest.raises(ValueError, match="2 faces but 1"):
+        depths(faces[:2], y[:1])
