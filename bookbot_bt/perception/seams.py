@@ -93,6 +93,8 @@ def _offsets() -> FloatArray:
     return out
 
 
+#: The rows sampled (float32, as the remap's maps are built from them).
+OFFSETS = _offsets().astype(np.float32)
 #: The first row of each stretch among the rows sampled (``np.array_split``'s groups).
 GROUPS = np.cumsum(
     [0] + [len(g) for g in np.array_split(np.arange(len(_offsets())), SEGMENTS)]
@@ -109,10 +111,16 @@ def samples(
     """The grey level along lines of ``slope`` (one, or one per column) through (cols,
     rows) at each row sampled (rows sampled, len(cols)); negative off the image. All faces
     of a frame go through one call (one remap)."""
-    offsets = _offsets().astype(np.float32)
+    from bookbot_bt.perception.kernels.seams import maps_kernel
+
     slopes = np.broadcast_to(np.asarray(slope, np.float64), cols.shape)
-    mapx = (cols[None, :] + slopes[None, :] * offsets[:, None]).astype(np.float32)
-    mapy = (rows[None, :] + offsets[:, None] - row0).astype(np.float32)
+    mapx, mapy = maps_kernel(
+        np.ascontiguousarray(cols, np.float64),
+        np.ascontiguousarray(rows, np.float64),
+        np.ascontiguousarray(slopes),
+        OFFSETS,
+        int(row0),
+    )
     values = cv2.remap(
         rect, mapx, mapy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=-1.0
     )

@@ -77,6 +77,7 @@ from bookbot_bt.perception.saturated import (
 from bookbot_bt.perception.seams import (
     LINE_SIGMAS,
     MIN_SPACING_M,
+    OFFSETS,
     SEGMENTS,
     SHIFT_PX,
     STEP_FLOOR,
@@ -84,7 +85,6 @@ from bookbot_bt.perception.seams import (
     VALLEY_FLOOR,
     WIDTH_PX,
     face_evidence,
-    samples,
 )
 from bookbot_bt.perception.stripe import (
     BURNT_LEVEL,
@@ -578,6 +578,18 @@ def test_the_rounding_fit_equals_its_direct_form(
 
 
 # ------------------------------------------------------------------ the seams' evidence
+def _ref_samples(
+    rect: NDArray[np.float32], row0: int, cols: FloatArray, rows: FloatArray, slopes: FloatArray
+) -> Any:
+    """The grey levels along the lines sampled (the maps built by numpy)."""
+    offsets = OFFSETS.astype(np.float32)
+    mapx = (cols[None, :] + slopes[None, :] * offsets[:, None]).astype(np.float32)
+    mapy = (rows[None, :] + offsets[:, None] - row0).astype(np.float32)
+    return cv2.remap(
+        rect, mapx, mapy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=-1.0
+    )
+
+
 def _ref_profiles(values: NDArray[np.float32]) -> FloatArray:
     """The stretches' mean grey levels of the remapped lines (NaN off the image)."""
     values = np.where(values < 0, np.nan, values)
@@ -669,7 +681,7 @@ def reference_evidence(
     all_cols = np.concatenate([t[4] for t in todo])
     all_rows = np.concatenate([np.interp(t[4], t[1], t[2]) for t in todo])
     all_slopes = np.concatenate([np.full(len(t[4]), float(slopes[t[0]])) for t in todo])
-    profiles = _ref_profiles(samples(rect, row0, all_cols, all_rows, all_slopes))
+    profiles = _ref_profiles(_ref_samples(rect, row0, all_cols, all_rows, all_slopes))
     bounds = np.cumsum([0] + [len(t[4]) for t in todo])
     w = WIDTH_PX
     profs = [profiles[:, a:b] for a, b in itertools.pairwise(bounds)]

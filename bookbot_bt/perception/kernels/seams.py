@@ -46,6 +46,22 @@ def _robust_sigma(values: Any, floor: float) -> Any:
 
 
 @njit(cache=True, nogil=True)
+def maps_kernel(cols: Any, rows: Any, slopes: Any, offsets: Any, row0: int) -> Any:
+    """The remap's maps of the lines sampled: per row offset (float32) and line through
+    (``cols``, ``rows``) of ``slopes`` (float64), the column and the band's row, rounded
+    to float32 as numpy's ``astype`` does. Returns (mapx, mapy) (offsets, lines)."""
+    m, n = offsets.shape[0], cols.shape[0]
+    mapx = np.empty((m, n), np.float32)
+    mapy = np.empty((m, n), np.float32)
+    for k in range(m):
+        o = np.float64(offsets[k])
+        for i in range(n):
+            mapx[k, i] = np.float32(cols[i] + slopes[i] * o)
+            mapy[k, i] = np.float32(rows[i] + o - row0)
+    return mapx, mapy
+
+
+@njit(cache=True, nogil=True)
 def evidence_kernel(
     values: Any,
     groups: Any,
