@@ -12,13 +12,10 @@ over 5 mm is empty space: each side is an edge of its own.
 from __future__ import annotations
 
 import itertools
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-
-from bookbot_bt.perception.order_stats import clamp, median
 
 FloatArray = NDArray[np.float64]
 
@@ -39,6 +36,26 @@ CORNER_FLAT_SLOPE = 0.4
 #: measured over NOISE_POINTS neighbours.
 NOISE_SIGMAS = 4.0
 NOISE_POINTS = 15
+#: The corners' and grooves' search: the span either side (m), the least points searched.
+CORNER_SPAN_M = 0.002
+GROOVE_SPAN_M = 0.0045
+CORNER_POINTS = 8
+GROOVE_POINTS = 12
+#: The surfaces' limits in the order their kernel reads them.
+SURFACE_LIMITS = np.array(
+    [
+        CORNER_SPAN_M,
+        CORNER_TURN,
+        CORNER_FLAT_SLOPE,
+        NOISE_SIGMAS,
+        GROOVE_SPAN_M,
+        GROOVE_DEPTH_M,
+        GROOVE_POINTS,
+        CORNER_POINTS,
+        NOISE_POINTS // 2,
+    ],
+    np.float64,
+)
 
 
 @dataclass(frozen=True)
@@ -75,111 +92,30 @@ class Boundary:
 def split_surfaces(
     points: FloatArray, *, step_m: float = SAME_SURFACE_M, depth_step_m: float = DEPTH_STEP_M
 ) -> list[tuple[int, int]]:
-    """Slices of y-sorted (descending) points (N, 3) that lie on one surface each."""
-    n = len(points)
-    if n == 0:
-        return []
-    noise = depth_noise(points[:, 0])
-    dy = -np.diff(points[:, 1])
-    dx = np.abs(np.diff(points[:, 0]))
-    # a step must stand out of the points' own depth noise too (a faint stripe's points
-    # scatter by a millimetre or more)
-    step = np.maximum(depth_step_m, NOISE_SIGMAS * math.sqrt(2) * np.maximum(noise[1:], noise[:-1]))
-    cut = np.nonzero((dy >= step_m) | (dx >= step))[0] + 1
-    bounds = np.concatenate([[0], cut, [n]])
-    runs = [(int(a), int(b)) for a, b in itertools.pairwise(bounds)]
-    out: list[tuple[int, int]] = []
-    for start, stop in runs:
-        if stop - start < 8 or np.ptp(points[start:stop, 0]) < GROOVE_DEPTH_M:
-            out.append((start, stop))  # too short, or too flat for a groove or a corner
-            continue
-        for a, b in split_grooves(points, start, stop, noise):
-            out.extend(split_corners(points, a, b, noise))
-    return out
+    """Slices of y-sorted (descending) points (N, 3) that lie on one surface each.
 
+    The points are cut where neighbours are ``step_m`` apart in y or ``depth_step_m`` in
+    depth; a run of at least CORNER_POINTS points whose depth spans GROOVE_DEPTH_M or more
+    is also cut at each groove (of at least GROOVE_POINTS points: a point whose depth lies
+    GROOVE_DEPTH_M behind the mean of the points GROOVE_SPAN_M either side, at its run's
+    deepest point, which belongs to neither side) and then where it turns a corner (the
+    depth slope over CORNER_SPAN_M either side turns by CORNER_TURN, one side flatter than
+    CORNER_FLAT_SLOPE: a spine face running on into its book's side face), the corner's
+    pieces split again. Steps, grooves and turns must also stand NOISE_SIGMAS out of the
+    points' depth noise (the robust sigma of the second differences over NOISE_POINTS
+    neighbours: a plane's points lie on a line, so what is left is noise; a faint stripe's
+    points scatter by a millimetre or more). One compiled pass
+    (:func:`bookbot_bt.perception.kernels.surfaces.surfaces_kernel`)."""
+    from bookbot_bt.perception.kernels.surfaces import surfaces_kernel
 
-def depth_noise(x: FloatArray) -> FloatArray:
-    """Per point, the depth noise (m) of the y-sorted points around it: the robust sigma
-    of the second differences over NOISE_POINTS neighbours (a plane's points lie on a
-    line, so what is left is noise; a step or a groove touches a few of them only)."""
-    n = len(x)
-    if n < 3:
-        return np.zeros(n)
-    d2 = np.abs(x[1:-1] - 0.5 * (x[:-2] + x[2:]))
-    d2 = np.concatenate([d2[:1], d2, d2[-1:]])
-    half = NOISE_POINTS // 2
-    padded = np.pad(d2, half, mode="edge")
-    windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1)
-    out: FloatArray = 1.4826 * median(windows, axis=1) / math.sqrt(1.5)
-    return out
-
-
-def split_corners(
-    points: FloatArray, start: int, stop: int, noise: FloatArray | None = None
-) -> list[tuple[int, int]]:
-    """Split a continuous surface where it turns a corner: a spine face that runs on into
-    the side face of its book (seen when the book leans or stands off the axis)."""
-    y, x = points[start:stop, 1], points[start:stop, 0]
-    n = stop - start
-    if n < 8:
-        return [(start, stop)]
-    span = 0.002
-    ridx = clamp(np.searchsorted(-y, -y + span), 0, n - 1)
-    lidx = clamp(np.searchsorted(-y, -y - span, side="right") - 1, 0, n - 1)
-    i = np.arange(n)
-    valid = (ridx > i) & (lidx < i)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s_left = (x - x[lidx]) / (y[lidx] - y)
-        s_right = (x[ridx] - x) / (y - y[ridx])
-    turn = np.where(valid, np.abs(s_right - s_left), 0.0)
-    flat = np.minimum(np.abs(s_left), np.abs(s_right)) < CORNER_FLAT_SLOPE
-    # the turn of slopes over `span` either side: sqrt(6) sigma / span of depth noise
-    sigma = np.zeros(n) if noise is None else noise[start:stop]
-    corner = valid & flat & (turn > np.maximum(CORNER_TURN, NOISE_SIGMAS * 2.45 * sigma / span))
-    if not corner.any():
-        return [(start, stop)]
-    cut = int(np.argmax(np.where(corner, turn, -1.0)))
-    if cut < 2 or cut > n - 3:
-        return [(start, stop)]
-    return split_corners(points, start, start + cut, noise) + split_corners(
-        points, start + cut, stop, noise
+    bounds = surfaces_kernel(
+        np.ascontiguousarray(points[:, 0], np.float64),
+        np.ascontiguousarray(points[:, 1], np.float64),
+        float(step_m),
+        float(depth_step_m),
+        SURFACE_LIMITS,
     )
-
-
-def split_grooves(
-    points: FloatArray, start: int, stop: int, noise: FloatArray | None = None
-) -> list[tuple[int, int]]:
-    """Split a continuous surface where a groove (touching rounded edges) dents its depth."""
-    y, x = points[start:stop, 1], points[start:stop, 0]
-    n = stop - start
-    if n < 12:
-        return [(start, stop)]
-    span = 0.0045
-    ridx = np.searchsorted(-y, -y + span)  # first point at least span to the right
-    lidx = np.searchsorted(-y, -y - span, side="right") - 1  # last point span to the left
-    valid = (ridx < n) & (lidx >= 0)
-    ridx = clamp(ridx, 0, n - 1)
-    lidx = clamp(lidx, 0, n - 1)
-    bump = x - 0.5 * (x[ridx] + x[lidx])
-    sigma = np.zeros(n) if noise is None else noise[start:stop]
-    # a point's bump over the mean of two others: sqrt(1.5) sigma of depth noise
-    groove = valid & (bump > np.maximum(GROOVE_DEPTH_M, NOISE_SIGMAS * 1.22 * sigma))
-    if not groove.any():
-        return [(start, stop)]
-    # each run of groove points is cut at its deepest point
-    change = np.diff(np.concatenate([[0], groove.astype(np.int8), [0]]))
-    run_starts, run_stops = np.nonzero(change == 1)[0], np.nonzero(change == -1)[0]
-    cuts = [int(a) + int(np.argmax(bump[a:b])) for a, b in zip(run_starts, run_stops, strict=True)]
-    out: list[tuple[int, int]] = []
-    prev = start
-    for c in cuts:
-        # the deepest point belongs to neither face
-        if start + c > prev:
-            out.append((prev, start + c))
-        prev = start + c + 1
-    if stop > prev:
-        out.append((prev, stop))
-    return out
+    return [(int(a), int(b)) for a, b in bounds]
 
 
 def _line(u: FloatArray, x: FloatArray) -> tuple[float, float]:

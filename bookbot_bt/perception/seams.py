@@ -63,6 +63,22 @@ EITHER_MEAN_SIGMAS = 4.5
 EITHER_BORDER_PX = 12
 #: A seam's line may run this many pixels off the face's slope in a stretch.
 SHIFT_PX = 1
+#: The decision's limits in the order its kernel reads them.
+LIMITS = np.array(
+    [
+        LINE_SIGMAS,
+        STEP_SIGMAS,
+        DENT_SIGMAS,
+        WEAK_LINE_SIGMAS,
+        WEAK_STEP_SIGMAS,
+        EITHER_SIGMAS,
+        EITHER_MEAN_SIGMAS,
+        WEAK_END_M,
+        EITHER_BORDER_PX,
+        SEGMENTS,
+    ],
+    np.float64,
+)
 #: The least noise sigma of a stretch's valleys and steps (grey levels).
 VALLEY_FLOOR = 0.4
 STEP_FLOOR = 0.6
@@ -241,48 +257,39 @@ def _decide(
     ev: FaceEvidence, face: Face, points: FloatArray, width_px: int = 0
 ) -> tuple[FloatArray, ...]:
     """Per candidate of one face: the evidence of an accepted seam (0 where none), the
-    line's score (placement), and its weakest and median stretch (noise sigmas)."""
-    z_v, z_s, on, dent_z, broken = ev.z_v, ev.z_s, ev.on, ev.dent_z, ev.broken
-    finite_v, finite_s = np.isfinite(z_v), np.isfinite(z_s)
-    lines = (z_v >= LINE_SIGMAS).sum(axis=0)
-    # placed by the line's own columns (the shifted maxima are flat over 2 SHIFT_PX)
-    score = np.nansum(clamp(ev.z_raw, -2.0, 8.0), axis=0)
-    zmin = np.min(np.where(finite_v, z_v, np.inf), axis=0)
-    zmed = median(np.where(finite_v, z_v, -np.inf), axis=0)
-    steps = ((z_s >= STEP_SIGMAS).sum(axis=0) == on) | ((z_s <= -STEP_SIGMAS).sum(axis=0) == on)
-    step_score = np.min(np.where(finite_s, np.abs(z_s), np.inf), axis=0)
-    step_score = np.where(np.isfinite(step_score), step_score, 0.0)
-    # a seam spans every stretch; a title, a rule or a panel only some of them
-    strong = (on >= 4) & (lines == on)
-    backed = (on >= 4) & (lines >= on - 1) & (zmed >= 2 * LINE_SIGMAS)
-    backed &= (dent_z >= DENT_SIGMAS + 2) | broken
-    stepped = (on >= 4) & steps & ((dent_z >= DENT_SIGMAS) | (step_score >= 2 * STEP_SIGMAS))
-    # or a weaker line in every stretch along a change of cover of one sign (a pattern's
-    # edges change sign, a letter's stroke is a line without a step) ...
-    one_sign = ((z_s > 0) | ~finite_s).all(axis=0) | ((z_s < 0) | ~finite_s).all(axis=0)
-    mean_v = np.nansum(z_v, axis=0) / np.maximum(finite_v.sum(axis=0), 1)
-    step_med = median(np.where(finite_s, np.abs(z_s), -np.inf), axis=0)
-    weak = (on >= SEGMENTS - 1) & (zmin >= WEAK_LINE_SIGMAS) & (mean_v >= LINE_SIGMAS)
-    weak &= one_sign & (step_med >= WEAK_STEP_SIGMAS)
-    # ... clear of the face's ends by more than a rounded edge's arc: where the arc
-    # begins, the cover's shading turns along the whole spine as at a seam
-    y_first, y_last = points[face.start, 1], points[face.stop - 1, 1]
-    weak &= (y_first - ev.y >= WEAK_END_M) & (ev.y - y_last >= WEAK_END_M)
-    # or, in every stretch, a line or a step of the side's one sign (a seam between two
-    # covers of one colour shows its crack; between two colours, a change), clear of the
-    # face's ends as above: a title, a rule or a pattern's edge does not span every
-    # stretch of the height with one sign
-    step_part = np.where(finite_s, np.abs(z_s), np.nan) * np.where(one_sign, 1.0, 0.0)[None, :]
-    either = np.fmax(np.where(finite_v, z_v, np.nan), step_part)
-    e_min = np.min(np.where(np.isfinite(either), either, np.inf), axis=0)
-    e_mean = np.nansum(either, axis=0) / np.maximum(np.isfinite(either).sum(axis=0), 1)
-    both = (on == SEGMENTS) & (e_min >= EITHER_SIGMAS) & (e_mean >= EITHER_MEAN_SIGMAS)
-    both &= (y_first - ev.y >= WEAK_END_M) & (ev.y - y_last >= WEAK_END_M)
-    if width_px:  # the frame's own border is a step in every stretch
-        both &= (ev.centre >= EITHER_BORDER_PX) & (ev.centre <= width_px - 1 - EITHER_BORDER_PX)
-    accepted = strong | backed | stepped | weak | both
-    evidence = np.where(accepted, score + step_score + 2.0 * dent_z, 0.0)
-    return evidence, score, zmin, zmed
+    line's score (placement), and its weakest and median stretch (noise sigmas).
+
+    A candidate is accepted when a line stands out in every stretch on the image (a seam
+    spans every stretch; a title, a rule or a panel only some of them), or in all but one
+    with the stripe's dent (DENT_SIGMAS + 2) or break there and a median stretch of
+    2 LINE_SIGMAS, or a step of one sign in every stretch backed by the stripe's dent or
+    twice as strong; or a weaker line (WEAK_LINE_SIGMAS, LINE_SIGMAS on average) in every
+    stretch along a change of cover of one sign (median WEAK_STEP_SIGMAS: a pattern's edges
+    change sign, a letter's stroke is a line without a step); or, in every stretch, a line
+    or a step of the one sign (EITHER_SIGMAS, EITHER_MEAN_SIGMAS on average: a seam between
+    two covers of one colour shows its crack, between two colours a change), away from the
+    frame's border. The last two kinds only WEAK_END_M or more from the face's ends (where
+    a rounded edge's arc begins, the cover's shading turns along the whole spine as at a
+    seam). The score places a line by its own columns (the shifted maxima are flat over
+    2 SHIFT_PX); the evidence adds the weakest step and twice the dent. One compiled pass
+    (:func:`bookbot_bt.perception.kernels.seams.decide_kernel`)."""
+    from bookbot_bt.perception.kernels.seams import decide_kernel
+
+    out: tuple[FloatArray, ...] = decide_kernel(
+        ev.z_v,
+        ev.z_raw,
+        ev.z_s,
+        ev.on,
+        ev.dent_z,
+        ev.broken,
+        ev.y,
+        ev.centre,
+        float(points[face.start, 1]),
+        float(points[face.stop - 1, 1]),
+        int(width_px),
+        LIMITS,
+    )
+    return out
 
 
 def find_seams(

@@ -227,3 +227,121 @@ def dents_kernel(
         dz[k] = (top - base) / sigma
         gap[k] = not touch
     return dz, gap
+
+
+@njit(cache=True, nogil=True)
+def _median_of(values: Any) -> Any:
+    """``order_stats.median`` of a few values (no NaN; -inf allowed)."""
+    ordered = np.sort(values)
+    n = ordered.shape[0]
+    if n % 2:
+        return ordered[n // 2]
+    return (ordered[n // 2 - 1] + ordered[n // 2]) / 2.0
+
+
+@njit(cache=True, nogil=True)
+def decide_kernel(
+    z_v: Any,
+    z_raw: Any,
+    z_s: Any,
+    on: Any,
+    dent_z: Any,
+    broken: Any,
+    y: Any,
+    centre: Any,
+    y_first: float,
+    y_last: float,
+    width_px: int,
+    limits: Any,
+) -> Any:
+    """Per candidate column of one face: the evidence of an accepted seam (0 where
+    none), the line's score, and its weakest and median stretch (``seams._decide``'s
+    rules, value by value; numpy sums the stretches one after another). ``limits``:
+    line, step, dent, weak line, weak step, either, either mean sigmas, the weak and
+    either kinds' clearance from the face's ends (m), the border's (px), the stretches."""
+    line_s, step_s, dent_s = limits[0], limits[1], limits[2]
+    weak_line_s, weak_step_s = limits[3], limits[4]
+    either_s, either_mean_s, end_m, border_px = limits[5], limits[6], limits[7], limits[8]
+    segments = int(limits[9])
+    rows, m = z_v.shape
+    evidence = np.zeros(m)
+    score = np.zeros(m)
+    zmin = np.empty(m)
+    zmed = np.empty(m)
+    v_sorted = np.empty(rows)
+    s_sorted = np.empty(rows)
+    for j in range(m):
+        lines = 0
+        up = 0
+        down = 0
+        total = 0.0
+        low = np.inf
+        low_s = np.inf
+        count_v = 0
+        sum_v = 0.0
+        pos = True
+        neg = True
+        for k in range(rows):
+            v = z_v[k, j]
+            s = z_s[k, j]
+            raw = z_raw[k, j]
+            part = 0.0 if np.isnan(raw) else min(max(raw, -2.0), 8.0)
+            total = part if k == 0 else total + part
+            fv = np.isfinite(v)
+            fs = np.isfinite(s)
+            if v >= line_s:
+                lines += 1
+            if s >= step_s:
+                up += 1
+            if s <= -step_s:
+                down += 1
+            v_sorted[k] = v if fv else -np.inf
+            s_sorted[k] = abs(s) if fs else -np.inf
+            if fv:
+                low = min(low, v)
+                count_v += 1
+            add_v = v if fv else 0.0
+            sum_v = add_v if k == 0 else sum_v + add_v
+            if fs:
+                low_s = min(low_s, abs(s))
+                pos = pos and s > 0
+                neg = neg and s < 0
+        score[j] = total
+        zmin[j] = low
+        zmed[j] = _median_of(v_sorted)
+        n_on = on[j]
+        steps = up == n_on or down == n_on
+        step_score = low_s if np.isfinite(low_s) else 0.0
+        strong = n_on >= 4 and lines == n_on
+        backed = n_on >= 4 and lines >= n_on - 1 and zmed[j] >= 2 * line_s
+        backed = backed and (dent_z[j] >= dent_s + 2 or broken[j])
+        stepped = n_on >= 4 and steps and (dent_z[j] >= dent_s or step_score >= 2 * step_s)
+        one_sign = pos or neg
+        mean_v = sum_v / max(count_v, 1)
+        step_med = _median_of(s_sorted)
+        clear = (y_first - y[j] >= end_m) and (y[j] - y_last >= end_m)
+        weak = n_on >= segments - 1 and low >= weak_line_s and mean_v >= line_s
+        weak = weak and one_sign and step_med >= weak_step_s and clear
+        # a line or a step of the one sign in every stretch
+        e_low = np.inf
+        e_sum = 0.0
+        e_count = 0
+        for k in range(rows):
+            v = z_v[k, j]
+            s = z_s[k, j]
+            a = v if np.isfinite(v) else np.nan
+            b = (abs(s) if np.isfinite(s) else np.nan) * (1.0 if one_sign else 0.0)
+            e = b if np.isnan(a) else (a if np.isnan(b) else max(a, b))
+            fe = np.isfinite(e)
+            if fe:
+                e_low = min(e_low, e)
+                e_count += 1
+            add_e = e if fe else 0.0
+            e_sum = add_e if k == 0 else e_sum + add_e
+        e_mean = e_sum / max(e_count, 1)
+        both = n_on == segments and e_low >= either_s and e_mean >= either_mean_s and clear
+        if width_px:
+            both = both and centre[j] >= border_px and centre[j] <= width_px - 1 - border_px
+        if strong or backed or stepped or weak or both:
+            evidence[j] = score[j] + step_score + 2.0 * dent_z[j]
+    return evidence, score, zmin, zmed
