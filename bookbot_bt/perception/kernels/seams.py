@@ -88,21 +88,22 @@ def evidence_kernel(
     faces = bounds.shape[0] - 1
     # the stretches' means per column (numpy: nansum in float32 row by row, over count)
     prof = np.full((segments, n_cols), np.nan)
+    total = np.zeros(n_cols, np.float32)
+    count = np.zeros(n_cols, np.int64)
     for k in range(segments):
         g0, g1 = groups[k], groups[k + 1]
         need = (g1 - g0) // 2
-        for c in range(n_cols):
-            total = np.float32(0.0)
-            count = 0
-            for r in range(g0, g1):
+        total[:] = 0.0
+        count[:] = 0
+        for r in range(g0, g1):  # along memory; each column still sums its rows in order
+            for c in range(n_cols):
                 v = values[r, c]
                 if v >= 0 and np.isfinite(v):  # negative: off the image
-                    total += v
-                    count += 1
-                else:
-                    total += np.float32(0.0)
-            if count >= need:
-                prof[k, c] = np.float64(total) / np.float64(max(count, 1))
+                    total[c] += v
+                    count[c] += 1
+        for c in range(n_cols):
+            if count[c] >= need:
+                prof[k, c] = np.float64(total[c]) / np.float64(max(count[c], 1))
     n_centres = n_cols - 2 * width * faces
     z_v = np.full((segments, n_centres), np.nan)
     z_raw = np.full((segments, n_centres), np.nan)
