@@ -261,7 +261,11 @@ def face_evidence(
 
 
 def _decide(
-    ev: FaceEvidence, face: Face, points: FloatArray, width_px: int = 0
+    ev: FaceEvidence,
+    face: Face,
+    points: FloatArray,
+    width_px: int = 0,
+    end_m: tuple[float, float] = (WEAK_END_M, WEAK_END_M),
 ) -> tuple[FloatArray, ...]:
     """Per candidate of one face: the evidence of an accepted seam (0 where none), the
     line's score (placement), and its weakest and median stretch (noise sigmas).
@@ -275,10 +279,11 @@ def _decide(
     change sign, a letter's stroke is a line without a step); or, in every stretch, a line
     or a step of the one sign (EITHER_SIGMAS, EITHER_MEAN_SIGMAS on average: a seam between
     two covers of one colour shows its crack, between two colours a change), away from the
-    frame's border. The last two kinds only WEAK_END_M or more from the face's ends (where
-    a rounded edge's arc begins, the cover's shading turns along the whole spine as at a
-    seam). The score places a line by its own columns (the shifted maxima are flat over
-    2 SHIFT_PX); the evidence adds the weakest step and twice the dent. One compiled pass
+    frame's border. The last two kinds only ``end_m`` (left, right; default WEAK_END_M)
+    or more from the face's ends (where a rounded edge's arc begins, the cover's shading
+    turns along the whole spine as at a seam). The score places a line by its own columns
+    (the shifted maxima are flat over 2 SHIFT_PX); the evidence adds the weakest step and
+    twice the dent. One compiled pass
     (:func:`bookbot_bt.perception.kernels.seams.decide_kernel`)."""
     from bookbot_bt.perception.kernels.seams import decide_kernel
 
@@ -293,6 +298,8 @@ def _decide(
         ev.centre,
         float(points[face.start, 1]),
         float(points[face.stop - 1, 1]),
+        float(end_m[0]),
+        float(end_m[1]),
         int(width_px),
         LIMITS,
     )

@@ -996,7 +996,11 @@ def test_the_faces_depths_equal_each_faces_own(
 
 
 def reference_decide(
-    ev: Any, face: Face, points: FloatArray, width_px: int = 0
+    ev: Any,
+    face: Face,
+    points: FloatArray,
+    width_px: int = 0,
+    end_m: tuple[float, float] = (WEAK_END_M, WEAK_END_M),
 ) -> tuple[FloatArray, ...]:
     """The seams' decision per candidate of one face in its numpy form."""
     z_v, z_s, on, dent_z, broken = ev.z_v, ev.z_s, ev.on, ev.dent_z, ev.broken
@@ -1024,7 +1028,7 @@ def reference_decide(
     # ... clear of the face's ends by more than a rounded edge's arc: where the arc
     # begins, the cover's shading turns along the whole spine as at a seam
     y_first, y_last = points[face.start, 1], points[face.stop - 1, 1]
-    weak &= (y_first - ev.y >= WEAK_END_M) & (ev.y - y_last >= WEAK_END_M)
+    weak &= (y_first - ev.y >= end_m[0]) & (ev.y - y_last >= end_m[1])
     # or, in every stretch, a line or a step of the side's one sign (a seam between two
     # covers of one colour shows its crack; between two colours, a change), clear of the
     # face's ends as above: a title, a rule or a pattern's edge does not span every
@@ -1034,7 +1038,7 @@ def reference_decide(
     e_min = np.min(np.where(np.isfinite(either), either, np.inf), axis=0)
     e_mean = np.nansum(either, axis=0) / np.maximum(np.isfinite(either).sum(axis=0), 1)
     both = (on == SEGMENTS) & (e_min >= EITHER_SIGMAS) & (e_mean >= EITHER_MEAN_SIGMAS)
-    both &= (y_first - ev.y >= WEAK_END_M) & (ev.y - y_last >= WEAK_END_M)
+    both &= (y_first - ev.y >= end_m[0]) & (ev.y - y_last >= end_m[1])
     if width_px:  # the frame's own border is a step in every stretch
         both &= (ev.centre >= EITHER_BORDER_PX) & (ev.centre <= width_px - 1 - EITHER_BORDER_PX)
     accepted = strong | backed | stepped | weak | both
@@ -1066,9 +1070,10 @@ def test_the_seams_decision_equals_its_direct_form(
         for band, start in ((rect, 0), (rect[row0 : int(rows.max()) + 60], row0)):
             args = (band, start, result.points, result.pixels, faces, slopes, sensor.fx)
             for ev in face_evidence(*args):
-                for width in (0, sensor.width):
-                    got = _decide(ev, faces[ev.face], result.points, width)
-                    want = reference_decide(ev, faces[ev.face], result.points, width)
+                for width, ends in ((0, None), (sensor.width, None), (0, (0.006, 0.0065))):
+                    extra: tuple[Any, ...] = () if ends is None else (ends,)
+                    got = _decide(ev, faces[ev.face], result.points, width, *extra)
+                    want = reference_decide(ev, faces[ev.face], result.points, width, *extra)
                     for a, b in zip(got, want, strict=True):
                         assert np.array_equal(a, b)
                     accepted += int(np.count_nonzero(got[0]))

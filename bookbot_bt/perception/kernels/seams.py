@@ -252,17 +252,20 @@ def decide_kernel(
     centre: Any,
     y_first: float,
     y_last: float,
+    end_left: float,
+    end_right: float,
     width_px: int,
     limits: Any,
 ) -> Any:
     """Per candidate column of one face: the evidence of an accepted seam (0 where
     none), the line's score, and its weakest and median stretch (``seams._decide``'s
-    rules, value by value; numpy sums the stretches one after another). ``limits``:
-    line, step, dent, weak line, weak step, either, either mean sigmas, the weak and
-    either kinds' clearance from the face's ends (m), the border's (px), the stretches."""
+    rules, value by value; numpy sums the stretches one after another); the weak and
+    either kinds keep ``end_left`` / ``end_right`` (m) clear of the face's ends (at
+    ``y_first`` / ``y_last``). ``limits``: line, step, dent, weak line, weak step, either,
+    either mean sigmas, (unused), the border's clearance (px), the stretches."""
     line_s, step_s, dent_s = limits[0], limits[1], limits[2]
     weak_line_s, weak_step_s = limits[3], limits[4]
-    either_s, either_mean_s, end_m, border_px = limits[5], limits[6], limits[7], limits[8]
+    either_s, either_mean_s, border_px = limits[5], limits[6], limits[8]
     segments = int(limits[9])
     rows, m = z_v.shape
     evidence = np.zeros(m)
@@ -320,7 +323,7 @@ def decide_kernel(
         one_sign = pos or neg
         mean_v = sum_v / max(count_v, 1)
         step_med = _median_of(s_sorted)
-        clear = (y_first - y[j] >= end_m) and (y[j] - y_last >= end_m)
+        clear = (y_first - y[j] >= end_left) and (y[j] - y_last >= end_right)
         weak = n_on >= segments - 1 and low >= weak_line_s and mean_v >= line_s
         weak = weak and one_sign and step_med >= weak_step_s and clear
         # a line or a step of the one sign in every stretch
