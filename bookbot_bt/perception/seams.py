@@ -56,6 +56,11 @@ DENT_SIGMAS = 3.0
 WEAK_LINE_SIGMAS = 1.5
 WEAK_STEP_SIGMAS = 3.0
 WEAK_END_M = 0.007
+#: ... or, given the ends' estimated roundings, their radius plus END_MARGIN_M, at least
+#: END_FLOOR_M (a book of 6 mm at a face's end keeps its seam).
+END_MARGIN_M = 0.0015
+END_FLOOR_M = 0.006
+MAX_ARC_M = 0.0065
 #: A line or a step of one sign in every stretch, at least EITHER_SIGMAS (mean
 #: EITHER_MEAN_SIGMAS).
 EITHER_SIGMAS = 3.0
@@ -306,6 +311,19 @@ def _decide(
     return out
 
 
+def end_reach(radii: tuple[FloatArray, FloatArray], face: int) -> tuple[float, float]:
+    """How far from face ``face``'s left and right stripe ends its weaker seam rules stay
+    (m): past the rounded edge's arc, whose beginning turns the cover's shading along the
+    whole spine as a seam does: the end's estimated radius (``radii``: left and right per
+    face) plus END_MARGIN_M, at least END_FLOOR_M (an arc the stripe does not show),
+    at most WEAK_END_M."""
+    out = []
+    for side in radii:
+        r = float(side[face]) if np.isfinite(side[face]) else MAX_ARC_M
+        out.append(min(max(r + END_MARGIN_M, END_FLOOR_M), WEAK_END_M))
+    return out[0], out[1]
+
+
 def find_seams(
     rect: NDArray[np.float32],
     row0: int,
@@ -315,6 +333,7 @@ def find_seams(
     slopes: FloatArray,
     fx: float,
     row_slope: float | None = None,
+    radii: tuple[FloatArray, FloatArray] | None = None,
 ) -> list[Seam]:
     """The seams inside the faces, given the rectified laser-off band ``rect`` (its first
     row is image row ``row0``), the stripe's points and rectified pixels (sorted along y),
@@ -338,11 +357,14 @@ def find_seams(
                 alt[ev.face] = ev
     for ev in evidences:
         face = faces[ev.face]
-        evidence, score, zmin, zmed = _decide(ev, face, points, rect.shape[1])
+        ends = (WEAK_END_M, WEAK_END_M) if radii is None else end_reach(radii, ev.face)
+        evidence, score, zmin, zmed = _decide(ev, face, points, rect.shape[1], ends)
         scores = [score]  # per column, the slope its evidence came from places it
         source = np.zeros(len(evidence), np.intp)
         if ev.face in alt:
-            evidence2, score2, zmin2, zmed2 = _decide(alt[ev.face], face, points, rect.shape[1])
+            evidence2, score2, zmin2, zmed2 = _decide(
+                alt[ev.face], face, points, rect.shape[1], ends
+            )
             better = evidence2 > evidence
             evidence = np.where(better, evidence2, evidence)
             zmin = np.where(better, zmin2, zmin)
