@@ -2,8 +2,8 @@
 
 Each kernel does, value by value, what the numpy form it replaces did (the same
 operations on each value, in the same order; numpy's pairwise summation where numpy
-summed), so every result is the same bit for bit: ``tests/perception/test_speed_equivalence.py``
-holds each kernel to the direct numpy form. The kernels take float32 / float64 / integer
+summed), so every result is the same bit for bit: ``tests/perception/test_speed_*.py``
+hold each kernel to the direct numpy form. The kernels take float32 / float64 / integer
 arrays and return arrays; no Python object crosses into them. They are compiled on their
 first call and cached beside their module (``__pycache__``), so later processes load them.
 
