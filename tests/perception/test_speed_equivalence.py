@@ -1,6 +1,8 @@
 """The pipeline's faster forms give the same values, bit for bit, as the direct forms
 they replace (kept here as references): the edge-line fit, the stripe's track, the
-matched filter, the clipped stripes' centres and the edges' rounding.
+matched filter, the clipped stripes' centres and the edges' rounding (the seams, the
+stripe's windows and clipped runs, the edges' signs and the surfaces: ``test_speed_seams``,
+``test_speed_stripe``, ``test_speed_surfaces``).
 
 Inputs are rendered shelves of every variation factor (seeds no benchmark uses) and
 anchors both inside the image and at or past its border, where the fast forms fall back
@@ -19,7 +21,6 @@ from numpy.typing import NDArray
 from bookbot_bt.perception import SensorModel
 from bookbot_bt.perception.boundaries import Face
 from bookbot_bt.perception.edge_lines import COARSE_ANGLES, COARSE_OFFSETS, FINE_ROWS
-from bookbot_bt.perception.evaluate import varied_frames
 from bookbot_bt.perception.inclination import fit_edge_slopes
 from bookbot_bt.perception.locate import analyse
 from bookbot_bt.perception.matched import (
@@ -41,7 +42,6 @@ from bookbot_bt.perception.matched import (
     response_noise,
     stripe_snr,
 )
-from bookbot_bt.perception.render import FACTORS
 from bookbot_bt.perception.rounding import (
     BEND_SIGMAS,
     END_POINTS,
@@ -51,21 +51,28 @@ from bookbot_bt.perception.rounding import (
     fit_ends,
     fit_rounding,
 )
-from bookbot_bt.perception.saturated import FULL_SCALE, SAT_REACH, SAT_RUN, saturated_centres
-from bookbot_bt.perception.seams import row_median
-from bookbot_bt.perception.stripe import TRACK_COLS, TRACK_ROWS, TRACK_SHARE, _strongest_track
+from bookbot_bt.perception.saturated import (
+    FULL_SCALE,
+    SAT_REACH,
+    SAT_RUN,
+    saturated_centres,
+)
+from bookbot_bt.perception.stripe import (
+    TRACK_COLS,
+    TRACK_ROWS,
+    TRACK_SHARE,
+    _strongest_track,
+)
+from tests.perception.speed_refs import anchors as _anchors
+from tests.perception.speed_refs import gather_int as _ref_gather_int
+from tests.perception.speed_refs import row_median, varied_pairs
 
 FloatArray = NDArray[np.float64]
-SEEDS = [[77, 3, 0], [77, 3, 1], [77, 3, 2]]
 
 
 @pytest.fixture(scope="module")
 def frames(sensor: SensorModel) -> list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]:
-    out = []
-    for i, seed in enumerate(SEEDS):
-        laser, plain, _, _ = varied_frames(seed, tuple(FACTORS) if i else (), sensor)
-        out.append((laser, plain))
-    return out
+    return varied_pairs(sensor)
 
 
 # ------------------------------------------------------------------ reference forms
@@ -76,11 +83,6 @@ def _ref_gather(grad: NDArray[np.float32], rows: Any, cols: Any) -> Any:
     inside = (r >= 0) & (r < h) & (c >= 0) & (c < w)
     flat = np.clip(r, 0, h - 1) * w + np.clip(c, 0, w - 1)
     return np.where(inside, grad.ravel()[flat], np.float32(0.0))
-
-
-def _ref_gather_int(grad: NDArray[np.float32], r: Any, c: Any) -> Any:
-    h, w = grad.shape
-    return grad.ravel()[np.clip(r, 0, h - 1) * w + np.clip(c, 0, w - 1)]
 
 
 def reference_fit(
@@ -155,17 +157,6 @@ def reference_track(signal: NDArray[Any]) -> NDArray[np.intp]:
 
 
 # ------------------------------------------------------------------ the comparisons
-def _anchors(rng: np.random.Generator, width: int, height: int) -> tuple[FloatArray, FloatArray]:
-    """Anchors anywhere on the image, at its border and past it."""
-    cols = np.concatenate(
-        [rng.uniform(60, width - 60, 20), [0.3, 5.0, 30.0, width - 20.2, width - 1.0, -6.0]]
-    )
-    rows = np.concatenate(
-        [rng.uniform(60, height - 60, 20), [200.0, 10.4, 230.0, 436.0, 100.0, 220.0]]
-    )
-    return cols, rows
-
-
 def test_the_edge_line_fit_equals_its_direct_form(
     sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
 ) -> None:
