@@ -14,7 +14,9 @@ parameters:
   row_index: {type: int, default: 0, low: 0, description: "the target's place in row_m"}
   column_px: {type: float, default: 256.0, description: image column of the book in the middle view (by column)}
   stand_m: {type: float, default: 0.85, unit: m, low: 0.3, description: base centre to the shelf's front edge}
-  views: {type: int, default: 1, low: 1, description: views per scan along the shelf}
+  views: {type: int, default: 1, low: 1, description: "views per scan along the shelf (by index or column: the view a user counts on)"}
+  catalogue_views: {type: int, default: 3, low: 1, description: "views of the first scan by a catalogue entry (by position)"}
+  catalogue_distance_m: {type: float, default: 0.25, unit: m, low: 0.15, description: "camera to spines in the first scan by a catalogue entry (three views 0.12 m apart from 0.25 m see +-0.25 m, the stripe 1.6 times as bright as from 0.32 m)"}
   wide_views: {type: int, default: 3, low: 1, description: "views of the scan along the shelf when the first finds no book that fits"}
   wide_spacing_m: {type: float, default: 0.15, unit: m, low: 0.01, description: distance between the wide scan's views}
   wide_distance_m: {type: float, default: 0.25, unit: m, low: 0.15, description: "camera to spines in the wide scan (from 0.25 m the stripe is 1.6 times as bright as from 0.32 m: fewer faint spines lost)"}
@@ -34,6 +36,7 @@ root:
       - navigate: {name: Drive to shelf, shelf: $shelf, y_m: $position_m, distance_m: $stand_m, speed_mps: $speed_mps}
       - set: {name: No fall yet, key: /fetch/abort, value: false}
       - set: {name: Usual opening, key: /fetch/widen_m, value: 0.0}
+      - set: {name: How the book is chosen, key: /fetch/by, value: $by}
       - retry:
           name: Up to N attempts
           attempts: $attempts
@@ -50,16 +53,19 @@ root:
                           name: Find the book
                           memory: true
                           children:
+                            # a catalogue entry: closer views on either side, so that the
+                            # target's neighbours (the catalogue's row) are seen brightly
                             - sequence:
-                                name: In the catalogue's window
+                                name: Around the catalogue's place
                                 children:
+                                  - check: {name: By the catalogue, key: /fetch/by, equals: position}
                                   - scan_shelf:
-                                      name: Scan
+                                      name: Close scan
                                       board: $board
                                       around: true
                                       position_m: $position_m
-                                      distance_m: $scan_distance_m
-                                      views: $views
+                                      distance_m: $catalogue_distance_m
+                                      views: $catalogue_views
                                       spacing_m: $spacing_m
                                       closer_m: $closer_m
                                       attempt: true
@@ -73,6 +79,22 @@ root:
                                       row_m: $row_m
                                       row_index: $row_index
                                       column_px: $column_px
+                            # by index or column: the one view a user counts or clicks on
+                            - sequence:
+                                name: In the catalogue's window
+                                children:
+                                  - check: {name: Not by the catalogue, key: /fetch/by, not_equals: position}
+                                  - scan_shelf:
+                                      name: Scan
+                                      board: $board
+                                      around: true
+                                      position_m: $position_m
+                                      distance_m: $scan_distance_m
+                                      views: $views
+                                      spacing_m: $spacing_m
+                                      closer_m: $closer_m
+                                      attempt: true
+                                  - locate_spine: *locate
                             # not found there: views along the shelf on both sides, so the
                             # target's neighbours (the catalogue's row) come into view too
                             - sequence:

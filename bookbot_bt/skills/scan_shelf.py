@@ -6,7 +6,9 @@ from bookbot_bt.skills.spec import Param, SkillSpec
 from bookbot_bt.skills.support.arm import WORK_WRITES
 from bookbot_bt.skills.support.books import ShelfBook, View, merge, whole
 from bookbot_bt.skills.support.causes import CAUSE_KEY, CAUSE_WRITES, LAST_CAUSE_KEY
-from bookbot_bt.skills.support.scan import ScanningSkill
+from bookbot_bt.skills.support.context import sensor_model
+from bookbot_bt.skills.support.register import registered
+from bookbot_bt.skills.support.scan import ScanningSkill, cut_at_border
 from bookbot_bt.skills.support.steps import SkillFailed, Steps
 
 #: With move_base, the base stands within this of each view's place (m).
@@ -24,6 +26,12 @@ class ScanShelf(ScanningSkill):
     With ``around`` the views are centred on ``position_m`` (a catalogue's) instead, and the
     base first drives along the aisle to stand in front of it when it is farther than
     ``reach_m`` (so a target the catalogue places anywhere on the board is in view).
+    Each view is registered on the books already listed before it is merged (the hand's
+    wavering displaces views by millimetres: `skills.support.register`). A book whose
+    edge lies at an image's side may be cut there, so that view's observation counts as
+    partial (`cut_at_border`); a book seen whole and read alike in several views has the
+    mean of their thicknesses, each weighted by its weaker boundary's confidence
+    (`skills.support.books.merge`).
     With ``move_base`` the base stands in front of every view in turn: a view beside the
     base turns the whole arm toward its place, which brings the stowed fingers within a
     few centimetres of the spines of a full row.
@@ -124,6 +132,7 @@ class ScanShelf(ScanningSkill):
         aims = [centre + spacing * (0.5 * (count - 1) - i) for i in range(count)]
         books: tuple[ShelfBook, ...] = ()
         views: list[View] = []
+        width_px = float(sensor_model(self.config).image_size[0])
         distances = [float(self.params["distance_m"])]
         if float(self.params["closer_m"]) > 0.0:
             distances.append(float(self.params["closer_m"]))
@@ -135,7 +144,8 @@ class ScanShelf(ScanningSkill):
                     shelf, board, y_m, distance_m, float(self.params["settle_s"])
                 )
                 views.append(shot.view)
-                books = merge(books, shot.books)
+                seen = cut_at_border(shot.books, width_px)
+                books = merge(books, registered(books, seen))
             self.feedback_message = f"view {i + 1}/{count}: {len(books)} books so far"
         self.write("/shelf/id", shelf)
         self.write("/shelf/board", board)

@@ -89,3 +89,28 @@ def test_a_fused_book_stands_at_the_mean_of_its_views() -> None:
     assert book.y_center_m * 1e3 == pytest.approx(25.0 + 1.0)
     assert book.thickness_m == pytest.approx(views[0].thickness_m)
     assert fused(views[0], []).y_center_m == pytest.approx(views[0].y_center_m)
+
+
+def _confident(view: View, left_mm: float, right_mm: float, confidence: float) -> ShelfBook:
+    y_l, y_r = left_mm / 1e3 - view.y_m, right_mm / 1e3 - view.y_m
+    pose = BookPose(
+        y_l, y_r, 0.25, 0.0, y_l - y_r, confidence_left=confidence, confidence_right=1.0
+    )
+    return to_shelf(pose, view)
+
+
+def test_a_book_read_alike_in_several_views_has_their_weighted_mean_thickness() -> None:
+    a, b, c = view_at(0.0), view_at(0.05), view_at(0.1)
+    books = merge((), [_confident(a, 40, 20, 1.0)])  # 20 mm
+    books = merge(books, [_confident(b, 40, 18, 1.0)])  # 22 mm
+    books = merge(books, [_confident(c, 41, 17, 0.5)])  # 24 mm, a weaker edge
+    assert len(books) == 1 and books[0].seen == 3
+    assert books[0].thickness_m == pytest.approx((0.020 + 0.022 + 0.5 * 0.024) / 2.5)
+
+
+def test_a_book_seen_with_its_neighbour_as_one_keeps_its_own_thickness() -> None:
+    a, b = view_at(0.0), view_at(0.0)
+    books = merge((), seen(a, (60, 40)))  # 20 mm
+    books = merge(books, seen(b, (61, 30)))  # 31 mm: the book and a neighbour's part
+    assert len(books) == 1
+    assert books[0].thickness_m in (pytest.approx(0.020), pytest.approx(0.031))

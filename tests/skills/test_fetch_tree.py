@@ -8,6 +8,7 @@ import numpy as np
 import py_trees
 
 from bookbot_bt.loader import LoadedTree, load_tree
+from bookbot_bt.skills.scan_shelf import ScanShelf
 from tests.skills.rig import Rig, Status, blackboard, shelf_of
 
 SPANS = [(110, 75), (70, 35), (15, -15), (-20, -52), (-57, -90)]
@@ -70,3 +71,36 @@ def test_three_failed_attempts_fail_the_tree_with_the_hand_clear(rig: Rig) -> No
     assert rig.gripper.script.commands[-1][0] == "open_to"
     assert np.allclose(rig.arm.q[1], 0.25)  # at the last look (close_look), not in the shelf
     assert blackboard("/fetch/cause") == "wrong_width"  # two books held, each time
+
+
+def _scans_run(rig: Rig, **params: object) -> list[str]:
+    rig.books = shelf_of(SPANS)
+    tree = loaded(rig, attempts=1, **params)
+    scans = [n for n in tree.root.iterate() if n.name in ("Scan", "Close scan", "Wide scan")]
+    ran: list[str] = []
+
+    def hook() -> None:
+        for scan in scans:
+            if scan.status == Status.RUNNING and scan.name not in ran:
+                ran.append(scan.name)
+
+    run(rig, tree, hook, limit=400)
+    return ran
+
+
+def test_a_catalogue_fetch_scans_closer_and_a_fetch_by_index_from_the_one_view(
+    rig: Rig,
+) -> None:
+    """By a catalogue entry the first scan is three views from 0.25 m (the row's
+    neighbours seen brightly); by index the one 0.32 m view a user counts on is kept."""
+    tree = loaded(rig)
+    close, one = node(tree, "Close scan"), node(tree, "Scan")
+    assert isinstance(close, ScanShelf) and isinstance(one, ScanShelf)
+    assert (close.params["views"], close.params["distance_m"]) == (3, 0.25)
+    assert (one.params["views"], one.params["distance_m"]) == (1, 0.32)
+    assert _scans_run(rig)[0] == "Scan"
+
+
+def test_a_catalogue_fetch_starts_with_the_close_scan(rig: Rig) -> None:
+    ran = _scans_run(rig, by="position", position_m=0.0, thickness_m=0.03)
+    assert ran[0] == "Close scan" and "Scan" not in ran

@@ -55,6 +55,8 @@ class ShelfBook:
         seen: in how many views it was found.
         pose: the best observation, in the camera frame of ``view``.
         view: the view of that observation.
+        weight: the summed weight of the whole observations ``thickness_m`` is the
+            weighted mean of (0: this observation alone; `fuse_observation`).
     """
 
     y_left_m: float
@@ -66,6 +68,7 @@ class ShelfBook:
     seen: int
     pose: BookPose
     view: View
+    weight: float = 0.0
 
     @property
     def y_center_m(self) -> float:
@@ -121,6 +124,15 @@ def to_shelf(
     )
 
 
+#: Thickness fusion (`agree`): spans overlapping by this share of the wider one, and
+#: thicknesses within AGREE_M plus AGREE_SHARE of the thinner.
+AGREE_OVERLAP = 0.7
+AGREE_M = 0.004
+AGREE_SHARE = 0.1
+#: The least weight of one observation in a fused thickness.
+MIN_WEIGHT = 0.05
+
+
 def _centrality(book: ShelfBook) -> float:
     """How far from the view's optical axis the observation was (smaller is better)."""
     return float(abs(book.pose.y_center))
@@ -174,10 +186,50 @@ def merge(books: Sequence[ShelfBook], new: Sequence[ShelfBook]) -> tuple[ShelfBo
             continue
         old = merged[match]
         best = _better(old, observation)
+        thickness_m, weight = best.thickness_m, best.weight
+        if agree(old, observation):
+            thickness_m, weight = fused_thickness(old, observation)
         merged[match] = replace(
-            best, seen=old.seen + 1, partial=old.partial and observation.partial
+            best,
+            seen=old.seen + 1,
+            partial=old.partial and observation.partial,
+            thickness_m=thickness_m,
+            weight=weight,
         )
     return tuple(sorted(merged, key=lambda book: -book.y_center_m))
+
+
+def observation_weight(book: ShelfBook) -> float:
+    """How much one whole observation's thickness counts: its weaker boundary's
+    confidence (a thickness is as good as its worse edge), at least ``MIN_WEIGHT``."""
+    pose = book.pose
+    return max(min(pose.confidence_left, pose.confidence_right, 1.0), MIN_WEIGHT)
+
+
+def agree(a: ShelfBook, b: ShelfBook) -> bool:
+    """Whether two whole observations are the same book read alike (their thicknesses
+    fused): spans overlapping by ``AGREE_OVERLAP`` of the wider one, thicknesses within
+    ``AGREE_M`` (plus ``AGREE_SHARE`` of the thinner). A book seen with a neighbour as one
+    in another view is not read alike; its thickness is not averaged with that."""
+    if a.partial or b.partial:
+        return False
+    wider = max(a.width_m, b.width_m)
+    slack = AGREE_M + AGREE_SHARE * min(a.thickness_m, b.thickness_m)
+    return (
+        wider > 0.0
+        and a.overlap_m(b) >= AGREE_OVERLAP * wider
+        and abs(a.thickness_m - b.thickness_m) <= slack
+    )
+
+
+def fused_thickness(book: ShelfBook, observation: ShelfBook) -> tuple[float, float]:
+    """The weighted mean of ``book``'s fused thickness and a new observation's, and the
+    summed weight (each view's reading of a spine's edges errs on its own: the mean of
+    several is nearer the book's thickness than the best one)."""
+    w_old = book.weight if book.weight > 0.0 else observation_weight(book)
+    w_new = observation_weight(observation)
+    mean = (book.thickness_m * w_old + observation.thickness_m * w_new) / (w_old + w_new)
+    return mean, w_old + w_new
 
 
 def whole(books: Sequence[ShelfBook]) -> tuple[ShelfBook, ...]:

@@ -7,8 +7,9 @@ back in the camera frame and are put in the board's shelf frame with the camera'
 
 from __future__ import annotations
 
+import math
 from collections.abc import Generator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -35,6 +36,10 @@ BASE_SPEED_MPS = 0.2
 #: Clock time planning a scan pose is charged (s).
 SCAN_POSE_CHARGE_S = 0.05
 
+#: A book whose edge lies within this of the image's side may be cut by it (px): the
+#: stripe fades in the corners, so an end there is no proof of the book's edge.
+BORDER_MARGIN_PX = 6.0
+
 if TYPE_CHECKING:
     import numpy.typing as npt
 
@@ -57,6 +62,29 @@ def shelf_books(laser: Frame, scene: Frame, view: View, sensor: Any) -> tuple[Sh
     poses = locate(laser.image, scene.image, sensor)
     normal = tuple(float(v) for v in sensor.laser_normal)
     return tuple(to_shelf(pose, view, normal, float(sensor.laser_offset_m)) for pose in poses)
+
+
+def near_border(pose: BookPose, width_px: float, margin_px: float = BORDER_MARGIN_PX) -> bool:
+    """Whether a book's edge at the stripe lies within ``margin_px`` of the image's left or
+    right side (rectified columns): whether it ends there or is cut cannot be told."""
+    left, right = float(pose.col_left), float(pose.col_right)
+    if not (math.isfinite(left) and math.isfinite(right)):
+        return False
+    return min(left, right) < margin_px or max(left, right) > width_px - 1.0 - margin_px
+
+
+def cut_at_border(
+    books: tuple[ShelfBook, ...], width_px: float, margin_px: float = BORDER_MARGIN_PX
+) -> tuple[ShelfBook, ...]:
+    """``books`` of one view with those whose edge lies at the image's side taken as cut
+    by it (`near_border`): partial, never a whole book of the survey (another view, where
+    the book stands farther in, sees it whole)."""
+    out = []
+    for book in books:
+        if not book.partial and near_border(book.pose, width_px, margin_px):
+            book = replace(book, partial=True, pose=replace(book.pose, partial=True))
+        out.append(book)
+    return tuple(out)
 
 
 @dataclass(frozen=True, eq=False)
