@@ -166,7 +166,7 @@ def evidence_kernel(
 
 @njit(cache=True, nogil=True)
 def _median(values: Any) -> Any:
-    """``order_stats.median`` of a non-empty float64 array (no NaN)."""
+    """``order_stats.median`` of a non-empty float64 array (no NaN; -inf allowed)."""
     ordered = np.sort(values)
     n = ordered.shape[0]
     if n % 2:
@@ -228,16 +228,6 @@ def dents_kernel(
         dz[k] = (top - base) / sigma
         gap[k] = not touch
     return dz, gap
-
-
-@njit(cache=True, nogil=True)
-def _median_of(values: Any) -> Any:
-    """``order_stats.median`` of a few values (no NaN; -inf allowed)."""
-    ordered = np.sort(values)
-    n = ordered.shape[0]
-    if n % 2:
-        return ordered[n // 2]
-    return (ordered[n // 2 - 1] + ordered[n // 2]) / 2.0
 
 
 @njit(cache=True, nogil=True)
@@ -312,7 +302,7 @@ def decide_kernel(
                 neg = neg and s < 0
         score[j] = total
         zmin[j] = low
-        zmed[j] = _median_of(v_sorted)
+        zmed[j] = _median(v_sorted)
         n_on = on[j]
         steps = up == n_on or down == n_on
         step_score = low_s if np.isfinite(low_s) else 0.0
@@ -322,7 +312,7 @@ def decide_kernel(
         stepped = n_on >= 4 and steps and (dent_z[j] >= dent_s or step_score >= 2 * step_s)
         one_sign = pos or neg
         mean_v = sum_v / max(count_v, 1)
-        step_med = _median_of(s_sorted)
+        step_med = _median(s_sorted)
         clear = (y_first - y[j] >= end_left) and (y[j] - y_last >= end_right)
         weak = n_on >= segments - 1 and low >= weak_line_s and mean_v >= line_s
         weak = weak and one_sign and step_med >= weak_step_s and clear
