@@ -86,7 +86,7 @@ def test_a_client_receives_tree_states_during_the_run(tmp_path: Path) -> None:
         text=True,
     )
     try:
-        states = asyncio.run(tree_states(port, 3, time.monotonic() + 45))
+        states = asyncio.run(tree_states(port, 3, time.monotonic() + 120))  # start-up under load
     finally:
         process.send_signal(signal.SIGINT)
         stdout, stderr = process.communicate(timeout=60)

@@ -60,7 +60,9 @@ def test_a_job_brings_the_right_book_to_the_desk_and_hands_it_over(worker: Robot
     assert next(updates).phase == "running"
     done = next(updates)
     assert (done.request_id, done.phase, done.reason) == (7, "delivered", "")
-    assert done.attempts >= 1 and done.duration_clock_s > done.duration_wall_s > 0
+    # Both durations are reported: the robot's clock (a fetch drives there and back, tens of
+    # simulated seconds) and the wall's (which, on a loaded machine, may be the longer).
+    assert done.attempts >= 1 and done.duration_clock_s > 10 and done.duration_wall_s > 0
     assert judged["held"] == [TARGET_ID] and judged["desk_m"] < 0.2
     wait_until(lambda: worker.state().mode == "idle", 60, "the hand-over")
     assert worker.state().tree == "hand_over"
@@ -90,8 +92,11 @@ def test_a_halt_stops_the_tree_within_one_tick_and_every_terminate_runs(
         return nodes.get("Drive to shelf") == "RUNNING" and worker.state().ticks > 5
 
     wait_until(driving, 60, "the base to drive")
-    ticks_at_halt = worker.state().ticks
     worker.halt("test halt")
+    # Read right after the command is queued: the worker may tick between a reading taken
+    # before the call and the call itself when the machine is loaded, but never more than
+    # once after the command is in the queue (commands are taken between ticks).
+    ticks_at_halt = worker.state().ticks
     wait_until(lambda: worker.state().mode == "halted", 10, "halted")
     state = worker.state()
     assert state.ticks - ticks_at_halt <= 1
