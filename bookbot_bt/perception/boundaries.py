@@ -12,6 +12,7 @@ over 5 mm is empty space: each side is an edge of its own.
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -118,32 +119,46 @@ def split_surfaces(
     return [(int(a), int(b)) for a, b in bounds]
 
 
+def _mean(values: FloatArray) -> float:
+    """``values.mean()`` (numpy's pairwise sum over the count) without its dispatch."""
+    return float(np.add.reduce(values) / len(values))
+
+
 def _line(u: FloatArray, x: FloatArray) -> tuple[float, float]:
     """Least-squares slope and intercept of x over u."""
-    um, xm = float(u.mean()), float(x.mean())
+    um, xm = _mean(u), _mean(x)
     du = u - um
     suu = float(du @ du)
     slope = float(du @ (x - xm)) / suu if suu > 0 else 0.0
     return slope, xm - slope * um
 
 
+def _std(values: FloatArray) -> float:
+    """``np.std(values)``: the same sums, differences and square root, in one pass of calls."""
+    d = values - np.add.reduce(values) / len(values)
+    return math.sqrt(float(np.add.reduce(d * d)) / len(values))
+
+
 def fit_face(points: FloatArray, start: int, stop: int) -> Face:
     """The depth line of a surface, fitted to its inner part (away from rounded edges)."""
     y, x = points[start:stop, 1], points[start:stop, 0]
-    width = y[0] - y[-1]
+    y_first, y_last = float(y[0]), float(y[-1])
+    width = y_first - y_last
     trim = min(0.004, 0.25 * width)
-    inner = (y <= y[0] - trim) & (y >= y[-1] + trim)
-    if inner.sum() < 3:
-        inner = np.ones(len(y), bool)
-    yi, xi = y[inner], x[inner]
-    y_mid = 0.5 * (y[0] + y[-1])
-    if len(yi) >= 2 and np.ptp(yi) > 1e-6:
-        slope, x0 = _line(yi - y_mid, xi)
+    inner = (y <= y_first - trim) & (y >= y_last + trim)
+    if np.count_nonzero(inner) < 3:
+        yi, xi = y.copy(), x.copy()
+    else:
+        yi, xi = y[inner], x[inner]
+    y_mid = 0.5 * (y_first + y_last)
+    if len(yi) >= 2 and float(yi.max()) - float(yi.min()) > 1e-6:
+        u = yi - y_mid
+        slope, x0 = _line(u, xi)
         # one pass of outlier rejection (titles do not move the stripe; noise might)
-        resid = xi - (x0 + slope * (yi - y_mid))
-        keep = np.abs(resid) < max(3 * float(np.std(resid)), 2e-4)
-        if keep.sum() >= 3:
-            slope, x0 = _line(yi[keep] - y_mid, xi[keep])
+        resid = xi - (x0 + slope * u)
+        keep = np.abs(resid) < max(3 * _std(resid), 2e-4)
+        if np.count_nonzero(keep) >= 3:
+            slope, x0 = _line(u[keep], xi[keep])
     else:
         slope, x0 = 0.0, float(np.median(xi))
     return Face(start, stop, float(x0), float(slope), float(y_mid))

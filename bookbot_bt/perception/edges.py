@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from bookbot_bt.perception.boundaries import BOUNDARY_GAP_M, Face, fit_face
 from bookbot_bt.perception.fit_cache import FitCache
 from bookbot_bt.perception.inclination import EdgeFit, edge_signs, paper_edge_slopes
-from bookbot_bt.perception.order_stats import clamp
+from bookbot_bt.perception.order_stats import clamp, median
 from bookbot_bt.perception.sensor import SensorModel
 from bookbot_bt.perception.spikes import across_lost
 
@@ -83,23 +83,40 @@ def arc_correction(delta_m: FloatArray, radius_m: float) -> FloatArray:
     return out
 
 
+def face_lines(faces: list[Face]) -> FloatArray:
+    """The faces' depth lines as rows (x0_m, slope, y_mid_m); (n, 3)."""
+    out: FloatArray = np.array([(f.x0_m, f.slope, f.y_mid_m) for f in faces], np.float64)
+    return out.reshape(-1, 3)
+
+
+def line_depths(lines: FloatArray, y: FloatArray) -> FloatArray:
+    """The depth lines ``lines`` (:func:`face_lines`) at their own ``y`` (m)."""
+    out: FloatArray = lines[:, 0] + lines[:, 1] * (np.asarray(y, np.float64) - lines[:, 2])
+    return out
+
+
 def depths(faces: list[Face], y: FloatArray) -> FloatArray:
     """Each face's depth line at its own ``y`` (m): :meth:`Face.depth_at` of every face at
     once (the same operations on each value)."""
     if len(faces) != len(y):
         raise ValueError(f"{len(faces)} faces but {len(y)} values of y")
-    x0 = np.array([f.x0_m for f in faces], np.float64)
-    slope = np.array([f.slope for f in faces], np.float64)
-    y_mid = np.array([f.y_mid_m for f in faces], np.float64)
-    out: FloatArray = x0 + slope * (np.asarray(y, np.float64) - y_mid)
+    return line_depths(face_lines(faces), y)
+
+
+def _edge_points(lines: FloatArray, sensor: SensorModel, y_edge: FloatArray) -> FloatArray:
+    out: FloatArray = np.empty((len(lines), 3))
+    x_edge = out[:, 0]
+    x_edge[:] = line_depths(lines, y_edge)
+    out[:, 1] = y_edge
+    out[:, 2] = plane_z(sensor, x_edge, y_edge)
     return out
 
 
 def edge_points(faces: list[Face], sensor: SensorModel, y_edge: FloatArray) -> FloatArray:
     """3-D points of the faces at ``y_edge`` on the laser line, in C; (n, 3)."""
-    x_edge = depths(faces, y_edge)
-    out: FloatArray = np.column_stack([x_edge, y_edge, plane_z(sensor, x_edge, y_edge)])
-    return out
+    if len(faces) != len(y_edge):
+        raise ValueError(f"{len(faces)} faces but {len(y_edge)} values of y")
+    return _edge_points(face_lines(faces), sensor, y_edge)
 
 
 def anchors(sensor: SensorModel, faces: list[Face], y_edge: FloatArray) -> FloatArray:
@@ -107,9 +124,20 @@ def anchors(sensor: SensorModel, faces: list[Face], y_edge: FloatArray) -> Float
     return sensor.to_rectified(edge_points(faces, sensor, y_edge))
 
 
+def _anchor_pair(
+    lines: FloatArray, sensor: SensorModel, y_left: FloatArray, y_right: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`anchors` of both edges of the faces whose depth lines are ``lines``."""
+    n = len(lines)
+    both = sensor.to_rectified(
+        np.vstack([_edge_points(lines, sensor, y_left), _edge_points(lines, sensor, y_right)])
+    )
+    return both[:n], both[n:]
+
+
 def _ends(points: FloatArray, faces: list[Face]) -> tuple[FloatArray, ...]:
-    starts = np.array([f.start for f in faces])
-    stops = np.array([f.stop for f in faces]) - 1
+    ends = np.array([(f.start, f.stop - 1) for f in faces], np.intp).reshape(-1, 2)
+    starts, stops = ends[:, 0], ends[:, 1]
     return points[starts, 1], points[stops, 1], points[starts, 0], points[stops, 0]
 
 
@@ -150,8 +178,8 @@ def frame_tilt(sensor: SensorModel, fits: EdgeFit, rows: FloatArray, n: int) -> 
     tilt = clamp(axis[:, 0] / axis[:, 2], -0.3, 0.3)
     if len(tilt) < 3:
         return 0.0
-    middle = float(np.median(tilt))
-    spread = 1.25 * float(np.median(np.abs(tilt - middle))) / math.sqrt(len(tilt))
+    middle = float(median(tilt))
+    spread = 1.25 * float(median(np.abs(tilt - middle))) / math.sqrt(len(tilt))
     # only a tilt clearly above the estimate's own noise is worth correcting for
     return middle if abs(middle) > 2.0 * spread + MIN_TILT else 0.0
 
@@ -234,8 +262,9 @@ def fit_edges(
             points, faces, sensor, edge_radius_m, lines_from, fixed_left, fixed_right, cache
         )
     n = len(faces)
+    fl = face_lines(faces)
     y_l, y_r, x_l, x_r = _ends(points, faces)
-    d_l, d_r = x_l - depths(faces, y_l), x_r - depths(faces, y_r)
+    d_l, d_r = x_l - line_depths(fl, y_l), x_r - line_depths(fl, y_r)
     fix_l = np.full(n, np.nan) if fixed_left is None else np.asarray(fixed_left, np.float64)
     fix_r = np.full(n, np.nan) if fixed_right is None else np.asarray(fixed_right, np.float64)
     upright = np.zeros(n)
@@ -243,15 +272,14 @@ def fit_edges(
     first_l = np.where(np.isnan(fix_l), y_l + off_l, fix_l)
     first_r = np.where(np.isnan(fix_r), y_r - off_r, fix_r)
     # the faces' points at the first edges, and their pixels (the lines' anchors)
-    points_l, points_r = edge_points(faces, sensor, first_l), edge_points(faces, sensor, first_r)
-    a_l, a_r = sensor.to_rectified(points_l), sensor.to_rectified(points_r)
-    anchor_cols = np.concatenate([a_l[:, 0], a_r[:, 0]])
-    anchor_rows = np.concatenate([a_l[:, 1], a_r[:, 1]])
+    points_3d = np.vstack([_edge_points(fl, sensor, first_l), _edge_points(fl, sensor, first_r)])
+    a_both = sensor.to_rectified(points_3d)
+    anchor_cols = a_both[:, 0].copy()
+    anchor_rows = a_both[:, 1].copy()
     signs = edge_signs(grad, anchor_cols, anchor_rows, np.concatenate([np.ones(n), -np.ones(n)]))
     fits = cache.edge_slopes(grad, anchor_cols, anchor_rows, signs)
     rows = anchor_rows
     tilt = frame_tilt(sensor, fits, rows, n)
-    points_3d = np.vstack([points_l, points_r])
     lean = np.arctan(combine_slopes(fits, n, tan_leans(sensor, fits.slope, points_3d, tilt)))
     img = sensor.triangulate(np.column_stack([fits.col0, rows]))[:, 1]
     if rough:
@@ -263,19 +291,17 @@ def fit_edges(
     for i in range(n - 1):  # corrected neighbours must not overlap
         if y_right[i] < y_left[i + 1]:
             y_right[i] = y_left[i + 1] = 0.5 * (y_right[i] + y_left[i + 1])
+    col0, slope, row0 = fits.col0.tolist(), fits.slope.tolist(), anchor_rows.tolist()
     lines = tuple(
-        (
-            (float(fits.col0[i]), float(fits.slope[i]), float(a_l[i, 1])),
-            (float(fits.col0[n + i]), float(fits.slope[n + i]), float(a_r[i, 1])),
-        )
-        for i in range(n)
+        ((col0[i], slope[i], row0[i]), (col0[n + i], slope[n + i], row0[n + i])) for i in range(n)
     )
+    at_l, at_r = _anchor_pair(fl, sensor, y_left, y_right)
     return Edges(
         y_left,
         y_right,
         lean,
-        anchors(sensor, faces, y_left),
-        anchors(sensor, faces, y_right),
+        at_l,
+        at_r,
         lines,
         fits.inliers[:n],
         fits.inliers[n:],
@@ -299,8 +325,9 @@ def _place(
 ) -> Edges:
     """The edges of faces whose lines and leans are known (``lines``)."""
     n = len(faces)
+    fl = face_lines(faces)
     y_l, y_r, x_l, x_r = _ends(points, faces)
-    d_l, d_r = x_l - depths(faces, y_l), x_r - depths(faces, y_r)
+    d_l, d_r = x_l - line_depths(fl, y_l), x_r - line_depths(fl, y_r)
     fix_l = np.full(n, np.nan) if fixed_left is None else np.asarray(fixed_left, np.float64)
     fix_r = np.full(n, np.nan) if fixed_right is None else np.asarray(fixed_right, np.float64)
     off_l, off_r, rad_l, rad_r = _offsets(points, faces, lines.lean, edge_radius_m, d_l, d_r, cache)
@@ -309,12 +336,13 @@ def _place(
     for i in range(n - 1):  # corrected neighbours must not overlap
         if y_right[i] < y_left[i + 1]:
             y_right[i] = y_left[i + 1] = 0.5 * (y_right[i] + y_left[i + 1])
+    at_l, at_r = _anchor_pair(fl, sensor, y_left, y_right)
     return Edges(
         y_left,
         y_right,
         lines.lean,
-        anchors(sensor, faces, y_left),
-        anchors(sensor, faces, y_right),
+        at_l,
+        at_r,
         lines.lines,
         lines.support_left,
         lines.support_right,

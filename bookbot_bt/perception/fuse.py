@@ -108,9 +108,9 @@ def resolve(points: FloatArray, faces: list[Face], seams: list[Seam]) -> tuple[l
         behind = points[k, 0] - max(left.depth_at(points[k, 1]), right.depth_at(points[k, 1]))
         if dent <= 0 or behind <= 0:
             continue
-        resid = points[left.start : left.stop, 0] - np.array(
-            [left.depth_at(v) for v in points[left.start : left.stop, 1]]
-        )
+        # the face's depth line at each of its points (Face.depth_at's operations)
+        line = left.x0_m + left.slope * (points[left.start : left.stop, 1] - left.y_mid_m)
+        resid = points[left.start : left.stop, 0] - line
         sigma = max(1.4826 * float(median(np.abs(resid - median(resid)))), 2e-5)
         conf = float(1.0 - math.exp(-behind / (4 * sigma)))
         fr[i] = fl[i + 1] = y_b

@@ -48,14 +48,18 @@ class Rounding:
     bent: NDArray[np.bool_]
 
 
-def fit_ends(points: FloatArray, faces: list[Face], lean: FloatArray) -> tuple[Any, ...]:
+def fit_ends(
+    points: FloatArray, faces: list[Face], lean: FloatArray, cos: FloatArray | None = None
+) -> tuple[Any, ...]:
     """The kernel's fit of both ends of every face (left ends first, then right ends;
     :func:`bookbot_bt.perception.kernels.rounding.rounding_kernel`): per end the errors
     and tangents per radius, whether it bends, its noise and spacing, the picked radius's
-    index and its tangent."""
+    index and its tangent. ``cos`` is the leans' stretch ``max(cos(lean), 0.3)`` when the
+    caller has it."""
     from bookbot_bt.perception.kernels.rounding import rounding_kernel
 
-    cos = np.maximum(np.cos(lean), 0.3)
+    if cos is None:
+        cos = np.maximum(np.cos(lean), 0.3)
     out: tuple[Any, ...] = rounding_kernel(
         np.ascontiguousarray(points, np.float64),
         np.array([f.start for f in faces], np.int64),
@@ -88,7 +92,7 @@ def fit_rounding(
         return empty, empty
     lean = np.asarray(lean, np.float64)
     cos = np.maximum(np.cos(lean), 0.3)
-    _, _, bent, _, spacing, best, tangent = fit_ends(points, faces, lean)
+    _, _, bent, _, spacing, best, tangent = fit_ends(points, faces, lean, cos)
     out = []
     for side in (slice(0, n), slice(n, 2 * n)):
         radius = RADII_M[best[side]]

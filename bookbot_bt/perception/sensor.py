@@ -247,9 +247,12 @@ class SensorModel:
     def rays(self, rect_pixels: Any) -> FloatArray:
         """Rays ``(1, -(col - cx)/fx, -(row - cy)/fy)`` of rectified pixels; (N, 3)."""
         uv = np.asarray(rect_pixels, dtype=np.float64).reshape(-1, 2)
-        return np.column_stack(
-            [np.ones(len(uv)), -(uv[:, 0] - self.cx) / self.fx, -(uv[:, 1] - self.cy) / self.fy]
-        )
+        k = self.camera_matrix
+        out: FloatArray = np.empty((len(uv), 3))
+        out[:, 0] = 1.0
+        np.divide(-(uv[:, 0] - k[0, 2]), k[0, 0], out=out[:, 1])
+        np.divide(-(uv[:, 1] - k[1, 2]), k[1, 1], out=out[:, 2])
+        return out
 
     def triangulate(self, rect_pixels: Any) -> FloatArray:
         """3-D points in C where the rays of rectified pixels meet the laser plane; (N, 3).
@@ -268,10 +271,12 @@ class SensorModel:
     def to_rectified(self, points: Any) -> FloatArray:
         """Rectified (col, row) of 3-D points in C (x > 0); (N, 2)."""
         p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        k = self.camera_matrix
+        out: FloatArray = np.empty((len(p), 2))
         with np.errstate(divide="ignore", invalid="ignore"):
-            col = self.cx - self.fx * p[:, 1] / p[:, 0]
-            row = self.cy - self.fy * p[:, 2] / p[:, 0]
-        return np.column_stack([col, row])
+            np.subtract(k[0, 2], k[0, 0] * p[:, 1] / p[:, 0], out=out[:, 0])
+            np.subtract(k[1, 2], k[1, 1] * p[:, 2] / p[:, 0], out=out[:, 1])
+        return out
 
     def project(self, points: Any) -> FloatArray:
         """Distorted (col, row) of 3-D points in C (x > 0), by OpenCV's lens model; (N, 2)."""

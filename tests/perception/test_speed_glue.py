@@ -1,0 +1,77 @@
+"""The pipeline's glue in its leaner forms (fewer numpy calls per face and per pass) gives
+the same values, bit for bit, as the forms it replaced (kept here as the references).
+
+Inputs are the stripe's points of rendered shelves of every variation factor (seeds no
+benchmark uses) and synthetic faces with outliers, too few points and flat runs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from numpy.typing import NDArray
+
+from bookbot_bt.perception import SensorModel
+from bookbot_bt.perception.boundaries import Face, fit_face, split_surfaces
+from bookbot_bt.perception.locate import analyse
+from tests.perception.speed_refs import varied_pairs
+
+FloatArray = NDArray[np.float64]
+
+
+@pytest.fixture(scope="module")
+def stripe_points(sensor: SensorModel) -> list[FloatArray]:
+    """The sorted stripe points of the rendered shelves."""
+    return [np.array(analyse(laser, sensor, plain).points) for laser, plain in varied_pairs(sensor)]
+
+
+# ------------------------------------------------------------------ the face's line
+def _ref_line(u: FloatArray, x: FloatArray) -> tuple[float, float]:
+    um, xm = float(u.mean()), float(x.mean())
+    du = u - um
+    suu = float(du @ du)
+    slope = float(du @ (x - xm)) / suu if suu > 0 else 0.0
+    return slope, xm - slope * um
+
+
+def _ref_fit_face(points: FloatArray, start: int, stop: int) -> Face:
+    y, x = points[start:stop, 1], points[start:stop, 0]
+    width = y[0] - y[-1]
+    trim = min(0.004, 0.25 * width)
+    inner = (y <= y[0] - trim) & (y >= y[-1] + trim)
+    if inner.sum() < 3:
+        inner = np.ones(len(y), bool)
+    yi, xi = y[inner], x[inner]
+    y_mid = 0.5 * (y[0] + y[-1])
+    if len(yi) >= 2 and np.ptp(yi) > 1e-6:
+        slope, x0 = _ref_line(yi - y_mid, xi)
+        resid = xi - (x0 + slope * (yi - y_mid))
+        keep = np.abs(resid) < max(3 * float(np.std(resid)), 2e-4)
+        if keep.sum() >= 3:
+            slope, x0 = _ref_line(yi[keep] - y_mid, xi[keep])
+    else:
+        slope, x0 = 0.0, float(np.median(xi))
+    return Face(start, stop, float(x0), float(slope), float(y_mid))
+
+
+def _synthetic_points(rng: np.random.Generator, n: int, outliers: int) -> FloatArray:
+    y = np.sort(rng.uniform(-0.05, 0.05, n))[::-1]
+    x = 0.25 + rng.uniform(-0.2, 0.2) * y + rng.normal(0, 5e-5, n)
+    x[rng.choice(n, size=min(outliers, n), replace=False)] += rng.normal(0, 2e-3, outliers)
+    return np.column_stack([x, y, np.zeros(n)])
+
+
+def test_fit_face_is_its_reference(stripe_points: list[FloatArray]) -> None:
+    rng = np.random.default_rng(31)
+    cases = []
+    for points in stripe_points:
+        cases += [(points, a, b) for a, b in split_surfaces(points) if b - a >= 1]
+        cases += [(points, a, min(a + 150, len(points))) for a in range(0, len(points), 37)]
+    for n, outliers in ((3, 0), (5, 1), (9, 2), (40, 4), (130, 9), (300, 20), (700, 31)):
+        points = _synthetic_points(rng, n, outliers)
+        cases.append((points, 0, n))
+    flat = np.column_stack([np.full(6, 0.3), np.full(6, 0.01), np.zeros(6)])
+    cases.append((flat, 0, 6))  # one y: the median's branch
+    assert len(cases) > 80
+    for points, a, b in cases:
+        assert fit_face(points, a, b) == _ref_fit_face(points, a, b), (a, b)
