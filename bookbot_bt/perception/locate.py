@@ -24,6 +24,7 @@ from bookbot_bt.perception.edges import (
     MIN_EDGE_ROWS,
     Edges,
     anchors,
+    face_lines,
     fit_edges,
     join_unsupported,
     paper_edges,
@@ -169,16 +170,16 @@ def ends_seen(
     at least MIN_BEYOND points off the face's depth line by a depth step."""
     seen_l = np.array([k != "gap" for k in ends.kind_left], bool)
     seen_r = np.array([k != "gap" for k in ends.kind_right], bool)
-    for i, face in enumerate(faces):
-        for side, past in ((0, cols < cols[face.start]), (1, cols > cols[face.stop - 1])):
-            if not past.any():
-                continue
-            off = np.abs(
-                points[past, 0] - (face.x0_m + face.slope * (points[past, 1] - face.y_mid_m))
-            )
-            if int((off >= DEPTH_STEP_M).sum()) >= MIN_BEYOND:
-                (seen_l if side == 0 else seen_r)[i] = True
-    return seen_l, seen_r
+    if not faces:
+        return seen_l, seen_r
+    # every face's depth line at every point at once (Face.depth_at's operations)
+    lines = face_lines(faces)
+    x, y = points[:, 0], points[:, 1]
+    off = np.abs(x - (lines[:, :1] + lines[:, 1:2] * (y - lines[:, 2:3]))) >= DEPTH_STEP_M
+    last = np.array([(f.start, f.stop - 1) for f in faces], np.intp)
+    beyond_l = np.count_nonzero(off & (cols < cols[last[:, :1]]), axis=1) >= MIN_BEYOND
+    beyond_r = np.count_nonzero(off & (cols > cols[last[:, 1:]]), axis=1) >= MIN_BEYOND
+    return seen_l | beyond_l, seen_r | beyond_r
 
 
 def row_slope(edges: Edges) -> float | None:
@@ -260,8 +261,13 @@ def analyse(
     row0 = max(int(face_rows.min()) - BAND_ROWS, 0)
     row1 = min(int(face_rows.max()) + max(BAND_ROWS, ROWS_DOWN + 2) + 1, sensor.height)
     band = sensor.undistort_rows(edge_frame, row0, row1)
-    grad: NDArray[np.float32] = np.zeros((sensor.height, sensor.width), np.float32)
-    grad[row0:row1] = cv2.Sobel(band, cv2.CV_32F, 1, 0, ksize=3)
+    grad: NDArray[np.float32] = np.empty((sensor.height, sensor.width), np.float32)
+    grad[:row0] = 0.0
+    grad[row1:] = 0.0
+    # the Sobel pass writes the band's rows in place (no copy of its result)
+    band_grad = grad[row0:row1]
+    if not np.may_share_memory(cv2.Sobel(band, cv2.CV_32F, 1, 0, dst=band_grad, ksize=3), grad):
+        band_grad[...] = cv2.Sobel(band, cv2.CV_32F, 1, 0, ksize=3)
     if method == "fit":
         cache = FitCache()  # this frame pair's edge-line and rounding fits, reused
         edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True, cache=cache)
@@ -301,7 +307,13 @@ def analyse(
     n = len(faces)
     y_left, y_right, lean = edges.y_left, edges.y_right, edges.lean
     a_l, a_r = edges.anchors_left, edges.anchors_right
-    faint_face = np.array([bool(faint_pts[f.start : f.stop].mean() > 0.5) for f in faces])
+    # a face is faint when most of its points are (the share as the points' mean takes it)
+    bounds = np.array([(f.start, f.stop) for f in faces], np.intp)
+    faint_count = np.concatenate([[0], np.cumsum(faint_pts, dtype=np.intp)])
+    faint_share = (faint_count[bounds[:, 1]] - faint_count[bounds[:, 0]]) / (
+        bounds[:, 1] - bounds[:, 0]
+    )
+    faint_face = faint_share > 0.5
     gap_l = np.array([k == "gap" for k in ends.kind_left])
     gap_r = np.array([k == "gap" for k in ends.kind_right])
     if method == "fit":

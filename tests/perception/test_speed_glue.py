@@ -12,8 +12,15 @@ import pytest
 from numpy.typing import NDArray
 
 from bookbot_bt.perception import SensorModel
-from bookbot_bt.perception.boundaries import Face, fit_face, split_surfaces
-from bookbot_bt.perception.locate import analyse
+from bookbot_bt.perception.boundaries import (
+    DEPTH_STEP_M,
+    Face,
+    fit_face,
+    spine_faces,
+    split_surfaces,
+)
+from bookbot_bt.perception.fuse import Ends
+from bookbot_bt.perception.locate import MIN_BEYOND, analyse, ends_seen
 from tests.perception.speed_refs import varied_pairs
 
 FloatArray = NDArray[np.float64]
@@ -75,3 +82,41 @@ def test_fit_face_is_its_reference(stripe_points: list[FloatArray]) -> None:
     assert len(cases) > 80
     for points, a, b in cases:
         assert fit_face(points, a, b) == _ref_fit_face(points, a, b), (a, b)
+
+
+# ------------------------------------------------------------------ the ends seen
+def _ref_ends_seen(
+    points: FloatArray, cols: FloatArray, faces: list[Face], ends: Ends
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    seen_l = np.array([k != "gap" for k in ends.kind_left], bool)
+    seen_r = np.array([k != "gap" for k in ends.kind_right], bool)
+    for i, face in enumerate(faces):
+        for side, past in ((0, cols < cols[face.start]), (1, cols > cols[face.stop - 1])):
+            if not past.any():
+                continue
+            off = np.abs(
+                points[past, 0] - (face.x0_m + face.slope * (points[past, 1] - face.y_mid_m))
+            )
+            if int((off >= DEPTH_STEP_M).sum()) >= MIN_BEYOND:
+                (seen_l if side == 0 else seen_r)[i] = True
+    return seen_l, seen_r
+
+
+def test_ends_seen_is_its_reference(stripe_points: list[FloatArray]) -> None:
+    rng = np.random.default_rng(32)
+    checked = 0
+    for points in stripe_points:
+        faces = spine_faces(points, split_surfaces(points))
+        cols = np.sort(rng.uniform(0, 511, len(points)))
+        n = len(faces)
+        kinds = [("gap", "seam", "groove")[k] for k in rng.integers(0, 3, 2 * n)]
+        nan = np.full(n, np.nan)
+        ends = Ends(nan, nan, tuple(kinds[:n]), tuple(kinds[n:]), np.ones(n), np.ones(n))
+        for subset in (faces, faces[::2], faces[1:2], []):
+            m = len(subset)
+            part = Ends(nan[:m], nan[:m], ends.kind_left[:m], ends.kind_right[:m], nan[:m], nan[:m])
+            got = ends_seen(points, cols, subset, part)
+            want = _ref_ends_seen(points, cols, subset, part)
+            assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
+            checked += m
+    assert checked > 10
