@@ -201,7 +201,8 @@ def combine_slopes(fits: EdgeFit, n: int, slopes: FloatArray | None = None) -> F
     (default: the image slopes), weighted by the lines' support."""
     both = fits.slope if slopes is None else slopes
     k_l, k_r = both[:n], both[n:]
-    w_l, w_r = fits.weight[:n], fits.weight[n:]
+    weight = fits.weight
+    w_l, w_r = weight[:n], weight[n:]
     agree = np.abs(np.arctan(k_l) - np.arctan(k_r)) < math.radians(3.0)
     mean = (w_l * k_l + w_r * k_r) / np.maximum(w_l + w_r, 1e-12)
     best = np.where(w_l >= w_r, k_l, k_r)

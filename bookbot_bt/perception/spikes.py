@@ -61,18 +61,19 @@ def in_front_spikes(cols: FloatArray, points: FloatArray) -> NDArray[np.bool_]:
     # runs: neighbouring columns at a close depth
     breaks = (np.abs(np.diff(x)) >= RUN_DEPTH_M) | (np.diff(cols) > MAX_COL_GAP + 1)
     starts = np.concatenate([[0], np.nonzero(breaks)[0] + 1])
-    stops = np.concatenate([starts[1:], [n]])
-    for k in range(1, len(starts) - 1):
-        a, b = int(starts[k]), int(stops[k])
-        if cols[a] - cols[a - 1] > FLANK_GAP_COLS or cols[b] - cols[b - 1] > FLANK_GAP_COLS:
-            continue  # the stripe is missing beside the run: no neighbour to compare
-        if abs(y[a] - y[b - 1]) >= MAX_WIDTH_M:
-            continue
-        left, right = x[a - 1], x[b]
-        if abs(left - right) > FLANKS_AGREE_M:
-            continue
-        if float(x[a:b].max()) <= min(left, right) - FRONT_M:
-            out[a:b] = True
+    if len(starts) < 3:
+        return out
+    # every inner run at once: a, b its first and one-past-last point
+    a, b = starts[1:-1], starts[2:]
+    highest = np.maximum.reduceat(x, starts)[1:-1]
+    left, right = x[a - 1], x[b]
+    spike = (cols[a] - cols[a - 1] <= FLANK_GAP_COLS) & (cols[b] - cols[b - 1] <= FLANK_GAP_COLS)
+    # (where the stripe is missing beside the run, no neighbour to compare)
+    spike &= np.abs(y[a] - y[b - 1]) < MAX_WIDTH_M
+    spike &= np.abs(left - right) <= FLANKS_AGREE_M
+    spike &= highest <= np.minimum(left, right) - FRONT_M
+    for k in np.nonzero(spike)[0]:
+        out[a[k] : b[k]] = True
     return out
 
 

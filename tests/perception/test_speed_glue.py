@@ -21,6 +21,15 @@ from bookbot_bt.perception.boundaries import (
 )
 from bookbot_bt.perception.fuse import Ends
 from bookbot_bt.perception.locate import MIN_BEYOND, analyse, ends_seen
+from bookbot_bt.perception.spikes import (
+    FLANK_GAP_COLS,
+    FLANKS_AGREE_M,
+    FRONT_M,
+    MAX_COL_GAP,
+    MAX_WIDTH_M,
+    RUN_DEPTH_M,
+    in_front_spikes,
+)
 from tests.perception.speed_refs import varied_pairs
 
 FloatArray = NDArray[np.float64]
@@ -120,3 +129,49 @@ def test_ends_seen_is_its_reference(stripe_points: list[FloatArray]) -> None:
             assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
             checked += m
     assert checked > 10
+
+
+# ------------------------------------------------------------------ a ghost's spikes
+def _ref_in_front_spikes(cols: FloatArray, points: FloatArray) -> NDArray[np.bool_]:
+    n = len(cols)
+    out = np.zeros(n, bool)
+    if n < 3:
+        return out
+    x, y = points[:, 0], points[:, 1]
+    breaks = (np.abs(np.diff(x)) >= RUN_DEPTH_M) | (np.diff(cols) > MAX_COL_GAP + 1)
+    starts = np.concatenate([[0], np.nonzero(breaks)[0] + 1])
+    stops = np.concatenate([starts[1:], [n]])
+    for k in range(1, len(starts) - 1):
+        a, b = int(starts[k]), int(stops[k])
+        if cols[a] - cols[a - 1] > FLANK_GAP_COLS or cols[b] - cols[b - 1] > FLANK_GAP_COLS:
+            continue
+        if abs(y[a] - y[b - 1]) >= MAX_WIDTH_M:
+            continue
+        left, right = x[a - 1], x[b]
+        if abs(left - right) > FLANKS_AGREE_M:
+            continue
+        if float(x[a:b].max()) <= min(left, right) - FRONT_M:
+            out[a:b] = True
+    return out
+
+
+def test_in_front_spikes_is_its_reference(sensor: SensorModel) -> None:
+    rng = np.random.default_rng(33)
+    cases = []
+    for laser, plain in varied_pairs(sensor):
+        r = analyse(laser, sensor, plain)
+        order = np.argsort(r.pixels[:, 0], kind="stable")
+        cases.append((r.pixels[order, 0], np.array(r.points)[order]))
+    for n in (0, 1, 2, 3, 5, 40, 400):
+        cols = np.sort(rng.choice(np.arange(600), size=n, replace=False)).astype(np.float64)
+        x = 0.25 + np.repeat(rng.uniform(-0.01, 0.01, 1 + n // 6), 6)[:n]
+        spikes = rng.random(n) < 0.1
+        x[spikes] -= rng.uniform(0.004, 0.02, int(spikes.sum()))  # ghosts in front
+        y = -cols * 4e-4 + rng.normal(0, 2e-4, n)
+        cases.append((cols, np.column_stack([x, y, np.zeros(n)])))
+    marked = 0
+    for cols, points in cases:
+        got = in_front_spikes(cols, points)
+        assert np.array_equal(got, _ref_in_front_spikes(cols, points))
+        marked += int(got.sum())
+    assert marked > 0
