@@ -38,55 +38,61 @@ class FitCache:
         self, grad: NDArray[np.float32], cols: FloatArray, rows: FloatArray, signs: FloatArray
     ) -> EdgeFit:
         """:func:`fit_edge_slopes` of the edges, fitting only those not seen before."""
-        keys = [(float(c), float(r), float(s)) for c, r, s in zip(cols, rows, signs, strict=True)]
+        c, r, s = (np.asarray(a).tolist() for a in (cols, rows, signs))
+        keys = list(zip(c, r, s, strict=True))
         todo = [i for i, key in enumerate(keys) if key not in self.lines]
         if todo:
             idx = np.array(todo)
             fit = fit_edge_slopes(grad, cols[idx], rows[idx], signs[idx])
-            for j, i in enumerate(todo):
-                self.lines[keys[i]] = (
-                    float(fit.slope[j]),
-                    float(fit.col0[j]),
-                    int(fit.inliers[j]),
-                    float(fit.rms_px[j]),
-                )
+            fitted = zip(
+                fit.slope.tolist(),
+                fit.col0.tolist(),
+                fit.inliers.tolist(),
+                fit.rms_px.tolist(),
+                strict=True,
+            )
+            for i, values in zip(todo, fitted, strict=True):
+                self.lines[keys[i]] = values
         got = [self.lines[key] for key in keys]
+        if not got:
+            z = np.zeros(0)
+            return EdgeFit(z, z.copy(), np.zeros(0, np.int64), z.copy())
+        slope, col0, inliers, rms = (list(column) for column in zip(*got, strict=True))
         return EdgeFit(
-            np.array([g[0] for g in got], np.float64),
-            np.array([g[1] for g in got], np.float64),
-            np.array([g[2] for g in got], np.int64),
-            np.array([g[3] for g in got], np.float64),
+            np.array(slope, np.float64),
+            np.array(col0, np.float64),
+            np.array(inliers, np.int64),
+            np.array(rms, np.float64),
         )
 
     def rounding(
         self, points: FloatArray, faces: list[Face], lean: FloatArray
     ) -> tuple[Rounding, Rounding]:
         """:func:`fit_rounding` of the faces, fitting only faces (and leans) not seen."""
-        keys = [(face, float(a)) for face, a in zip(faces, lean, strict=True)]
+        keys = list(zip(faces, np.asarray(lean, np.float64).tolist(), strict=True))
         todo = [i for i, key in enumerate(keys) if key not in self.roundings]
         if todo:
             left, right = fit_rounding(
                 points, [faces[i] for i in todo], np.asarray(lean, np.float64)[todo]
             )
-            for j, i in enumerate(todo):
-                self.roundings[keys[i]] = (
-                    float(left.radius_m[j]),
-                    float(left.offset_m[j]),
-                    bool(left.bent[j]),
-                    float(right.radius_m[j]),
-                    float(right.offset_m[j]),
-                    bool(right.bent[j]),
-                )
+            fitted = zip(
+                left.radius_m.tolist(),
+                left.offset_m.tolist(),
+                left.bent.tolist(),
+                right.radius_m.tolist(),
+                right.offset_m.tolist(),
+                right.bent.tolist(),
+                strict=True,
+            )
+            for i, values in zip(todo, fitted, strict=True):
+                self.roundings[keys[i]] = values
         got = [self.roundings[key] for key in keys]
+        if not got:
+            z = np.zeros(0)
+            empty = Rounding(z, z.copy(), np.zeros(0, bool))
+            return empty, empty
+        r_l, o_l, b_l, r_r, o_r, b_r = (list(column) for column in zip(*got, strict=True))
         return (
-            Rounding(
-                np.array([g[0] for g in got], np.float64),
-                np.array([g[1] for g in got], np.float64),
-                np.array([g[2] for g in got], bool),
-            ),
-            Rounding(
-                np.array([g[3] for g in got], np.float64),
-                np.array([g[4] for g in got], np.float64),
-                np.array([g[5] for g in got], bool),
-            ),
+            Rounding(np.array(r_l, np.float64), np.array(o_l, np.float64), np.array(b_l, bool)),
+            Rounding(np.array(r_r, np.float64), np.array(o_r, np.float64), np.array(b_r, bool)),
         )
