@@ -124,6 +124,15 @@ def anchors(sensor: SensorModel, faces: list[Face], y_edge: FloatArray) -> Float
     return sensor.to_rectified(edge_points(faces, sensor, y_edge))
 
 
+def anchor_pair(
+    sensor: SensorModel, faces: list[Face], y_left: FloatArray, y_right: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`anchors` of the faces' left and right edges (one pass for both)."""
+    if len(faces) != len(y_left) or len(faces) != len(y_right):
+        raise ValueError(f"{len(faces)} faces but {len(y_left)} and {len(y_right)} values of y")
+    return _anchor_pair(face_lines(faces), sensor, y_left, y_right)
+
+
 def _anchor_pair(
     lines: FloatArray, sensor: SensorModel, y_left: FloatArray, y_right: FloatArray
 ) -> tuple[FloatArray, FloatArray]:

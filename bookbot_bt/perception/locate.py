@@ -23,7 +23,7 @@ from bookbot_bt.perception.boundaries import DEPTH_STEP_M, Face, spine_faces, sp
 from bookbot_bt.perception.edges import (
     MIN_EDGE_ROWS,
     Edges,
-    anchors,
+    anchor_pair,
     face_lines,
     fit_edges,
     join_unsupported,
@@ -323,13 +323,14 @@ def analyse(
         y_left, y_right = faint_edges(
             edges, faint_face & gap_l, faint_face & gap_r, y_left, y_right
         )
-    a_l, a_r = anchors(sensor, faces, y_left), anchors(sensor, faces, y_right)
+    a_l, a_r = anchor_pair(sensor, faces, y_left, y_right)
     # cut by the border: the stripe reaches it, or an edge lies within BORDER_PX of it
     # (the stripe often fades in the frame's corners: within STRIPE_BORDER_PX of the
     # border, more of the book may lie beyond its end)
     starts = np.array([f.start for f in faces])
     stops = np.array([f.stop for f in faces]) - 1
-    edge_cols = sensor.distort_pixels(np.vstack([a_l, a_r]))[:, 0]
+    edge_px = sensor.distort_pixels(np.vstack([a_l, a_r]))  # distorted (col, row), (2n, 2)
+    edge_cols = edge_px[:, 0]
     stripe_ends = np.concatenate([stripe_cols[starts], stripe_cols[stops]])
     faded = (stripe_ends < STRIPE_BORDER_PX) | (stripe_ends > sensor.width - 1 - STRIPE_BORDER_PX)
     # a stripe end that the stripe is seen past (on another surface) is the face's end,
@@ -340,7 +341,6 @@ def analyse(
         # or the stripe ends abruptly and the laser-off frame shows the book's edge there
         # (a stripe fading in the corner does neither; edge_step needs the columns beyond
         # the edge in the frame)
-        edge_px = sensor.distort_pixels(np.vstack([a_l, a_r]))
         for k in map(int, np.nonzero(faded[: 2 * n] & inside)[0]):
             i, left = k % n, k < n
             face = faces[i]
