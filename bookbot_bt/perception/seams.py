@@ -137,7 +137,9 @@ def samples(
     of a frame go through one call (one remap)."""
     from bookbot_bt.perception.kernels.seams import maps_kernel
 
-    slopes = np.broadcast_to(np.asarray(slope, np.float64), cols.shape)
+    slopes = np.asarray(slope, np.float64)
+    if slopes.shape != cols.shape:
+        slopes = np.broadcast_to(slopes, cols.shape)
     mapx, mapy = maps_kernel(
         np.ascontiguousarray(cols, np.float64),
         np.ascontiguousarray(rows, np.float64),
@@ -197,6 +199,28 @@ class FaceEvidence:
     broken: NDArray[np.bool_]
 
 
+_Prepared = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+
+
+def _prepare(points: FloatArray, pixels: FloatArray, face: Face, fx: float) -> _Prepared | None:
+    """A face's stripe columns, rows and y in column order, and the columns sampled
+    across it (None when the face is too narrow to hold a seam)."""
+    pc = pixels[face.start : face.stop, 0]
+    pr = pixels[face.start : face.stop, 1]
+    py = points[face.start : face.stop, 1]
+    if len(pc) < 8:
+        return None
+    order = np.argsort(pc)
+    pc, pr, py = pc[order], pr[order], py[order]
+    depth = float(median(points[face.start : face.stop, 0]))
+    margin_px = MIN_SPACING_M * fx / depth
+    c0, c1 = pc[0] + margin_px, pc[-1] - margin_px
+    if c1 - c0 < 1:
+        return None
+    cols = np.arange(math.floor(c0) - WIDTH_PX, math.ceil(c1) + WIDTH_PX + 1, dtype=np.float64)
+    return pc, pr, py, cols
+
+
 def face_evidence(
     rect: NDArray[np.float32],
     row0: int,
@@ -206,30 +230,25 @@ def face_evidence(
     slopes: FloatArray,
     fx: float,
     only: NDArray[np.bool_] | None = None,
+    prepared: dict[int, _Prepared | None] | None = None,
 ) -> list[FaceEvidence]:
     """The seam evidence inside every face (see :func:`find_seams`), or only inside the
-    faces marked in ``only``."""
+    faces marked in ``only``. ``prepared`` keeps each face's columns sampled (they do not
+    depend on the slope) for a second call on the same faces."""
     out: list[FaceEvidence] = []
     todo: list[tuple[int, FloatArray, FloatArray, FloatArray, FloatArray]] = []
+    prepared = {} if prepared is None else prepared
     for i, face in enumerate(faces):
         if only is not None and not only[i]:
             continue
-        pc = pixels[face.start : face.stop, 0]
-        pr = pixels[face.start : face.stop, 1]
-        py = points[face.start : face.stop, 1]
-        if len(pc) < 8:
-            continue
-        order = np.argsort(pc)
-        pc, pr, py = pc[order], pr[order], py[order]
-        depth = float(median(points[face.start : face.stop, 0]))
-        margin_px = MIN_SPACING_M * fx / depth
-        c0, c1 = pc[0] + margin_px, pc[-1] - margin_px
-        if c1 - c0 < 1:
-            continue
-        cols = np.arange(math.floor(c0) - WIDTH_PX, math.ceil(c1) + WIDTH_PX + 1, dtype=np.float64)
-        todo.append((i, pc, pr, py, cols))
+        if i not in prepared:
+            prepared[i] = _prepare(points, pixels, face, fx)
+        ready = prepared[i]
+        if ready is not None:
+            todo.append((i, *ready))
     if not todo:
         return out
+
     # every face's lines in one remap, their evidence in one compiled pass
     from bookbot_bt.perception.kernels.seams import evidence_kernel
 
@@ -347,13 +366,16 @@ def find_seams(
     slope smears across the stretches. Per column, the slope with the larger evidence
     counts."""
     out: list[Seam] = []
-    evidences = face_evidence(rect, row0, points, pixels, faces, slopes, fx)
+    prepared: dict[int, _Prepared | None] = {}
+    evidences = face_evidence(rect, row0, points, pixels, faces, slopes, fx, prepared=prepared)
     alt: dict[int, FaceEvidence] = {}
     if row_slope is not None and len(faces):
         differ = np.abs(np.asarray(slopes, np.float64) - row_slope) > ROW_SLOPE_DIFF
         if differ.any():
             alt_slopes = np.where(differ, row_slope, slopes)
-            for ev in face_evidence(rect, row0, points, pixels, faces, alt_slopes, fx, differ):
+            for ev in face_evidence(
+                rect, row0, points, pixels, faces, alt_slopes, fx, differ, prepared
+            ):
                 alt[ev.face] = ev
     for ev in evidences:
         face = faces[ev.face]
