@@ -399,25 +399,29 @@ def analyse(
         np.column_stack([x_mids, y_mids, plane_z(sensor, x_mids, y_mids)])
     )[:, 1]
     books = []
-    for i in map(int, np.nonzero(keep)[0]):
-        x_mid = float(x_mids[i])
+    # the per-book values as Python floats once (no numpy scalar per field and book)
+    yl, yr, ln, xm, rw = (v.tolist() for v in (y_left, y_right, lean, x_mids, mid_rows))
+    cl, cr, kl, kr = a_l[:, 0].tolist(), a_r[:, 0].tolist(), conf_l.tolist(), conf_r.tolist()
+    rl, rr = edges.radius_left.tolist(), edges.radius_right.tolist()
+    border_l, border_r = cut_l.tolist(), cut_r.tolist()
+    for i in np.nonzero(keep)[0].tolist():
         books.append(
             BookPose(
-                y_left=float(y_left[i]),
-                y_right=float(y_right[i]),
-                spine_x=float(x_mid),
-                lean=float(lean[i]),
-                thickness=float((y_left[i] - y_right[i]) * math.cos(float(lean[i]))),
-                partial=bool(cut_l[i] or cut_r[i]),
-                col_left=float(a_l[i, 0]),
-                col_right=float(a_r[i, 0]),
-                row=float(mid_rows[i]),
-                kind_left="border" if cut_l[i] else ends.kind_left[i],
-                kind_right="border" if cut_r[i] else ends.kind_right[i],
-                confidence_left=float(conf_l[i]),
-                confidence_right=float(conf_r[i]),
-                radius_left_m=float(edges.radius_left[i]),
-                radius_right_m=float(edges.radius_right[i]),
+                y_left=yl[i],
+                y_right=yr[i],
+                spine_x=xm[i],
+                lean=ln[i],
+                thickness=(yl[i] - yr[i]) * math.cos(ln[i]),
+                partial=border_l[i] or border_r[i],
+                col_left=cl[i],
+                col_right=cr[i],
+                row=rw[i],
+                kind_left="border" if border_l[i] else ends.kind_left[i],
+                kind_right="border" if border_r[i] else ends.kind_right[i],
+                confidence_left=kl[i],
+                confidence_right=kr[i],
+                radius_left_m=rl[i],
+                radius_right_m=rr[i],
                 stripe=flags[i],
             )
         )
