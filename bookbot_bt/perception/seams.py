@@ -393,14 +393,16 @@ def find_seams(
             zmed = np.where(better, zmed2, zmed)
             scores.append(score2)
             source[better] = 1
-        centre, y_c = ev.centre, ev.y
+        centre = ev.centre
+        # the candidates strongest first, as Python floats (the same differences)
+        strength, y_c = evidence.tolist(), ev.y.tolist()
         chosen: list[int] = []
-        for k in np.argsort(-evidence):
-            if evidence[k] <= 0:
+        for k in np.argsort(-evidence).tolist():
+            if strength[k] <= 0:
                 break
             if any(abs(y_c[k] - y_c[j]) < MIN_SPACING_M for j in chosen):
                 continue
-            chosen.append(int(k))
+            chosen.append(k)
         for k in sorted(chosen, key=lambda j: centre[j]):
             col = float(centre[k])
             if 0 < k < len(centre) - 1:  # sub-pixel: the response's parabola vertex
