@@ -23,7 +23,8 @@ from bookbot_bt.perception.boundaries import DEPTH_STEP_M, Face, spine_faces, sp
 from bookbot_bt.perception.edges import (
     MIN_EDGE_ROWS,
     Edges,
-    anchors,
+    anchor_pair,
+    face_lines,
     fit_edges,
     join_unsupported,
     paper_edges,
@@ -169,16 +170,16 @@ def ends_seen(
     at least MIN_BEYOND points off the face's depth line by a depth step."""
     seen_l = np.array([k != "gap" for k in ends.kind_left], bool)
     seen_r = np.array([k != "gap" for k in ends.kind_right], bool)
-    for i, face in enumerate(faces):
-        for side, past in ((0, cols < cols[face.start]), (1, cols > cols[face.stop - 1])):
-            if not past.any():
-                continue
-            off = np.abs(
-                points[past, 0] - (face.x0_m + face.slope * (points[past, 1] - face.y_mid_m))
-            )
-            if int((off >= DEPTH_STEP_M).sum()) >= MIN_BEYOND:
-                (seen_l if side == 0 else seen_r)[i] = True
-    return seen_l, seen_r
+    if not faces:
+        return seen_l, seen_r
+    # every face's depth line at every point at once (Face.depth_at's operations)
+    lines = face_lines(faces)
+    x, y = points[:, 0], points[:, 1]
+    off = np.abs(x - (lines[:, :1] + lines[:, 1:2] * (y - lines[:, 2:3]))) >= DEPTH_STEP_M
+    last = np.array([(f.start, f.stop - 1) for f in faces], np.intp)
+    beyond_l = np.count_nonzero(off & (cols < cols[last[:, :1]]), axis=1) >= MIN_BEYOND
+    beyond_r = np.count_nonzero(off & (cols > cols[last[:, 1:]]), axis=1) >= MIN_BEYOND
+    return seen_l | beyond_l, seen_r | beyond_r
 
 
 def row_slope(edges: Edges) -> float | None:
@@ -260,8 +261,13 @@ def analyse(
     row0 = max(int(face_rows.min()) - BAND_ROWS, 0)
     row1 = min(int(face_rows.max()) + max(BAND_ROWS, ROWS_DOWN + 2) + 1, sensor.height)
     band = sensor.undistort_rows(edge_frame, row0, row1)
-    grad: NDArray[np.float32] = np.zeros((sensor.height, sensor.width), np.float32)
-    grad[row0:row1] = cv2.Sobel(band, cv2.CV_32F, 1, 0, ksize=3)
+    grad: NDArray[np.float32] = np.empty((sensor.height, sensor.width), np.float32)
+    grad[:row0] = 0.0
+    grad[row1:] = 0.0
+    # the Sobel pass writes the band's rows in place (no copy of its result)
+    band_grad = grad[row0:row1]
+    if not np.may_share_memory(cv2.Sobel(band, cv2.CV_32F, 1, 0, dst=band_grad, ksize=3), grad):
+        band_grad[...] = cv2.Sobel(band, cv2.CV_32F, 1, 0, ksize=3)
     if method == "fit":
         cache = FitCache()  # this frame pair's edge-line and rounding fits, reused
         edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True, cache=cache)
@@ -301,7 +307,13 @@ def analyse(
     n = len(faces)
     y_left, y_right, lean = edges.y_left, edges.y_right, edges.lean
     a_l, a_r = edges.anchors_left, edges.anchors_right
-    faint_face = np.array([bool(faint_pts[f.start : f.stop].mean() > 0.5) for f in faces])
+    # a face is faint when most of its points are (the share as the points' mean takes it)
+    bounds = np.array([(f.start, f.stop) for f in faces], np.intp)
+    faint_count = np.concatenate([[0], np.cumsum(faint_pts, dtype=np.intp)])
+    faint_share = (faint_count[bounds[:, 1]] - faint_count[bounds[:, 0]]) / (
+        bounds[:, 1] - bounds[:, 0]
+    )
+    faint_face = faint_share > 0.5
     gap_l = np.array([k == "gap" for k in ends.kind_left])
     gap_r = np.array([k == "gap" for k in ends.kind_right])
     if method == "fit":
@@ -311,13 +323,14 @@ def analyse(
         y_left, y_right = faint_edges(
             edges, faint_face & gap_l, faint_face & gap_r, y_left, y_right
         )
-    a_l, a_r = anchors(sensor, faces, y_left), anchors(sensor, faces, y_right)
+    a_l, a_r = anchor_pair(sensor, faces, y_left, y_right)
     # cut by the border: the stripe reaches it, or an edge lies within BORDER_PX of it
     # (the stripe often fades in the frame's corners: within STRIPE_BORDER_PX of the
     # border, more of the book may lie beyond its end)
     starts = np.array([f.start for f in faces])
     stops = np.array([f.stop for f in faces]) - 1
-    edge_cols = sensor.distort_pixels(np.vstack([a_l, a_r]))[:, 0]
+    edge_px = sensor.distort_pixels(np.vstack([a_l, a_r]))  # distorted (col, row), (2n, 2)
+    edge_cols = edge_px[:, 0]
     stripe_ends = np.concatenate([stripe_cols[starts], stripe_cols[stops]])
     faded = (stripe_ends < STRIPE_BORDER_PX) | (stripe_ends > sensor.width - 1 - STRIPE_BORDER_PX)
     # a stripe end that the stripe is seen past (on another surface) is the face's end,
@@ -328,7 +341,6 @@ def analyse(
         # or the stripe ends abruptly and the laser-off frame shows the book's edge there
         # (a stripe fading in the corner does neither; edge_step needs the columns beyond
         # the edge in the frame)
-        edge_px = sensor.distort_pixels(np.vstack([a_l, a_r]))
         for k in map(int, np.nonzero(faded[: 2 * n] & inside)[0]):
             i, left = k % n, k < n
             face = faces[i]
@@ -387,25 +399,29 @@ def analyse(
         np.column_stack([x_mids, y_mids, plane_z(sensor, x_mids, y_mids)])
     )[:, 1]
     books = []
-    for i in map(int, np.nonzero(keep)[0]):
-        x_mid = float(x_mids[i])
+    # the per-book values as Python floats once (no numpy scalar per field and book)
+    yl, yr, ln, xm, rw = (v.tolist() for v in (y_left, y_right, lean, x_mids, mid_rows))
+    cl, cr, kl, kr = a_l[:, 0].tolist(), a_r[:, 0].tolist(), conf_l.tolist(), conf_r.tolist()
+    rl, rr = edges.radius_left.tolist(), edges.radius_right.tolist()
+    border_l, border_r = cut_l.tolist(), cut_r.tolist()
+    for i in np.nonzero(keep)[0].tolist():
         books.append(
             BookPose(
-                y_left=float(y_left[i]),
-                y_right=float(y_right[i]),
-                spine_x=float(x_mid),
-                lean=float(lean[i]),
-                thickness=float((y_left[i] - y_right[i]) * math.cos(float(lean[i]))),
-                partial=bool(cut_l[i] or cut_r[i]),
-                col_left=float(a_l[i, 0]),
-                col_right=float(a_r[i, 0]),
-                row=float(mid_rows[i]),
-                kind_left="border" if cut_l[i] else ends.kind_left[i],
-                kind_right="border" if cut_r[i] else ends.kind_right[i],
-                confidence_left=float(conf_l[i]),
-                confidence_right=float(conf_r[i]),
-                radius_left_m=float(edges.radius_left[i]),
-                radius_right_m=float(edges.radius_right[i]),
+                y_left=yl[i],
+                y_right=yr[i],
+                spine_x=xm[i],
+                lean=ln[i],
+                thickness=(yl[i] - yr[i]) * math.cos(ln[i]),
+                partial=border_l[i] or border_r[i],
+                col_left=cl[i],
+                col_right=cr[i],
+                row=rw[i],
+                kind_left="border" if border_l[i] else ends.kind_left[i],
+                kind_right="border" if border_r[i] else ends.kind_right[i],
+                confidence_left=kl[i],
+                confidence_right=kr[i],
+                radius_left_m=rl[i],
+                radius_right_m=rr[i],
                 stripe=flags[i],
             )
         )
