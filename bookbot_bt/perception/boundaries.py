@@ -32,6 +32,11 @@ MERGE_GAP_M = 0.012
 MERGE_DEPTH_M = 0.0006
 MERGE_BEND_M = 0.00035
 CORNER_FLAT_SLOPE = 0.4
+#: Faces narrower than ``min_width_m`` but at least ``narrow_m`` wide are spine faces
+#: where they stand apart: no neighbouring face within TOUCH_GAP_M whose facing end point
+#: lies within TOUCH_DEPTH_M in depth with no groove between (:func:`stands_apart`).
+TOUCH_GAP_M = 0.0025
+TOUCH_DEPTH_M = 0.0015
 #: Steps, grooves and corners must also stand NOISE_SIGMAS out of the points' depth noise,
 #: measured over NOISE_POINTS neighbours.
 NOISE_SIGMAS = 4.0
@@ -157,15 +162,23 @@ def spine_faces(
     max_slope: float = 0.6,
     max_behind_m: float = 0.04,
     merge: bool = True,
+    narrow_m: float | None = None,
 ) -> list[Face]:
     """The surfaces that are spine faces, left to right; ``merge`` joins the two pieces of
-    a spine whose stripe a dark title broke (the paper's rules alone do not)."""
+    a spine whose stripe a dark title broke (the paper's rules alone do not).
+
+    ``narrow_m`` (m) also admits faces down to that width that stand apart from their
+    neighbours (:func:`stands_apart`): a thin book's rounded edges turn the stripe away
+    and leave as little as 3 mm of it on a 6 mm book, set off by a gap, a groove or a depth
+    step; a piece of a wider spine, cut off where its stripe bends or drops a point, runs
+    on into the rest and stays out."""
+    least = min_width_m if narrow_m is None else min(narrow_m, min_width_m)
     faces = []
     for start, stop in surfaces:
         if stop - start < 4:
             continue
         width = points[start, 1] - points[stop - 1, 1]
-        if width < min_width_m:
+        if width < least:
             continue
         face = fit_face(points, start, stop)
         if abs(face.slope) > max_slope:
@@ -175,7 +188,34 @@ def spine_faces(
         return []
     front = min(face.x0_m for face in faces)
     kept = [face for face in faces if face.x0_m <= front + max_behind_m]
+    if least < min_width_m:
+        kept = [
+            face
+            for i, face in enumerate(kept)
+            if points[face.start, 1] - points[face.stop - 1, 1] >= min_width_m
+            or stands_apart(points, kept, i)
+        ]
     return merge_breaks(points, kept) if merge else kept
+
+
+def touching(points: FloatArray, left: Face, right: Face) -> bool:
+    """Whether two neighbouring faces' facing ends run on into each other: less than
+    TOUCH_GAP_M apart in y, their end points within TOUCH_DEPTH_M in depth, and no groove
+    between them (no point GROOVE_DEPTH_M behind both faces' depth lines)."""
+    a, b = points[left.stop - 1], points[right.start]
+    if a[1] - b[1] >= TOUCH_GAP_M or abs(a[0] - b[0]) >= TOUCH_DEPTH_M:
+        return False
+    return not any(
+        x > max(left.depth_at(y), right.depth_at(y)) + GROOVE_DEPTH_M
+        for x, y in points[left.stop : right.start, :2]
+    )
+
+
+def stands_apart(points: FloatArray, faces: list[Face], i: int) -> bool:
+    """Whether face ``i`` touches neither neighbour (:func:`touching`)."""
+    left = i > 0 and touching(points, faces[i - 1], faces[i])
+    right = i + 1 < len(faces) and touching(points, faces[i], faces[i + 1])
+    return not (left or right)
 
 
 def merge_breaks(points: FloatArray, faces: list[Face]) -> list[Face]:

@@ -61,6 +61,9 @@ MIN_BEYOND = 3
 #: the two lie within SHARP_AGREE_M.
 SHARP_SHARE = 0.5
 SHARP_AGREE_M = 0.001
+#: Method "fit" takes spine faces down to this width (m) where they stand apart from
+#: their neighbours (a thin book's rounded edges leave 3 to 5 mm of its stripe).
+NARROW_FACE_M = 0.003
 #: Supported edge lines needed to take the row's slope from them.
 ROW_EDGES = 1
 
@@ -250,7 +253,9 @@ def analyse(
     contrast_pts = stripe.contrast[ok][order] if len(stripe.contrast) else np.zeros(len(points))
     pixels.setflags(write=False)
     points.setflags(write=False)
-    faces = spine_faces(points, split_surfaces(points), merge=method == "fit")
+    fit = method == "fit"
+    narrow = NARROW_FACE_M if fit else None
+    faces = spine_faces(points, split_surfaces(points), merge=fit, narrow_m=narrow)
     empty = Perception((), stripe, pixels, points, tuple(faces))
     if not faces:
         return empty

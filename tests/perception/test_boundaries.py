@@ -128,3 +128,30 @@ def test_each_groove_is_cut_at_its_own_deepest_point() -> None:
     deepest = [int(np.argmin(np.abs(y - c))) for c in (0.0301, 0.0102)]
     assert faces[0][1] == deepest[0] and faces[1][0] == deepest[0] + 1
     assert faces[1][1] == deepest[1] and faces[2][0] == deepest[1] + 1
+
+
+def test_a_thin_books_narrow_stripe_set_apart_is_a_spine_face() -> None:
+    """A 6 mm book whose rounded edges leave 4 mm of stripe, between a gap and a groove:
+    a face of its own with ``narrow_m`` (the paper's 5 mm drops it)."""
+    left = _face(0.05, 0.02, 0.25)
+    thin = _face(0.0075, 0.0037, 0.25)
+    groove = np.array([[0.2512, 0.0033, 0.0], [0.2522, 0.0028, 0.0], [0.2512, 0.0023, 0.0]])
+    right = _face(0.0018, -0.03, 0.25)
+    pts = _points(left, thin, groove, right)
+    assert len(spine_faces(pts, split_surfaces(pts))) == 2
+    faces = spine_faces(pts, split_surfaces(pts), narrow_m=0.003)
+    assert len(faces) == 3
+    assert abs(pts[faces[1].start, 1] - 0.0075) < 1e-9
+    assert 0.0035 < pts[faces[1].start, 1] - pts[faces[1].stop - 1, 1] < 0.005
+
+
+def test_a_narrow_piece_running_on_into_a_face_is_no_spine() -> None:
+    """3 mm of stripe cut off a wide spine by a few lost points (2.2 mm, one depth, no
+    groove) is a piece of it, not a thin book, however narrow faces are admitted."""
+    wide = _face(0.05, 0.019, 0.25)
+    piece = _face(wide[-1, 1] - 0.0022, 0.013, 0.2503)
+    other = _face(0.004, -0.03, 0.25)
+    pts = _points(wide, piece, other)
+    faces = spine_faces(pts, split_surfaces(pts), narrow_m=0.003)
+    assert len(faces) == 2
+    assert all(pts[f.start, 1] - pts[f.stop - 1, 1] > 0.02 for f in faces)
