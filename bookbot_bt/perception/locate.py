@@ -10,6 +10,7 @@ rotated-rectangle inclination as a baseline.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -64,6 +65,9 @@ SHARP_AGREE_M = 0.001
 #: Method "fit" takes spine faces down to this width (m) where they stand apart from
 #: their neighbours (a thin book's rounded edges leave 3 to 5 mm of its stripe).
 NARROW_FACE_M = 0.003
+#: Columns searched for seams beyond each side of the rectified frame (px): barrel
+#: distortion pulls up to about 20 of the frame's border columns outside it.
+SEAM_PAD_PX = 24
 #: Supported edge lines needed to take the row's slope from them.
 ROW_EDGES = 1
 
@@ -276,17 +280,24 @@ def analyse(
             edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True, cache=cache)
         seam_band = band.astype(np.float32)
         seam_band[~sensor.rectified_valid()[row0:row1]] = np.nan
+        # the border columns that barrel distortion pulls outside the rectified frame:
+        # a seam ending a book a few pixels inside the border lies there
+        left_strip, right_strip = sensor.undistort_border_columns(
+            edge_frame, row0, row1, SEAM_PAD_PX
+        )
+        seam_band = np.hstack([left_strip, seam_band, right_strip])
         seams = find_seams(
             seam_band,
             row0,
             points,
-            pixels,
+            pixels + np.array([SEAM_PAD_PX, 0.0]),
             faces,
             edges.slope,
             sensor.fx,
             row_slope(edges),
             (edges.radius_left, edges.radius_right),
         )
+        seams = [dataclasses.replace(seam, col=seam.col - SEAM_PAD_PX) for seam in seams]
         before = len(faces)
         faces, ends = resolve(points, faces, seams)
         edges = fit_edges(

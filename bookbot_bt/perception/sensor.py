@@ -187,6 +187,43 @@ class SensorModel:
         )
         return out
 
+    def undistort_border_columns(
+        self, image: NDArray[Any], row0: int, row1: int, pad_px: int
+    ) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+        """Rows ``row0:row1`` of the rectified image's ``pad_px`` columns left of column 0
+        and right of the last column (float32, NaN where they fall outside the distorted
+        frame, at least one pixel in): barrel distortion pulls the frame's border columns
+        outside the rectified image of the frame's size, and these strips hold them."""
+        pad = int(pad_px)
+
+        def build() -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+            K = np.array(self.camera_matrix, np.float64)
+            K[0, 2] += pad
+            size = (self.width + 2 * pad, self.height)
+            mx, my = cv2.initUndistortRectifyMap(
+                np.asarray(self.camera_matrix),
+                np.asarray(self.dist_coeffs),
+                None,
+                K,
+                size,
+                cv2.CV_32FC1,
+            )
+            cols = np.r_[0:pad, self.width + pad : self.width + 2 * pad]
+            out_x = np.ascontiguousarray(mx[:, cols], np.float32)
+            out_y = np.ascontiguousarray(my[:, cols], np.float32)
+            return out_x, out_y
+
+        mx, my = self.cached(f"border_columns_{pad}", build)
+        row0, row1 = max(int(row0), 0), min(int(row1), self.height)
+        if row1 <= row0 or pad <= 0:
+            empty = np.zeros((max(row1 - row0, 0), max(pad, 0)), np.float32)
+            return empty, empty.copy()
+        bx, by = mx[row0:row1], my[row0:row1]
+        strips = cv2.remap(image, bx, by, cv2.INTER_LINEAR).astype(np.float32)
+        inside = (bx >= 1) & (bx <= self.width - 2) & (by >= 1) & (by <= self.height - 2)
+        strips[~inside] = np.nan
+        return strips[:, :pad], strips[:, pad:]
+
     def rectified_valid(self) -> NDArray[np.bool_]:
         """Which rectified pixels come from inside the distorted frame (the rest of the
         rectified image is fill), at least one pixel in; read-only, built once."""

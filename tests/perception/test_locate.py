@@ -123,6 +123,33 @@ def test_a_book_ending_a_few_pixels_inside_the_border_is_whole(sensor: SensorMod
         assert not any(b.partial for b in found[1:])
 
 
+def test_a_seam_a_few_pixels_inside_the_border_ends_a_book(sensor: SensorModel) -> None:
+    """A book flush against a neighbour that runs on past the frame's border, their seam
+    about 9 px inside the frame: the seam lies in the columns that barrel distortion pulls
+    outside the rectified frame's width, and is still found: the book is whole."""
+    T = scan_pose(0.0)
+    y0 = 0.1165
+
+    def square(albedo: float, seed: int) -> dict[str, Any]:
+        return {"edge_radius_m": 0.0005, "albedo": albedo, "title_seed": seed}
+
+    scene = ShelfScene(
+        (
+            BookBox(translation(0.0, y0 + 0.035, 0.0), 0.04, 0.25, 0.18, **square(0.25, 1)),
+            BookBox(translation(0.0, y0, 0.0), 0.03, 0.25, 0.18, **square(0.45, 2)),
+            BookBox(translation(0.0, y0 - 0.045, 0.0), 0.03, 0.25, 0.18, title_seed=3),
+        )
+    )
+    truth = ground_truth(scene, T, sensor)[0]
+    assert not truth.partial and 7.0 < truth.col_left < 10.0
+    for seed in range(3):
+        laser, plain = render_pair(scene, T, sensor, np.random.default_rng(seed))
+        found = [b for b in locate_books(laser, sensor, plain) if not b.partial]
+        (book,) = [b for b in found if abs(b.y_right - truth.y_right) < 0.003]
+        assert book.kind_left == "seam"
+        assert abs(book.y_left - truth.y_left) < 0.001
+
+
 def test_a_frame_with_no_stripe_gives_no_books(sensor: SensorModel) -> None:
     blank = np.full((sensor.height, sensor.width), 90, np.uint8)
     assert locate_books(blank, sensor) == []
