@@ -188,10 +188,13 @@ def ends_seen(
     return seen_l, seen_r
 
 
-def row_slope(edges: Edges) -> float | None:
+def row_slope(edges: Edges) -> float:
     """The image slope (d col / d row) of the row's books: the median over the frame's
     edge lines that have MIN_EDGE_ROWS supporting rows (books in a row stand mostly
-    parallel); None when there are fewer than ROW_EDGES of them."""
+    parallel); 0 (upright, as most books stand) when there are fewer than ROW_EDGES of
+    them: a face's own slope then comes from edge lines the image does not support (a
+    row of flush books running past both borders gave 0.75, 37 degrees, for upright
+    books), and its seams are searched at the upright slope too."""
     slopes = [
         line[1]
         for pair, support in zip(
@@ -201,7 +204,7 @@ def row_slope(edges: Edges) -> float | None:
         if rows >= MIN_EDGE_ROWS
     ]
     if len(slopes) < ROW_EDGES:
-        return None
+        return 0.0
     return float(median(np.array(slopes)))
 
 

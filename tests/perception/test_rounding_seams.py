@@ -98,7 +98,7 @@ def test_a_seam_off_the_merged_faces_slope_is_found_at_the_rows_slope() -> None:
     assert near == []
 
 
-def test_the_rows_slope_is_the_median_of_the_supported_edge_lines() -> None:
+def test_the_rows_slope_is_the_median_of_the_supported_edge_lines_or_upright() -> None:
     def edges(slopes: list[tuple[float, float]], support: list[tuple[int, int]]) -> Edges:
         n = len(slopes)
         lines = tuple(((0.0, a, 0.0), (0.0, b, 0.0)) for a, b in slopes)
@@ -112,7 +112,9 @@ def test_the_rows_slope_is_the_median_of_the_supported_edge_lines() -> None:
     # the leaning book's edges (0.3) and the unsupported line (0.9) are outvoted
     e = edges([(0.01, 0.02), (0.3, 0.3), (0.9, 0.0)], [(72, 60), (55, 70), (10, 72)])
     assert row_slope(e) == pytest.approx(0.02)
-    assert row_slope(edges([(0.4, 0.4)], [(10, 20)])) is None
+    # no supported line: the upright slope (the face's own, from unsupported lines, may
+    # be anything)
+    assert row_slope(edges([(0.4, 0.4)], [(10, 20)])) == 0.0
 
 
 def test_a_thin_book_at_a_sharp_face_end_keeps_its_seam() -> None:
