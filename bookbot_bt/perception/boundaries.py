@@ -37,6 +37,9 @@ CORNER_FLAT_SLOPE = 0.4
 #: lies within TOUCH_DEPTH_M in depth with no groove between (:func:`stands_apart`).
 TOUCH_GAP_M = 0.0025
 TOUCH_DEPTH_M = 0.0015
+#: ... and lie no more than this in front of the wide faces' front (m): spines stand
+#: within a few millimetres of each other, stray points lie anywhere.
+NARROW_FRONT_M = 0.01
 #: Steps, grooves and corners must also stand NOISE_SIGMAS out of the points' depth noise,
 #: measured over NOISE_POINTS neighbours.
 NOISE_SIGMAS = 4.0
@@ -186,15 +189,18 @@ def spine_faces(
         faces.append(face)
     if not faces:
         return []
-    front = min(face.x0_m for face in faces)
-    kept = [face for face in faces if face.x0_m <= front + max_behind_m]
-    if least < min_width_m:
-        kept = [
-            face
-            for i, face in enumerate(kept)
-            if points[face.start, 1] - points[face.stop - 1, 1] >= min_width_m
-            or stands_apart(points, kept, i)
-        ]
+
+    def wide(face: Face) -> bool:
+        return bool(points[face.start, 1] - points[face.stop - 1, 1] >= min_width_m)
+
+    # the front is the wide faces' (a few stray points in front make no spine row)
+    front = min(face.x0_m for face in ([f for f in faces if wide(f)] or faces))
+    kept = [
+        face
+        for face in faces
+        if face.x0_m <= front + max_behind_m and (wide(face) or face.x0_m >= front - NARROW_FRONT_M)
+    ]
+    kept = [face for i, face in enumerate(kept) if wide(face) or stands_apart(points, kept, i)]
     return merge_breaks(points, kept) if merge else kept
 
 

@@ -155,3 +155,12 @@ def test_a_narrow_piece_running_on_into_a_face_is_no_spine() -> None:
     faces = spine_faces(pts, split_surfaces(pts), narrow_m=0.003)
     assert len(faces) == 2
     assert all(pts[f.start, 1] - pts[f.stop - 1, 1] > 0.02 for f in faces)
+
+
+def test_stray_narrow_points_in_front_make_no_spine_row() -> None:
+    """A few stray points 90 mm in front of the books (3.5 mm of them, apart from all)
+    neither become a face nor set the front that the books are measured behind."""
+    pts = _points(_face(0.05, 0.02, 0.25), _face(0.012, 0.0085, 0.16), _face(0.0, -0.03, 0.25))
+    faces = spine_faces(pts, split_surfaces(pts), narrow_m=0.003)
+    assert len(faces) == 2
+    assert all(abs(f.x0_m - 0.25) < 1e-9 for f in faces)
