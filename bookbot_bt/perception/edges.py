@@ -36,6 +36,9 @@ MIN_EDGE_ROWS = 50
 #: The smallest tilt of the books toward the camera (e_x / e_z, about 1.2 degrees) worth
 #: correcting for: below it the vanishing points' noise (about 0.01) would add more error.
 MIN_TILT = 0.02
+#: Books whose edge lines lie closer than this at the stripe (px, about 12 mm at 0.25 m)
+#: give no tilt.
+TILT_MIN_WIDTH_PX = 24.0
 #: The widest stripe break (a title's dark letters) joined on image evidence, m.
 JOIN_GAP_M = 0.03
 
@@ -137,6 +140,8 @@ def frame_tilt(sensor: SensorModel, fits: EdgeFit, rows: FloatArray, n: int) -> 
     (parallel in space), the median over the books whose edges are both well supported;
     0 unless three books agree on a tilt clearly above the estimate's noise."""
     good = (fits.inliers[:n] >= MIN_EDGE_ROWS + 10) & (fits.inliers[n:] >= MIN_EDGE_ROWS + 10)
+    # a thin book's two edges lie too close for their vanishing point to say anything
+    good &= np.abs(fits.col0[n:] - fits.col0[:n]) >= TILT_MIN_WIDTH_PX
     if int(good.sum()) < 3:  # fewer than three books cannot agree on a tilt
         return 0.0
     both = np.concatenate([good, good])

@@ -6,7 +6,14 @@ import numpy as np
 
 from bookbot_bt.perception import SensorModel
 from bookbot_bt.perception.boundaries import fit_face
-from bookbot_bt.perception.edges import Edges, arc_correction, join_unsupported, tan_leans
+from bookbot_bt.perception.edges import (
+    Edges,
+    arc_correction,
+    frame_tilt,
+    join_unsupported,
+    tan_leans,
+)
+from bookbot_bt.perception.inclination import EdgeFit
 
 
 def test_the_arc_correction_puts_the_edge_at_the_arcs_end() -> None:
@@ -51,3 +58,28 @@ def test_tan_lean_inverts_the_projection_of_a_tilted_edge(sensor: SensorModel) -
         assert abs(got - np.tan(lean)) < 1e-6
         if abs(start[1] * tilt / start[0]) > 0.005:  # ignoring the tilt is visibly wrong
             assert abs(tan_leans(sensor, np.array([slope]), start[None, :], 0.0)[0] - got) > 0.004
+
+
+def test_thin_books_edges_give_no_frame_tilt(sensor: SensorModel) -> None:
+    """Three upright books 30 mm thick give no tilt; four 6 mm books beside them whose
+    right edges' image slopes are off by 0.01 (a pixel over the rows fitted) would
+    outvote them with their vanishing points: their edges are too close to say anything."""
+
+    def edge(y: float, slope_error: float = 0.0) -> tuple[float, float, float]:
+        p = np.array([[0.25, y, -0.01], [0.25, y, 0.05]])
+        (c0, r0), (c1, r1) = sensor.to_rectified(p)
+        return float((c1 - c0) / (r1 - r0)) + slope_error, float(c0), float(r0)
+
+    thin = (-0.03, -0.045, -0.06, -0.075)
+    lefts = [edge(y) for y in (0.09, 0.05, 0.01, *thin)]
+    rights = [edge(y - 0.03) for y in (0.09, 0.05, 0.01)]
+    rights += [edge(y - 0.006, 0.01) for y in thin]
+    both = lefts + rights
+    fits = EdgeFit(
+        np.array([e[0] for e in both]),
+        np.array([e[1] for e in both]),
+        np.full(len(both), 72, np.int64),
+        np.full(len(both), 0.3),
+    )
+    rows = np.array([e[2] for e in both])
+    assert frame_tilt(sensor, fits, rows, 7) == 0.0
