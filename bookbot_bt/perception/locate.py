@@ -10,6 +10,7 @@ rotated-rectangle inclination as a baseline.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -62,6 +63,12 @@ MIN_BEYOND = 3
 #: the two lie within SHARP_AGREE_M.
 SHARP_SHARE = 0.5
 SHARP_AGREE_M = 0.001
+#: Method "fit" takes spine faces down to this width (m) where they stand apart from
+#: their neighbours (a thin book's rounded edges leave 3 to 5 mm of its stripe).
+NARROW_FACE_M = 0.003
+#: Columns searched for seams beyond each side of the rectified frame (px): barrel
+#: distortion pulls up to about 20 of the frame's border columns outside it.
+SEAM_PAD_PX = 24
 #: Supported edge lines needed to take the row's slope from them.
 ROW_EDGES = 1
 
@@ -182,10 +189,13 @@ def ends_seen(
     return seen_l | beyond_l, seen_r | beyond_r
 
 
-def row_slope(edges: Edges) -> float | None:
+def row_slope(edges: Edges) -> float:
     """The image slope (d col / d row) of the row's books: the median over the frame's
     edge lines that have MIN_EDGE_ROWS supporting rows (books in a row stand mostly
-    parallel); None when there are fewer than ROW_EDGES of them."""
+    parallel); 0 (upright, as most books stand) when there are fewer than ROW_EDGES of
+    them: a face's own slope then comes from edge lines the image does not support (a
+    row of flush books running past both borders gave 0.75, 37 degrees, for upright
+    books), and its seams are searched at the upright slope too."""
     slopes = [
         line[1]
         for pair, support in zip(
@@ -195,7 +205,7 @@ def row_slope(edges: Edges) -> float | None:
         if rows >= MIN_EDGE_ROWS
     ]
     if len(slopes) < ROW_EDGES:
-        return None
+        return 0.0
     return float(median(np.array(slopes)))
 
 
@@ -251,7 +261,9 @@ def analyse(
     contrast_pts = stripe.contrast[ok][order] if len(stripe.contrast) else np.zeros(len(points))
     pixels.setflags(write=False)
     points.setflags(write=False)
-    faces = spine_faces(points, split_surfaces(points), merge=method == "fit")
+    fit = method == "fit"
+    narrow = NARROW_FACE_M if fit else None
+    faces = spine_faces(points, split_surfaces(points), merge=fit, narrow_m=narrow)
     empty = Perception((), stripe, pixels, points, tuple(faces))
     if not faces:
         return empty
@@ -277,17 +289,24 @@ def analyse(
             edges = fit_edges(points, faces, sensor, grad, edge_radius_m, rough=True, cache=cache)
         seam_band = band.astype(np.float32)
         seam_band[~sensor.rectified_valid()[row0:row1]] = np.nan
+        # the border columns that barrel distortion pulls outside the rectified frame:
+        # a seam ending a book a few pixels inside the border lies there
+        left_strip, right_strip = sensor.undistort_border_columns(
+            edge_frame, row0, row1, SEAM_PAD_PX
+        )
+        seam_band = np.hstack([left_strip, seam_band, right_strip])
         seams = find_seams(
             seam_band,
             row0,
             points,
-            pixels,
+            pixels + np.array([SEAM_PAD_PX, 0.0]),
             faces,
             edges.slope,
             sensor.fx,
             row_slope(edges),
             (edges.radius_left, edges.radius_right),
         )
+        seams = [dataclasses.replace(seam, col=seam.col - SEAM_PAD_PX) for seam in seams]
         before = len(faces)
         faces, ends = resolve(points, faces, seams)
         edges = fit_edges(
