@@ -317,6 +317,7 @@ class LocateSpine(Skill):
             allowed,
             lambda book: bool(self._matching([book])),
             rule,
+            (y, window),
         )
         if isinstance(found, str):
             return found

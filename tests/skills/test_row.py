@@ -11,6 +11,8 @@ from bookbot_bt.perception.pose import BookPose
 from bookbot_bt.skills.support.books import ShelfBook, to_shelf
 from bookbot_bt.skills.support.row import (
     GAP_COST,
+    MATCH_BONUS,
+    MISMATCH_CAP,
     Candidate,
     align,
     anchor_costs,
@@ -93,6 +95,33 @@ def test_a_neighbour_seen_split_at_a_faint_boundary_is_still_a_fit() -> None:
     found = _best_candidate(candidates(items, ROW, 3))
     assert found.first == 4 and found.part == "whole"
     assert split_cost(0.2) < split_cost(1.0)  # a strong boundary is rarely inside a book
+
+
+def test_a_neighbour_seen_as_two_pieces_with_a_faded_middle_is_still_a_fit() -> None:
+    # 33 seen as its two edges, 4 mm each, with a 25 mm hole between them where the stripe
+    # faded (faint boundaries on the hole's side): the span is the book
+    faded = [book(14 * MM), book(4 * MM, 1.0, 0.3), hole(25 * MM), book(4 * MM, 0.3, 1.0)]
+    faded += [book(t * MM) for t in (21.0, 45.0, 27.0, 9.0, 38.0)]
+    found = _best_candidate(candidates(faded, ROW, 3))
+    assert (found.first, found.part) == (5, "whole")
+    clean = _best_candidate(candidates([book(t * MM) for t in ROW], ROW, 3))
+    assert found.sides < clean.sides + 2.5  # nearly the whole row's evidence, not a gap's
+
+
+def test_the_target_unseen_where_its_neighbours_fit_is_not_taken_for_a_look_alike() -> None:
+    # 33 21 [the 45 not seen: a 47 mm hole] 27 9, and further right a 45 with a 27 and a 9
+    view = view_at(0.0)
+    spans = [(186.0, 153.0), (153.0, 132.0), (85.0, 58.0), (58.0, 49.0)]
+    spans += [(0.0, -45.0), (-45.0, -72.0), (-72.0, -81.0)]
+    books = _books(view, spans)
+    blind = choose(books, ROW, 3, 45 * MM, lambda b: True, lambda b: True)
+    assert not isinstance(blind, str) and blind.book.y_left_m == pytest.approx(0.0)
+    found = choose(books, ROW, 3, 45 * MM, lambda b: True, lambda b: True, window_m=(0.1, 0.15))
+    assert isinstance(found, str) and "fits best unseen" in found
+    assert "+132 to +85 mm" in found  # where it is: the hole
+    # a hole outside the catalogue's window is no place for it
+    far = choose(books, ROW, 3, 45 * MM, lambda b: True, lambda b: True, window_m=(-0.2, 0.05))
+    assert not isinstance(far, str) and far.book.y_left_m == pytest.approx(0.0)
 
 
 def test_a_missing_and_an_unlisted_neighbour_are_tolerated() -> None:
@@ -183,7 +212,9 @@ def test_a_hole_candidate_has_no_book() -> None:
 
 
 def test_an_unlisted_book_costs_the_same_as_a_missing_one() -> None:
-    assert align([20 * MM], [book(50 * MM)]) == pytest.approx(min(GAP_COST, 4.5 - 2.0))
+    assert align([20 * MM], [book(50 * MM)]) == pytest.approx(
+        min(GAP_COST, MISMATCH_CAP - MATCH_BONUS)
+    )
     assert RowRule().evidence > 0.0 and math.isfinite(RowRule().accept)
 
 

@@ -21,15 +21,18 @@ book than for any book of the shelf's spread), with the errors a shelf and a cam
   ``HIDDEN_COST``; an empty hole costs nothing;
 - two listed books seen as one (a seam the camera missed): ``MERGE_COST`` plus the sums'
   mismatch;
-- one book seen as two (a seam found in a spine's decoration): ``SPLIT_COST`` plus
-  ``SPLIT_PER_CONFIDENCE`` times the confidence of the boundary that would be false, plus
-  the sums' mismatch (a strong gap is almost never inside a book, a faint seam may be);
+- one book seen as up to ``SPAN_ITEMS`` items (a seam found in a spine's decoration, or
+  its two edges with a hole between them where the stripe faded): for each false boundary
+  ``SPLIT_COST`` plus ``SPLIT_PER_CONFIDENCE`` times its confidence, plus the mismatch of
+  the whole span (a strong gap is almost never inside a book, a faint seam may be);
 - the row running past what was seen (the views' end, a book cut by the image border)
   costs nothing, nor do seen books beyond the row's end.
 
 The target itself may be a seen book, the part of a seen book that holds it and a
 neighbour (`Candidate.part` "left"/"right": the skill re-splits it at the catalogue's
-thickness), or two seen books that are one. Each side is a small dynamic programme outward
+thickness), two or three seen items that are one, or (with ``hidden``) unseen in a hole
+wide enough for it (part "hidden": no book to take, but a fit every book seen must beat).
+Each side is a small dynamic programme outward
 from the target (Needleman-Wunsch with free end gaps), O(row x seen) per candidate. What
 the sides contribute (`Candidate.sides`) is the evidence beyond the target's own thickness:
 a fit that rests on that alone is no fit (`bookbot_bt.skills.support.row_choice`).
@@ -40,10 +43,13 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
-if TYPE_CHECKING:
-    from bookbot_bt.skills.support.books import ShelfBook
+from bookbot_bt.skills.support.row_seen import HOLE_MIN_M as HOLE_MIN_M
+from bookbot_bt.skills.support.row_seen import Seen as Seen
+from bookbot_bt.skills.support.row_seen import book as book
+from bookbot_bt.skills.support.row_seen import boundaries
+from bookbot_bt.skills.support.row_seen import hole as hole
+from bookbot_bt.skills.support.row_seen import seen_row as seen_row
 
 #: Blackboard key of the catalogue's row around the target (thicknesses left to right, m).
 ROW_KEY = "/target/row_m"
@@ -72,8 +78,11 @@ MERGE_COST = 1.5
 #: false boundary, on top of the sum's mismatch.
 SPLIT_COST = 0.0
 SPLIT_PER_CONFIDENCE = 3.0
-#: A stretch of board this wide with no book seen is a hole (narrower: a gap between books).
-HOLE_MIN_M = 0.004
+#: One book may be seen as up to this many items in a row: pieces of its spine, and holes
+#: between them where the stripe faded (a book of 59 mm seen as 4 mm, a 44 mm hole, 4 mm).
+SPAN_ITEMS = 3
+#: A hole wider than this is never inside one book seen in pieces.
+HOLE_IN_BOOK_M = 0.06
 #: A listed book fits a hole this much narrower than itself (edges placed a little inside).
 HOLE_SLACK_M = 0.004
 #: At most this many listed books stand unseen in one hole.
@@ -86,36 +95,6 @@ SEEN_EXTRA = 3
 #: perception reads rounded spines a little thin from farther off (a few millimetres at
 #: 0.32 m, measured on the hard suite), the same for every book of a scan.
 OFFSETS_M = (-0.004, -0.003, -0.002, -0.001, 0.0, 0.001)
-
-
-@dataclass(frozen=True)
-class Seen:
-    """One item of the row as seen, left to right: a book seen whole, or a hole.
-
-    Attributes:
-        thickness_m: the book's measured thickness (nan for a hole).
-        width_m: its extent along the board (for a hole, the hole's width).
-        confidence_left, confidence_right: its boundaries' evidence in [0, 1] (BookPose).
-    """
-
-    thickness_m: float
-    width_m: float
-    confidence_left: float = 1.0
-    confidence_right: float = 1.0
-
-    @property
-    def hole(self) -> bool:
-        return not math.isfinite(self.thickness_m)
-
-
-def book(thickness_m: float, confidence_left: float = 1.0, confidence_right: float = 1.0) -> Seen:
-    """A seen book (its width taken as its thickness)."""
-    return Seen(thickness_m, thickness_m, confidence_left, confidence_right)
-
-
-def hole(width_m: float) -> Seen:
-    """A stretch of board with no book seen."""
-    return Seen(math.nan, width_m, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -150,31 +129,33 @@ def split_cost(confidence: float) -> float:
     return SPLIT_COST + SPLIT_PER_CONFIDENCE * min(max(confidence, 0.0), 1.0)
 
 
-def seen_row(
-    books: Sequence[ShelfBook], hole_min_m: float = HOLE_MIN_M
-) -> tuple[list[Seen], list[ShelfBook | None]]:
-    """The books seen (left to right) as a row with the holes between them, and the book
-    of each item (None for a hole). A book never seen whole is a hole of its visible
-    width (its thickness is unknown)."""
-    items: list[Seen] = []
-    owners: list[ShelfBook | None] = []
-    ordered = sorted(books, key=lambda b: -b.y_center_m)
-    for i, b in enumerate(ordered):
-        if i > 0:
-            gap_m = ordered[i - 1].y_right_m - b.y_left_m
-            if gap_m >= hole_min_m:
-                items.append(hole(gap_m))
-                owners.append(None)
-        if b.partial:
-            items.append(hole(b.width_m))
-            owners.append(None)
-        else:
-            pose = b.pose
-            items.append(
-                Seen(b.thickness_m, b.width_m, pose.confidence_left, pose.confidence_right)
-            )
-            owners.append(b)
-    return items, owners
+def spans(
+    seen: Sequence[Seen], joins: Sequence[float], j: int, items: int = SPAN_ITEMS
+) -> list[tuple[int, float, float]]:
+    """One book seen as the items ``j`` to ``j + k`` (k = 1 .. items - 1, the last a
+    book): pieces of one spine with false boundaries between them, or with a hole where
+    the stripe faded in its middle. For each k where such a run ends: k, the thickness of
+    the whole (the pieces' own and the holes' widths at the first piece's lean) and the
+    cost of its false boundaries (`split_cost` of each; ``joins``: the boundaries'
+    confidences, `boundaries`, in the order of ``seen``)."""
+    first = seen[j]
+    if first.hole or first.width_m <= 0.0:
+        return []
+    cos = first.thickness_m / first.width_m
+    out: list[tuple[int, float, float]] = []
+    thickness = first.thickness_m
+    false_cost = 0.0
+    for k in range(1, items):
+        if j + k >= len(seen):
+            break
+        item = seen[j + k]
+        false_cost += split_cost(joins[j + k - 1])
+        thickness += item.width_m * cos if item.hole else item.thickness_m
+        if item.hole and item.width_m > HOLE_IN_BOOK_M:
+            break
+        if not item.hole:
+            out.append((k, thickness, false_cost))
+    return out
 
 
 def align(
@@ -193,7 +174,7 @@ def align(
     seen = seen[: SEEN_PER_LISTED * n + SEEN_EXTRA]  # beyond: every listed book is gone
     m = len(seen)
     if joins is None:
-        joins = [min(seen[j].confidence_right, seen[j + 1].confidence_left) for j in range(m - 1)]
+        joins = boundaries(seen)
     inf = math.inf
     cost = [[inf] * (m + 1) for _ in range(n + 1)]
     cost[0][0] = 0.0
@@ -232,10 +213,10 @@ def align(
             if i + 1 < n:
                 step = MERGE_COST + mismatch(t, listed[i] + listed[i + 1], sigma_m)
                 relax(i + 2, j + 1, here + step)
-            if i < n and j + 1 < m and not seen[j + 1].hole:
-                pair = t + seen[j + 1].thickness_m
-                step = split_cost(joins[j]) + mismatch(pair, listed[i], sigma_m)
-                relax(i + 1, j + 2, here + step)
+            if i < n:
+                for k, span, false_cost in spans(seen, joins, j):
+                    step = false_cost + mismatch(span - offset_m, listed[i], sigma_m)
+                    relax(i + 1, j + k + 1, here + step)
     return best
 
 
@@ -246,16 +227,21 @@ def candidates(
     sigma_m: float = SIGMA_M,
     anchors: Sequence[int] | None = None,
     offsets_m: Sequence[float] = OFFSETS_M,
+    hidden: Sequence[int] = (),
 ) -> list[Candidate]:
     """Every way the catalogue's target (``row_m[row_index]``) maps onto a seen book (or
     a part of one, or two seen as one) at the items ``anchors`` (default: every book),
-    with the cost of the best alignment of the rest of the row around it, at the common
-    reading offset of ``offsets_m`` that fits it best."""
+    or stands unseen in one of the holes ``hidden`` (part "hidden", with as many of its
+    listed neighbours as the hole has room for), with the cost of the best alignment of
+    the rest of the row around it, at the common reading offset of ``offsets_m`` that
+    fits it best."""
     if not 0 <= row_index < len(row_m):
         raise ValueError(f"row_index {row_index} outside a row of {len(row_m)}")
     best: dict[tuple[int, int, str], Candidate] = {}
     for offset in offsets_m:
-        for c in _candidates(seen, row_m, row_index, sigma_m, anchors, offset):
+        found = _candidates(seen, row_m, row_index, sigma_m, anchors, offset)
+        found += _hidden(seen, row_m, row_index, sigma_m, hidden, offset)
+        for c in found:
             key = (c.first, c.last, c.part)
             if key not in best or c.cost < best[key].cost:
                 best[key] = c
@@ -274,8 +260,7 @@ def _candidates(
     left_listed = list(reversed(row_m[:row_index]))
     right_listed = list(row_m[row_index + 1 :])
     m = len(seen)
-    # confidence of the boundary between items k and k + 1, left to right
-    joins = [min(seen[k].confidence_right, seen[k + 1].confidence_left) for k in range(m - 1)]
+    joins = boundaries(seen)  # left to right
 
     def sides(first: int, last: int, skip_left: int, skip_right: int) -> float:
         left = align(
@@ -304,10 +289,57 @@ def _candidates(
         if right_listed:
             own = MERGE_COST + mismatch(t, target + right_listed[0], sigma_m)
             out.append(Candidate(a, a, "left", own + (s := sides(a, a, 0, 1)), s))
-        if a + 1 < m and not seen[a + 1].hole:
-            pair = t + seen[a + 1].thickness_m
-            own = split_cost(joins[a]) + mismatch(pair, target, sigma_m)
-            out.append(Candidate(a, a + 1, "whole", own + (s := sides(a, a + 1, 0, 0)), s))
+        for k, span, false_cost in spans(seen, joins, a):
+            own = false_cost + mismatch(span - offset_m, target, sigma_m)
+            out.append(Candidate(a, a + k, "whole", own + (s := sides(a, a + k, 0, 0)), s))
+    return out
+
+
+def _hidden(
+    seen: Sequence[Seen],
+    row_m: Sequence[float],
+    row_index: int,
+    sigma_m: float,
+    holes: Sequence[int],
+    offset_m: float,
+) -> list[Candidate]:
+    """The target unseen in each hole of ``holes`` wide enough for it, together with
+    the nearest of its listed neighbours on either side that the hole also has room for
+    (``HIDDEN_COST`` each, the target's too), the rest of the row aligned outward."""
+    target = row_m[row_index]
+    left_listed = list(reversed(row_m[:row_index]))
+    right_listed = list(row_m[row_index + 1 :])
+    joins = boundaries(seen)
+    out: list[Candidate] = []
+    for a in holes:
+        item = seen[a]
+        room = item.width_m + HOLE_SLACK_M - target
+        if not item.hole or room < 0.0:
+            continue
+        best = math.inf
+        best_sides = math.inf
+        for kl in range(min(HIDDEN_MAX, len(left_listed)) + 1):
+            taken_l = sum(left_listed[:kl])
+            if taken_l > room:
+                break
+            left = align(
+                left_listed[kl:],
+                list(reversed(seen[:a])),
+                list(reversed(joins[: max(a - 1, 0)])),
+                sigma_m,
+                offset_m,
+            )
+            for kr in range(min(HIDDEN_MAX, len(right_listed)) + 1):
+                if taken_l + sum(right_listed[:kr]) > room:
+                    break
+                right = align(
+                    right_listed[kr:], list(seen[a + 1 :]), joins[a + 1 :], sigma_m, offset_m
+                )
+                sides = (kl + kr) * HIDDEN_COST + left + right
+                if HIDDEN_COST + sides < best:
+                    best, best_sides = HIDDEN_COST + sides, sides
+        if math.isfinite(best):
+            out.append(Candidate(a, a, "hidden", best, best_sides))
     return out
 
 

@@ -26,7 +26,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 
 from bookbot_bt.skills.support.books import ShelfBook, same_book
-from bookbot_bt.skills.support.row import Candidate, candidates, seen_row
+from bookbot_bt.skills.support.row import Candidate, candidates
+from bookbot_bt.skills.support.row_seen import Seen, seen_row
 
 
 @dataclass(frozen=True)
@@ -119,16 +120,26 @@ def choose(
     allowed: Callable[[ShelfBook], bool],
     matches: Callable[[ShelfBook], bool],
     rule: RowRule = RowRule(),
+    window_m: tuple[float, float] | None = None,
 ) -> RowChoice | str:
     """The target among ``books`` (all seen on the board) by the catalogue's row, or why
     none is taken. ``allowed``: whether a target lies in the catalogue's window (and was
-    not rejected); ``matches``: whether it measures the catalogue's thickness."""
+    not rejected); ``matches``: whether it measures the catalogue's thickness;
+    ``window_m``: the catalogue's position and how far off it may be (shelf y, m), for the
+    holes the target may stand unseen in (None: the target is never taken as unseen)."""
     items, owners = seen_row(books)
+
+    def in_window(item: Seen) -> bool:
+        if window_m is None:
+            return False
+        y_m, off_m = window_m
+        return item.y_right_m - off_m <= y_m <= item.y_left_m + off_m
+
     anchors = [i for i, b in enumerate(owners) if b is not None and allowed(b)]
-    scored = [
-        (c, target_of(c, owners, expected_m))
-        for c in candidates(items, row_m, row_index, anchors=anchors)
-    ]
+    holes = [i for i, item in enumerate(items) if item.hole and in_window(item)]
+    found = candidates(items, row_m, row_index, anchors=anchors, hidden=holes)
+    unseen = [c for c in found if c.part == "hidden"]
+    scored = [(c, target_of(c, owners, expected_m)) for c in found if c.part != "hidden"]
     scored = [(c, b) for c, b in scored if allowed(b)]
     if not scored:
         return "no book of the window to align the catalogue's row with"
@@ -136,6 +147,18 @@ def choose(
     best, chosen = scored[0]
     elsewhere = [c.cost for c, b in scored[1:] if not same_book(b, chosen)]
     runner_up = min(elsewhere, default=math.inf)
+    hidden = min(unseen, key=lambda c: c.cost, default=None)
+    if hidden is not None and hidden.cost < best.cost:
+        where = items[hidden.first]
+        return (
+            "no book fits the catalogue's row (the target fits best unseen, in the"
+            f" {where.width_m * 1e3:.0f} mm where no whole book was seen at shelf y"
+            f" {where.y_left_m * 1e3:+.0f} to {where.y_right_m * 1e3:+.0f} mm: {hidden.cost:.1f}"
+            f" (neighbours {hidden.sides:.1f}), against {best.cost:.1f} for"
+            f" {chosen.describe()})"
+        )
+    if hidden is not None:
+        runner_up = min(runner_up, hidden.cost)
     choice = RowChoice(chosen, best, runner_up)
     lead = runner_up - best.cost
     good = best.cost <= rule.accept or (lead >= rule.clear and matches(chosen))
