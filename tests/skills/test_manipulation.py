@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bookbot_bt.drivers.interfaces import DONE, RUNNING, JointTrajectory, failed
+from bookbot_bt.drivers.interfaces import DONE, RUNNING, GoalStatus, JointTrajectory, failed
 from bookbot_bt.skills.align_hand import AlignHand
 from bookbot_bt.skills.back_off import BackOff
 from bookbot_bt.skills.extract import Extract
@@ -444,6 +444,43 @@ def test_back_off_closes_empty_fingers_opened_wider_than_they_came_down(
     before = len(rig.gripper.script.commands)
     assert rig.run(rig.tree(BackOff("back", {"narrow": False})))[-1] == Status.SUCCESS
     assert rig.gripper.script.commands[before:] == []
+
+
+def _arm_goals(rig: Rig, *goals: list[GoalStatus]) -> None:
+    """The arm's next goals report these statuses in turn (then RUNNING, DONE)."""
+    script = rig.arm.script
+    pending = [list(g) for g in goals]
+
+    def starting(command: str, argument: object) -> None:
+        script.next = pending.pop(0) if pending else [RUNNING, DONE]
+        type(script).start(script, command, argument)
+
+    script.start = starting  # type: ignore[method-assign]
+
+
+def test_back_off_frees_empty_fingers_stalled_lifting_out_and_tries_once_more(
+    rig: Rig, target: ShelfBook
+) -> None:
+    stall = [RUNNING, failed("overload after 0.50 s pressing: finger_left")]
+    down(rig)
+    rig.gripper.opening_m = 0.03
+    before = len(rig.gripper.script.commands)
+    _arm_goals(rig, stall)
+    assert rig.run(rig.tree(BackOff("back", {})))[-1] == Status.SUCCESS
+    # closed 6 mm below the plan's 30 mm opening, then the lift retried and the approach
+    assert rig.gripper.script.commands[before:] == [("open_to", pytest.approx(0.024))]
+    assert blackboard("/plan/executed") == []
+    # a second stall fails; so does a stall with a book held (closing would grip it), and
+    # any stall with unstick_m 0
+    for hold, goals, params in (
+        (False, (stall, stall), {}),
+        (True, (stall,), {}),
+        (False, (stall,), {"unstick_m": 0.0}),
+    ):
+        down(rig)
+        rig.gripper.hold, rig.gripper.opening_m = hold, 0.03
+        _arm_goals(rig, *goals)
+        assert rig.run(rig.tree(BackOff("back", params)))[-1] == Status.FAILURE
 
 
 def test_back_off_with_nothing_done_succeeds_at_once(rig: Rig) -> None:
