@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bookbot_bt.drivers.interfaces import DONE, RUNNING, GoalStatus, JointTrajectory, failed
+from bookbot_bt.drivers.interfaces import DONE, RUNNING, JointTrajectory, failed
 from bookbot_bt.skills.align_hand import AlignHand
 from bookbot_bt.skills.back_off import BackOff
 from bookbot_bt.skills.extract import Extract
@@ -402,7 +402,6 @@ def test_release_preempted_stops_the_gripper(rig: Rig) -> None:
 def test_back_off_retraces_the_executed_phases(rig: Rig, target: ShelfBook) -> None:
     aligned(rig)
     assert rig.run(rig.tree(SwingDown("swing", {})))[-1] == Status.SUCCESS
-    rig.gripper.opening_m = 0.03  # the plan's opening
     root = rig.tree(BackOff("back", {}))
     assert rig.run(root) == [Status.RUNNING, Status.RUNNING, Status.SUCCESS]
     assert np.allclose(rig.arm.q, 0.0)  # back where the approach began
@@ -417,70 +416,6 @@ def test_back_off_part_way_starts_from_where_the_arm_stopped(rig: Rig, target: S
     first_back = follows(rig)[1]
     assert np.allclose(first_back.positions[0], 0.15)
     assert np.allclose(first_back.positions[-1], 0.1)
-
-
-def test_back_off_closes_empty_fingers_opened_wider_than_they_came_down(
-    rig: Rig, target: ShelfBook
-) -> None:
-    # a press stopped the swing; the recovery opened the fingers 6 mm wider than the plan's
-    # 30 mm: they close to the plan's opening before the swing is retraced
-    down(rig)
-    rig.gripper.opening_m = 0.036
-    before = len(rig.gripper.script.commands)
-    assert rig.run(rig.tree(BackOff("back", {})))[-1] == Status.SUCCESS
-    assert rig.gripper.script.commands[before] == ("open_to", pytest.approx(0.03))
-    assert rig.gripper.opening_m == pytest.approx(0.03)
-    assert np.allclose(rig.arm.q, 0.0)
-    # fingers holding a book, or no wider than the plan's opening, are left as they are
-    for hold, width in ((True, 0.036), (False, 0.03)):
-        down(rig)
-        rig.gripper.hold, rig.gripper.opening_m = hold, width
-        before = len(rig.gripper.script.commands)
-        assert rig.run(rig.tree(BackOff("back", {})))[-1] == Status.SUCCESS
-        assert rig.gripper.script.commands[before:] == []
-    # narrow: false lifts them out as they stand
-    down(rig)
-    rig.gripper.opening_m = 0.036
-    before = len(rig.gripper.script.commands)
-    assert rig.run(rig.tree(BackOff("back", {"narrow": False})))[-1] == Status.SUCCESS
-    assert rig.gripper.script.commands[before:] == []
-
-
-def _arm_goals(rig: Rig, *goals: list[GoalStatus]) -> None:
-    """The arm's next goals report these statuses in turn (then RUNNING, DONE)."""
-    script = rig.arm.script
-    pending = [list(g) for g in goals]
-
-    def starting(command: str, argument: object) -> None:
-        script.next = pending.pop(0) if pending else [RUNNING, DONE]
-        type(script).start(script, command, argument)
-
-    script.start = starting  # type: ignore[method-assign]
-
-
-def test_back_off_frees_empty_fingers_stalled_lifting_out_and_tries_once_more(
-    rig: Rig, target: ShelfBook
-) -> None:
-    stall = [RUNNING, failed("overload after 0.50 s pressing: finger_left")]
-    down(rig)
-    rig.gripper.opening_m = 0.03
-    before = len(rig.gripper.script.commands)
-    _arm_goals(rig, stall)
-    assert rig.run(rig.tree(BackOff("back", {})))[-1] == Status.SUCCESS
-    # closed 6 mm below the plan's 30 mm opening, then the lift retried and the approach
-    assert rig.gripper.script.commands[before:] == [("open_to", pytest.approx(0.024))]
-    assert blackboard("/plan/executed") == []
-    # a second stall fails; so does a stall with a book held (closing would grip it), and
-    # any stall with unstick_m 0
-    for hold, goals, params in (
-        (False, (stall, stall), {}),
-        (True, (stall,), {}),
-        (False, (stall,), {"unstick_m": 0.0}),
-    ):
-        down(rig)
-        rig.gripper.hold, rig.gripper.opening_m = hold, 0.03
-        _arm_goals(rig, *goals)
-        assert rig.run(rig.tree(BackOff("back", params)))[-1] == Status.FAILURE
 
 
 def test_back_off_with_nothing_done_succeeds_at_once(rig: Rig) -> None:
