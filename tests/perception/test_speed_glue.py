@@ -19,8 +19,9 @@ from bookbot_bt.perception.boundaries import (
     spine_faces,
     split_surfaces,
 )
+from bookbot_bt.perception.ends import MIN_BEYOND, ends_seen
 from bookbot_bt.perception.fuse import Ends
-from bookbot_bt.perception.locate import MIN_BEYOND, analyse, ends_seen
+from bookbot_bt.perception.locate import analyse
 from bookbot_bt.perception.spikes import (
     FLANK_GAP_COLS,
     FLANKS_AGREE_M,
