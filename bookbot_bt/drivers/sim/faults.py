@@ -2,10 +2,13 @@
 
 Each fires at most once, on the first grasp that holds the named book:
 
-- **stack**: the neighbour the book touches (the one across the narrower seam) comes out
-  with it, stuck to its cover: two books leave the board, the fingers squeeze only the
-  target, so the width the gripper reads is the target's and only the gap left or a look
-  at the hand tells.
+- **stack**: the neighbour the book touches (the one across the narrower seam, within
+  ``STACK_SEAM_M``, its spine within ``STACK_DEPTH_M`` of the book's) comes out with it,
+  stuck to its cover: two books leave the board, the fingers squeeze only the target, so
+  the width the gripper reads is the target's and only the gap left or a look at the hand
+  tells. A book that does not touch the target's cover, or that a finger pushed far back
+  into the shelf (its cover slid along the target's), is not stuck to it; with no such
+  neighbour the fault does not fire.
 - **neighbour**: the fingers hold a neighbour instead: the two swap places in the row
   (the span they fill stays), as if the hand had come down one book aside. The width and
   the gap are the neighbour's.
@@ -49,6 +52,13 @@ class FaultWorld(Protocol):
 
 #: A dropped-in-carry fault fires this far in front of the board's front edge, m.
 DROP_CLEAR_M = 0.05
+#: A stacked neighbour touches the book: their seam is at most this, m (a gap the fingers'
+#: closing may shut; a book across a wider gap is not stuck to the cover).
+STACK_SEAM_M = 0.002
+#: ... and stands beside it: their spines at most this far apart in depth, m (a book a
+#: finger pushed back into the shelf slid along the cover; the generated rows spread their
+#: spines over 10 mm).
+STACK_DEPTH_M = 0.02
 #: Heights at which the seams between books are measured, m.
 _SEAM_LEVELS = np.array([0.01, 0.05, 0.1])
 
@@ -65,6 +75,16 @@ def neighbours(world: FaultWorld, book: SimBook) -> list[tuple[float, SimBook]]:
         if 0 <= j < len(row):
             out.append((seam_m(book, row[j]), row[j]))
     return sorted(out, key=lambda pair: pair[0])
+
+
+def stacked(book: SimBook, near: list[tuple[float, SimBook]]) -> SimBook | None:
+    """The neighbour of ``near`` (`neighbours`: seam, book) that a stack fault brings out
+    stuck to ``book``: the narrowest seam's among those touching it (``STACK_SEAM_M``) and
+    standing beside it (spines within ``STACK_DEPTH_M``); None when none does."""
+    for seam, other in near:
+        if seam <= STACK_SEAM_M and abs(other.spine_x_m - book.spine_x_m) <= STACK_DEPTH_M:
+            return other
+    return None
 
 
 def seam_m(a: SimBook, b: SimBook) -> float:
@@ -85,10 +105,10 @@ def at_attach(world: SimWorld, books: list[SimBook], opening_m: float) -> list[S
     if target is None or kind == "drop":
         return books
     near = neighbours(world, target)
-    if kind == "stack" and near:
-        _, other = near[0]
-        fire(world, f"stack: {other.id} comes out stuck to {target.id}")
-        return [*books, other]
+    stuck = stacked(target, near)
+    if kind == "stack" and stuck is not None:
+        fire(world, f"stack: {stuck.id} comes out stuck to {target.id}")
+        return [*books, stuck]
     if kind == "neighbour":
         fitting = [n for _, n in near if n.thickness_m <= opening_m]
         if fitting:

@@ -87,7 +87,10 @@ class Holding:
         if swapped and len(self.held) == len(result.books):
             self.world.gripper.opening_m = sum(b.thickness_m for b in self.held)
         self.grip = result
-        tipped = [b.id for b in self.held if b.tipped_s >= self.world.approach_s]
+        # the books the pads squeeze (a stack fault's neighbour hangs on the target's
+        # cover, after them): a finger that tipped one of those spoils the grasp
+        squeezed = self.held[: len(result.books)]
+        tipped = [b.id for b in squeezed if b.tipped_s >= self.world.approach_s]
         self.clean = (
             result.clean(self.world.settings.min_patch_m2)
             and not tipped

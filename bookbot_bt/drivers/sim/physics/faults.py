@@ -4,9 +4,9 @@ The same three faults as the geometric world (`bookbot_bt.drivers.sim.faults`), 
 firing at most once, made with MuJoCo's means instead of rules:
 
 - **stack**: once the fingers hold the named book, the neighbour across the narrower
-  seam is welded to it (an equality constraint between the two bodies, built inactive
-  and switched on at their relative pose then): it comes out stuck to its cover, its
-  weight on the same pads.
+  seam that touches it and stands beside it (`faults.stacked`) is welded to it (an
+  equality constraint between the two bodies, built inactive and switched on at their
+  relative pose then): it comes out stuck to its cover, its weight on the same pads.
 - **neighbour**: when the gripper is told to close while the named book is between the
   fingers, it and the neighbour that fits the opening swap places in the row (the span
   they fill stays), as if the hand had come down one book aside: the fingers close on
@@ -129,8 +129,8 @@ class PhysicsFaults:
 
     def _weld(self, target: SimBook) -> None:
         world = self.world
-        near = faults.neighbours(world, target)
-        for _, other in near:
+        stuck = faults.stacked(target, faults.neighbours(world, target))
+        for other in [stuck] if stuck is not None else []:
             name = weld_name(target.id, other.id)
             try:
                 eq = world.model.equality(name).id
