@@ -177,3 +177,22 @@ def test_the_grasp_carries_the_weight_and_the_inertia_together() -> None:
     # a 4 N grip (4.8 N of friction) drops it beyond 6.9 m/s^2 sideways: |a + g| > 12
     assert carries(0.4, 4.0, 0.6, np.array([6.0, 0.0, 0.0]))
     assert not carries(0.4, 4.0, 0.6, np.array([8.0, 0.0, 0.0]))
+
+
+def test_a_book_tipped_before_the_gripper_is_told_to_open_does_not_spoil_the_grasp(
+    make_world: WorldFactory,
+) -> None:
+    """The present approach begins when the gripper is told to open, even when it already
+    stands open wider (a retry after a put-back): a tip before it is not this approach's."""
+    world = make_world(seed=0, waver_mm=0.0)
+    rig = GraspRig(world, "A1", 1)
+    book = _pick(rig, "free")
+    world.gripper.open_to(world.gripper.max_opening_m)
+    run(world, 3.0, world.gripper)
+    book.tipped_s = world.now_s  # a finger tipped it while the open hand backed off
+    run(world, 1.0)
+    rig.attempt(book)
+    truth = world.truth()
+    assert [b.id for b in truth.in_gripper] == [book.id]
+    assert truth.grasp_clean
+    assert truth.on_floor == ()

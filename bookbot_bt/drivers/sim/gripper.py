@@ -41,7 +41,11 @@ class SimGripper(Gripper):
         if self._holding and width_m > self.opening_m + 1e-5:
             self.world.release()
             self._holding = False
-        if width_m > self.opening_m:
+        if width_m > self.opening_m or not self._holding:
+            # the fingers open for a new approach (an open hand told to open starts one too:
+            # a book a finger tipped before, while the hand let go or backed off, was not
+            # tipped by this approach; seen on `paper` seed 7010, where the retry's clean
+            # grasp of a book tipped during the put-back counted as off-centre and fell)
             self.world.approach_s = self.world.now_s
         self._start(width_m, force_n=10.0)
 

@@ -96,7 +96,7 @@ class SimWorld(WorldCommon):
         self.fault_fired = ""
         self._hand: HandPoses | None = None
         self._cameras: deque[tuple[float, FloatArray]] = deque()
-        self.approach_s = 0.0  # when the fingers last opened: the present approach began
+        self.approach_s = 0.0  # when the fingers were last told to open: the present approach began
         self.version = 0  # bumped whenever a book moves (the camera's cache key)
 
     def place_robot(
