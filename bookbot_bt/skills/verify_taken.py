@@ -24,7 +24,10 @@ class VerifyTaken(ScanningSkill):
     stood finds no book there of that thickness (it is not still on the shelf, pushed
     or left standing while a neighbour came out), and (3) with ``balance``, no more
     thickness left the books around the target than the fingers hold (no second book
-    came out stuck to it: `bookbot_bt.skills.support.balance`).
+    came out stuck to it: `bookbot_bt.skills.support.balance`). A look that gives no
+    evidence (it did not find the row around the target again, so the balance cannot be
+    weighed) proves nothing: the skill looks again (``evidence_looks``) and, still without
+    evidence, fails (cause "unverified"), rather than pass a stack it could not see.
     """
 
     spec = SkillSpec(
@@ -100,6 +103,23 @@ class VerifyTaken(ScanningSkill):
                 high=0.05,
                 description="a book seen before is found again within this of where it stood",
             ),
+            "evidence_looks": Param(
+                int,
+                1,
+                low=0,
+                high=3,
+                description="more looks when one gives no evidence (the row around the target"
+                " not found again, the balance not weighed); still none: fail (unverified)",
+            ),
+            "spread_s": Param(
+                float,
+                1.0,
+                unit="s",
+                low=0.0,
+                high=5.0,
+                description="wait before a look again (the hand's wavering and the frame's"
+                " noise change)",
+            ),
             "check": Param(
                 bool, True, description="false: check nothing, only report (a baseline's run)"
             ),
@@ -151,29 +171,48 @@ class VerifyTaken(ScanningSkill):
         if bool(self.params["look"]):
             if shelf is None or board is None:
                 raise SkillFailed("no scanned shelf on the blackboard (scan_shelf first)")
-            shot = yield from self.look(
-                str(shelf),
-                int(board),
-                book.y_center_m,
-                float(self.params["distance_m"]),
-                float(self.params["settle_s"]),
-            )
-            still = [
-                seen
-                for seen in shot.books
-                if same_book(seen, book)
-                and abs(seen.thickness_m - book.thickness_m) <= float(self.params["tolerance_m"])
-            ]
-            if still:
-                self._report(
-                    "still_there", f"the book is still on the shelf ({still[0].describe()})"
-                )
             around = tuple(self.read(AROUND_KEY, ()) or ())
-            if len(around) >= 2 and bool(self.params["balance"]):
-                self._weigh(shot.books, shot.view, book, around, width_m)
-            if len(around) >= 2 and bool(self.params["neighbours"]):
-                self._check_around(shot.books, book, around, width_m)
+            found = ""
+            for look in range(1 + int(self.params["evidence_looks"])):
+                if look > 0:
+                    yield from self.wait_s(float(self.params["spread_s"]))
+                shot = yield from self.look(
+                    str(shelf),
+                    int(board),
+                    book.y_center_m,
+                    float(self.params["distance_m"]),
+                    float(self.params["settle_s"]),
+                )
+                self._still_there(shot.books, book)
+                if len(around) >= 2 and bool(self.params["neighbours"]):
+                    self._check_around(shot.books, book, around, width_m)
+                if not bool(self.params["balance"]):
+                    break
+                found = self._weigh(shot.books, shot.view, book, around, width_m)
+                if found:
+                    break
+            if bool(self.params["balance"]) and not found:
+                self._report(
+                    "unverified",
+                    f"no evidence: {1 + int(self.params['evidence_looks'])} looks after the"
+                    f" extraction did not find the row around the target again ({len(around)}"
+                    f" books seen around it before, {len(shot.books)} now): the balance"
+                    " cannot be weighed",
+                )
+            self._done(book, width_m, f"holding {width_m * 1e3:.1f} mm; the place is empty{found}")
+            return
         self._done(book, width_m, f"holding {width_m * 1e3:.1f} mm; the place is empty")
+
+    def _still_there(self, seen: tuple[ShelfBook, ...], book: ShelfBook) -> None:
+        """The attempt fails when a book of the target's thickness still stands at its place."""
+        still = [
+            b
+            for b in seen
+            if same_book(b, book)
+            and abs(b.thickness_m - book.thickness_m) <= float(self.params["tolerance_m"])
+        ]
+        if still:
+            self._report("still_there", f"the book is still on the shelf ({still[0].describe()})")
 
     def _weigh(
         self,
@@ -182,9 +221,12 @@ class VerifyTaken(ScanningSkill):
         book: ShelfBook,
         around: tuple[ShelfBook, ...],
         width_m: float,
-    ) -> None:
+    ) -> str:
         """The thickness balance of the books around the target (skills.support.balance):
-        the attempt fails when more left the row than the fingers hold."""
+        the attempt fails when more left the row than the fingers hold. Returns what was
+        weighed ("" when the views share too little: no evidence)."""
+        if len(around) < 2:
+            return ""
         sensor = sensor_model(self.config)
         fx, width_px = float(sensor.camera_matrix[0, 0]), int(sensor.image_size[0])
         depth = float(book.pose.spine_x)
@@ -192,7 +234,7 @@ class VerifyTaken(ScanningSkill):
         cut = tuple(b for b in (self.read(CUT_KEY, ()) or ()) if isinstance(b, ShelfBook))
         weighed = balance(around, seen, book, width_m, span, cut)
         if weighed is None:
-            return
+            return ""
         if weighed.stack(float(self.params["stack_share"]), float(self.params["stack_least_m"])):
             self._report(
                 "wrong_width",
@@ -200,6 +242,10 @@ class VerifyTaken(ScanningSkill):
                 f" {width_m * 1e3:.1f} mm held ({weighed.before_m * 1e3:.0f} mm stood around"
                 f" the target, {weighed.after_m * 1e3:.0f} mm stand now): two books were taken",
             )
+        return (
+            f" ({weighed.before_m * 1e3:.0f} mm stood around it, {weighed.after_m * 1e3:.0f} mm"
+            " stand now)"
+        )
 
     def _check_around(
         self,

@@ -287,6 +287,7 @@ def taken(rig: Rig, target: ShelfBook) -> None:
 
 
 def test_verify_succeeds_when_held_and_gone(rig: Rig, target: ShelfBook) -> None:
+    _seen_before()
     taken(rig, target)
     looks = rig.located
     root = rig.tree(VerifyTaken("verify", {}))
@@ -294,6 +295,21 @@ def test_verify_succeeds_when_held_and_gone(rig: Rig, target: ShelfBook) -> None
     assert statuses[-1] == Status.SUCCESS and set(statuses[:-1]) == {Status.RUNNING}
     assert rig.located == looks + 1
     assert blackboard("/fetch/verified_s") is not None
+
+
+def test_verify_without_evidence_looks_again_then_fails(rig: Rig, target: ShelfBook) -> None:
+    """A look after the extraction that does not find the row around the target again
+    cannot weigh what left: it proves nothing, so the skill looks once more, then fails."""
+    _seen_before()
+    taken(rig, target)
+    rig.books = []  # the look finds no books at all (perception lost the row)
+    looks = rig.located
+    root = rig.tree(VerifyTaken("verify", {}))
+    assert rig.run(root)[-1] == Status.FAILURE
+    assert rig.located == looks + 2
+    assert "no evidence" in root.children[0].feedback_message
+    assert blackboard("/fetch/cause") == "unverified"
+    assert blackboard("/fetch/verified_s") is None
 
 
 def test_verify_fails_when_the_book_is_still_there(rig: Rig, target: ShelfBook) -> None:

@@ -29,6 +29,7 @@ CAUSES = {
     "wrong_width": "the fingers hold another width: a neighbour, a stack, or another book",
     "dropped": "the book slipped out of the fingers off the board: it fell",
     "still_there": "the target still stands on the shelf after the extraction",
+    "unverified": "the looks after the extraction gave no evidence of what came out",
     "lost": "the target is not where the scan saw it (pushed, or two books seen as one)",
     "tipped": "a look after the failure found a book around the target tipped over",
 }
