@@ -111,6 +111,12 @@ class VerifyTaken(ScanningSkill):
                 description="more looks when one gives no evidence (the row around the target"
                 " not found again, the balance not weighed); still none: fail (unverified)",
             ),
+            "require_evidence": Param(
+                bool,
+                True,
+                description="fail when no look could weigh the balance (false: pass on the"
+                " width and the place alone, as before)",
+            ),
             "spread_s": Param(
                 float,
                 1.0,
@@ -191,7 +197,7 @@ class VerifyTaken(ScanningSkill):
                 found = self._weigh(shot.books, shot.view, book, around, width_m)
                 if found:
                     break
-            if bool(self.params["balance"]) and not found:
+            if bool(self.params["balance"]) and bool(self.params["require_evidence"]) and not found:
                 self._report(
                     "unverified",
                     f"no evidence: {1 + int(self.params['evidence_looks'])} looks after the"

@@ -310,6 +310,9 @@ def test_verify_without_evidence_looks_again_then_fails(rig: Rig, target: ShelfB
     assert "no evidence" in root.children[0].feedback_message
     assert blackboard("/fetch/cause") == "unverified"
     assert blackboard("/fetch/verified_s") is None
+    # switched off, the width and the empty place pass it, as before
+    root = rig.tree(VerifyTaken("verify", {"require_evidence": False}))
+    assert rig.run(root)[-1] == Status.SUCCESS
 
 
 def test_verify_fails_when_the_book_is_still_there(rig: Rig, target: ShelfBook) -> None:
