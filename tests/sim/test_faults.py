@@ -31,7 +31,7 @@ def _stuck_target(rig: GraspRig) -> tuple[SimBook, SimBook, float]:
         if abs(float(book.T_shelf_book[1, 3])) > 0.3 or len(near) < 2:
             continue
         (seam, stuck), (open_m, _) = near
-        if seam < 1e-4 and open_m > 0.006 and stacked(book, near) is stuck:
+        if seam < 1e-4 and open_m > 0.006 and stacked(book, near, rig.world.initial) is stuck:
             toward = 1.0 if stuck.T_shelf_book[1, 3] < book.T_shelf_book[1, 3] else -1.0
             return book, stuck, 0.0015 * toward
     raise AssertionError("no book with one touching neighbour on this board")
@@ -88,11 +88,11 @@ def test_a_neighbour_pushed_back_into_the_shelf_is_not_stuck(make_world: WorldFa
     rig = GraspRig(world, "A1", 1)
     book, stuck, _ = _stuck_target(rig)
     near = neighbours(world, book)
-    assert stacked(book, near) is stuck
+    assert stacked(book, near, world.initial) is stuck
     T = np.array(stuck.T_shelf_book)
     T[0, 3] += STACK_DEPTH_M + 0.04  # a finger on its top dragged it 60 mm back
     world.set_pose(stuck, T, rig.shelf, rig.board)
-    assert stacked(book, neighbours(world, book)) is not stuck
+    assert stacked(book, neighbours(world, book), world.initial) is not stuck
 
 
 def test_a_neighbour_fault_leaves_the_target_and_holds_the_neighbour(

@@ -2,13 +2,15 @@
 
 Each fires at most once, on the first grasp that holds the named book:
 
-- **stack**: the neighbour the book touches (the one across the narrower seam, within
-  ``STACK_SEAM_M``, its spine within ``STACK_DEPTH_M`` of the book's) comes out with it,
-  stuck to its cover: two books leave the board, the fingers squeeze only the target, so
-  the width the gripper reads is the target's and only the gap left or a look at the hand
-  tells. A book that does not touch the target's cover, or that a finger pushed far back
-  into the shelf (its cover slid along the target's), is not stuck to it; with no such
-  neighbour the fault does not fire.
+- **stack**: the neighbour the book touches (the one across the narrower seam, among
+  those that stood within ``STACK_SEAM_M`` of it at the start and whose spine is within
+  ``STACK_DEPTH_M`` of the book's now) comes out with it, stuck to its cover: two books
+  leave the board, the fingers squeeze only the target, so the width the gripper reads is
+  the target's and only the gap left or a look at the hand tells. A book that did not
+  touch the target's cover, or that a finger pushed far back into the shelf (its cover
+  slid along the target's), is not stuck to it; with no such neighbour the fault does not
+  fire. (The seam is the one where they stood: the finger plate that enters between two
+  touching books pushes the neighbour aside, but only over the plate's 30 mm of a cover.)
 - **neighbour**: the fingers hold a neighbour instead: the two swap places in the row
   (the span they fill stays), as if the hand had come down one book aside. The width and
   the gap are the neighbour's.
@@ -22,12 +24,13 @@ The physics world fires the same faults by its own means
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from bookbot_bt.drivers.sim.books import Place, SimBook
-from bookbot_bt.drivers.sim.geometry import FloatArray, extent_at
+from bookbot_bt.drivers.sim.geometry import FloatArray, extent_at, section
 from bookbot_bt.library import LibraryMap, Shelf
 
 if TYPE_CHECKING:
@@ -52,8 +55,8 @@ class FaultWorld(Protocol):
 
 #: A dropped-in-carry fault fires this far in front of the board's front edge, m.
 DROP_CLEAR_M = 0.05
-#: A stacked neighbour touches the book: their seam is at most this, m (a gap the fingers'
-#: closing may shut; a book across a wider gap is not stuck to the cover).
+#: A stacked neighbour touched the book where they stood: their seam at the start was at
+#: most this, m (a book across a wider gap is not stuck to the cover).
 STACK_SEAM_M = 0.002
 #: ... and stands beside it: their spines at most this far apart in depth, m (a book a
 #: finger pushed back into the shelf slid along the cover; the generated rows spread their
@@ -77,20 +80,46 @@ def neighbours(world: FaultWorld, book: SimBook) -> list[tuple[float, SimBook]]:
     return sorted(out, key=lambda pair: pair[0])
 
 
-def stacked(book: SimBook, near: list[tuple[float, SimBook]]) -> SimBook | None:
+def stacked(
+    book: SimBook, near: list[tuple[float, SimBook]], initial: Mapping[str, FloatArray]
+) -> SimBook | None:
     """The neighbour of ``near`` (`neighbours`: seam, book) that a stack fault brings out
-    stuck to ``book``: the narrowest seam's among those touching it (``STACK_SEAM_M``) and
-    standing beside it (spines within ``STACK_DEPTH_M``); None when none does."""
-    for seam, other in near:
+    stuck to ``book``: the narrowest seam's among those that touched it where they stood
+    (their seam in the ``initial`` poses, shelf frame by book id, at most ``STACK_SEAM_M``;
+    the seam now for a book without one) and stand beside it now (spines within
+    ``STACK_DEPTH_M``); None when none does."""
+    where_stood = sorted(
+        (
+            (
+                _seam_between(book, initial[book.id], other, initial[other.id])
+                if book.id in initial and other.id in initial
+                else seam
+            ),
+            i,
+            other,
+        )
+        for i, (seam, other) in enumerate(near)
+    )
+    for seam, _, other in where_stood:
         if seam <= STACK_SEAM_M and abs(other.spine_x_m - book.spine_x_m) <= STACK_DEPTH_M:
             return other
     return None
 
 
+def _seam_between(a: SimBook, T_a: FloatArray, b: SimBook, T_b: FloatArray) -> float:
+    """`seam_m` of two books at the poses ``T_a`` and ``T_b`` (shelf frame), m."""
+    return _seam(section(T_a, a.thickness_m, a.height_m), section(T_b, b.thickness_m, b.height_m))
+
+
 def seam_m(a: SimBook, b: SimBook) -> float:
     """The narrowest gap between two books' cross-sections near the board, m."""
-    a_low, a_high = extent_at(a.section(), _SEAM_LEVELS)
-    b_low, b_high = extent_at(b.section(), _SEAM_LEVELS)
+    return _seam(a.section(), b.section())
+
+
+def _seam(section_a: FloatArray, section_b: FloatArray) -> float:
+    """The narrowest gap between two cross-sections (y-z, shelf frame) near the board, m."""
+    a_low, a_high = extent_at(section_a, _SEAM_LEVELS)
+    b_low, b_high = extent_at(section_b, _SEAM_LEVELS)
     gaps = np.concatenate([b_low - a_high, a_low - b_high])
     gaps = gaps[np.isfinite(gaps) & (gaps > -0.2)]
     return float(np.max([0.0, float(np.min(np.abs(gaps)))])) if gaps.size else 1.0
@@ -105,7 +134,7 @@ def at_attach(world: SimWorld, books: list[SimBook], opening_m: float) -> list[S
     if target is None or kind == "drop":
         return books
     near = neighbours(world, target)
-    stuck = stacked(target, near)
+    stuck = stacked(target, near, world.initial)
     if kind == "stack" and stuck is not None:
         fire(world, f"stack: {stuck.id} comes out stuck to {target.id}")
         return [*books, stuck]

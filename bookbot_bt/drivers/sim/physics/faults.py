@@ -129,7 +129,7 @@ class PhysicsFaults:
 
     def _weld(self, target: SimBook) -> None:
         world = self.world
-        stuck = faults.stacked(target, faults.neighbours(world, target))
+        stuck = faults.stacked(target, faults.neighbours(world, target), world.initial)
         for other in [stuck] if stuck is not None else []:
             name = weld_name(target.id, other.id)
             try:
