@@ -89,12 +89,27 @@ def test_a_view_takes_in_its_field_at_the_spines() -> None:
 
 
 def test_a_later_view_that_finds_none_of_the_row_again_is_no_evidence() -> None:
-    """Only the target's nearest neighbours seen again (those are the ones that move):
-    nothing registers the two views, so nothing is concluded."""
+    """No book of the row seen again: nothing registers the two views, so nothing is
+    concluded."""
+    rows = before()
+    v = view_at(0.0)
+    after = [book(v, 200, 180)]  # a book beyond the row, not seen before
+    assert balance(rows, after, rows[2], 0.020, SEEN) is None
+
+
+def test_a_later_view_that_finds_only_a_neighbour_registers_by_it() -> None:
+    """Only the target's nearest neighbour seen again (the others lost): it registers the
+    views as a last resort, and what the later view does not see weighs as gone, so a
+    lost view errs toward a stack (a retry), never toward passing one."""
     rows = before()
     v = view_at(0.0)
     after = [book(v, *ROW[1])]
-    assert balance(rows, after, rows[2], 0.020, SEEN) is None
+    out = balance(rows, after, rows[2], 0.020, SEEN)
+    assert out is not None and out.stack(0.6, 0.005)
+    # all of the row seen again but the target: it balances
+    after = [book(v, *span) for span in (ROW[0], ROW[1], ROW[3], ROW[4])]
+    out = balance(rows, after, rows[2], 0.020, SEEN)
+    assert out is not None and not out.stack(0.6, 0.005)
 
 
 def test_slivers_are_not_weighed() -> None:

@@ -174,9 +174,12 @@ def balance(
         return None
     later = [b for b in after if not b.partial]
     offset, anchors = shift_m(rows, later, {t - 1, t, t + 1})
-    if anchors < MIN_ANCHORS and all(abs(i - t) <= 1 for i in range(len(rows))):
-        # the close look saw only the target's neighbours whole (a thin book beside them
-        # missed, the rest cut by the image's edges): register by them, as a last resort
+    if anchors < MIN_ANCHORS:
+        # no book beyond the target's neighbours found again (the close look saw only them
+        # whole, or the later look lost the rest): register by them, as a last resort; the
+        # books the later look does not see weigh as gone, so a lost view errs toward a
+        # stack (a retry), never toward passing one (measured on `paper` seeds 7001, 7019,
+        # 7028: true picks that gave no evidence before now weigh and pass)
         offset, anchors = shift_m(rows, later, {t})
     if anchors < MIN_ANCHORS:
         return None  # the later view did not find the row again: no evidence either way
