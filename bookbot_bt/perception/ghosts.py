@@ -39,33 +39,6 @@ MAX_RUN = 2 * SAT_REACH + 1
 MIN_SIGNAL = 20
 
 
-def run_widths(
-    laser: NDArray[np.uint8], cols: NDArray[np.intp]
-) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp], NDArray[np.float64]]:
-    """The runs of at least SAT_RUN saturated rows in the columns ``cols`` of ``laser``:
-    (index into ``cols``, first row, last row, width in rows), ordered by column then row.
-    The width is the run's length plus, at each end, the share of the way from the lower
-    neighbour's level to full scale the neighbour reaches."""
-    height = laser.shape[0]
-    sat = laser[:, cols] >= FULL_SCALE  # (rows, columns)
-    padded = np.zeros((len(cols), height + 2), np.int8)
-    padded[:, 1:-1] = sat.T
-    step = np.diff(padded, axis=1)
-    k_start, first = np.nonzero(step == 1)
-    _, stop = np.nonzero(step == -1)  # the same order: one end per start
-    last = stop - 1
-    long = last - first + 1 >= SAT_RUN
-    k, first, last = k_start[long], first[long], last[long]
-    c = cols[k]
-    above = laser[clamp(first - 1, 0, height - 1), c].astype(np.float64)
-    below = laser[clamp(last + 1, 0, height - 1), c].astype(np.float64)
-    floor = np.minimum(above, below)
-    span = np.maximum(FULL_SCALE - floor, 1.0)
-    width = (last - first + 1) + clamp((above - floor) / span, 0.0, 1.0)
-    width = width + clamp((below - floor) / span, 0.0, 1.0)
-    return k, first, last, width
-
-
 def brighter_clipped(
     laser: NDArray[np.uint8],
     signal: NDArray[Any],

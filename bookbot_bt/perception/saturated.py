@@ -30,13 +30,6 @@ SHIFTS = (0, -1, 1, -2, 2)
 _SHIFTS = np.array(SHIFTS, np.int64)
 
 
-def leading(values: NDArray[np.bool_]) -> NDArray[np.intp]:
-    """Per column of ``values``, how many of its first rows are all True (what
-    ``np.cumprod(values, axis=0).sum(axis=0)`` counts, at a fraction of its cost)."""
-    out: NDArray[np.intp] = np.where(values.all(axis=0), len(values), np.argmin(values, axis=0))
-    return out
-
-
 def saturated_centres(
     laser: NDArray[np.uint8], rows: FloatArray, cols: NDArray[np.intp]
 ) -> FloatArray:

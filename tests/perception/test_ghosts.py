@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 from numpy.typing import NDArray
 
-from bookbot_bt.perception.ghosts import brighter_clipped, run_widths
+from bookbot_bt.perception.ghosts import brighter_clipped
 from bookbot_bt.perception.stripe import extract_stripe
+from tests.perception.speed_refs import run_widths
 
 H, W = 440, 512
 

@@ -21,7 +21,6 @@ from bookbot_bt.perception.ghosts import (
     SMOOTH_COLS,
     WIDER_ROWS,
     brighter_clipped,
-    run_widths,
 )
 from bookbot_bt.perception.inclination import (
     SIGN_HALF_COLS,
@@ -34,7 +33,6 @@ from bookbot_bt.perception.locate import analyse
 from bookbot_bt.perception.saturated import (
     FULL_SCALE,
     SAT_RUN,
-    leading,
 )
 from bookbot_bt.perception.stripe import (
     BURNT_LEVEL,
@@ -46,7 +44,7 @@ from bookbot_bt.perception.stripe import (
 )
 from tests.perception.speed_refs import anchors as _anchors
 from tests.perception.speed_refs import gather_int as _ref_gather_int
-from tests.perception.speed_refs import varied_pairs
+from tests.perception.speed_refs import leading, run_widths, varied_pairs
 
 FloatArray = NDArray[np.float64]
 
