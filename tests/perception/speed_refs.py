@@ -17,11 +17,13 @@ from bookbot_bt.perception.render import FACTORS
 from bookbot_bt.perception.saturated import FULL_SCALE, SAT_RUN
 
 FloatArray = NDArray[np.float64]
+#: Laser and laser-off frames, shelf by shelf.
+FramePairs = list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
 #: Shelves no benchmark uses: one nominal, two with every variation factor.
 SEEDS = [[77, 3, 0], [77, 3, 1], [77, 3, 2]]
 
 
-def varied_pairs(sensor: SensorModel) -> list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]:
+def varied_pairs(sensor: SensorModel) -> FramePairs:
     """The laser and laser-off frames of the SEEDS shelves."""
     out = []
     for i, seed in enumerate(SEEDS):

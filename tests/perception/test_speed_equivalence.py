@@ -15,7 +15,6 @@ from typing import Any
 
 import cv2
 import numpy as np
-import pytest
 from numpy.typing import NDArray
 
 from bookbot_bt.perception import SensorModel
@@ -63,16 +62,11 @@ from bookbot_bt.perception.stripe import (
     TRACK_SHARE,
     _strongest_track,
 )
+from tests.perception.speed_refs import FramePairs, row_median
 from tests.perception.speed_refs import anchors as _anchors
 from tests.perception.speed_refs import gather_int as _ref_gather_int
-from tests.perception.speed_refs import row_median, varied_pairs
 
 FloatArray = NDArray[np.float64]
-
-
-@pytest.fixture(scope="module")
-def frames(sensor: SensorModel) -> list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]:
-    return varied_pairs(sensor)
 
 
 # ------------------------------------------------------------------ reference forms
@@ -158,10 +152,10 @@ def reference_track(signal: NDArray[Any]) -> NDArray[np.intp]:
 
 # ------------------------------------------------------------------ the comparisons
 def test_the_edge_line_fit_equals_its_direct_form(
-    sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
+    sensor: SensorModel, varied_frame_pairs: FramePairs
 ) -> None:
     rng = np.random.default_rng(5)
-    for laser, plain in frames:
+    for laser, plain in varied_frame_pairs:
         for image in (plain, laser):
             rect = sensor.undistort(image)
             grad = np.asarray(cv2.Sobel(rect, cv2.CV_32F, 1, 0, ksize=3), np.float32)
@@ -186,9 +180,9 @@ def test_the_edge_line_fit_equals_its_direct_form(
 
 
 def test_the_stripe_track_equals_its_direct_form(
-    frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]],
+    varied_frame_pairs: FramePairs,
 ) -> None:
-    for laser, plain in frames:
+    for laser, plain in varied_frame_pairs:
         for signal in (cv2.subtract(laser, plain), laser):
             signal_t = cv2.transpose(signal)
             summed_t = cv2.boxFilter(signal_t, cv2.CV_32F, (5, 1), normalize=False)
@@ -256,10 +250,10 @@ def reference_saturated(
 
 
 def test_the_matched_filter_equals_its_direct_form(
-    frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]],
+    varied_frame_pairs: FramePairs,
 ) -> None:
     rng = np.random.default_rng(8)
-    for laser, plain in frames:
+    for laser, plain in varied_frame_pairs:
         height, width = laser.shape
         cols = np.arange(width)
         rows = np.argmax(cv2.subtract(laser, plain), axis=0).astype(np.intp)
@@ -285,10 +279,10 @@ def test_the_matched_filter_equals_its_direct_form(
 
 
 def test_the_clipped_stripes_centres_equal_their_direct_form(
-    frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]],
+    varied_frame_pairs: FramePairs,
 ) -> None:
     rng = np.random.default_rng(9)
-    for laser, _ in frames:
+    for laser, _ in varied_frame_pairs:
         width = laser.shape[1]
         cols = np.arange(width)
         # a clipped band on part of the columns, estimates a few rows off
@@ -476,11 +470,11 @@ def reference_rounding(points: FloatArray, faces: list[Face], lean: FloatArray) 
 
 
 def test_the_rounding_fit_equals_its_direct_form(
-    sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
+    sensor: SensorModel, varied_frame_pairs: FramePairs
 ) -> None:
     rng = np.random.default_rng(11)
     checked = 0
-    for laser, plain in frames:
+    for laser, plain in varied_frame_pairs:
         result = analyse(laser, sensor, plain)
         faces = list(result.faces)
         if not faces:

@@ -31,15 +31,15 @@ from bookbot_bt.perception.spikes import (
     RUN_DEPTH_M,
     in_front_spikes,
 )
-from tests.perception.speed_refs import varied_pairs
+from tests.perception.speed_refs import FramePairs
 
 FloatArray = NDArray[np.float64]
 
 
 @pytest.fixture(scope="module")
-def stripe_points(sensor: SensorModel) -> list[FloatArray]:
+def stripe_points(sensor: SensorModel, varied_frame_pairs: FramePairs) -> list[FloatArray]:
     """The sorted stripe points of the rendered shelves."""
-    return [np.array(analyse(laser, sensor, plain).points) for laser, plain in varied_pairs(sensor)]
+    return [np.array(analyse(laser, sensor, plain).points) for laser, plain in varied_frame_pairs]
 
 
 # ------------------------------------------------------------------ the face's line
@@ -156,10 +156,12 @@ def _ref_in_front_spikes(cols: FloatArray, points: FloatArray) -> NDArray[np.boo
     return out
 
 
-def test_in_front_spikes_is_its_reference(sensor: SensorModel) -> None:
+def test_in_front_spikes_is_its_reference(
+    sensor: SensorModel, varied_frame_pairs: FramePairs
+) -> None:
     rng = np.random.default_rng(33)
     cases = []
-    for laser, plain in varied_pairs(sensor):
+    for laser, plain in varied_frame_pairs:
         r = analyse(laser, sensor, plain)
         order = np.argsort(r.pixels[:, 0], kind="stable")
         cases.append((r.pixels[order, 0], np.array(r.points)[order]))

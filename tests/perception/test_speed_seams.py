@@ -12,7 +12,6 @@ from typing import Any
 
 import cv2
 import numpy as np
-import pytest
 from numpy.typing import NDArray
 
 from bookbot_bt.perception import SensorModel
@@ -38,14 +37,9 @@ from bookbot_bt.perception.seams import (
     _decide,
     face_evidence,
 )
-from tests.perception.speed_refs import row_median, varied_pairs
+from tests.perception.speed_refs import FramePairs, row_median
 
 FloatArray = NDArray[np.float64]
-
-
-@pytest.fixture(scope="module")
-def frames(sensor: SensorModel) -> list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]:
-    return varied_pairs(sensor)
 
 
 # ------------------------------------------------------------------ the seams' evidence
@@ -180,11 +174,11 @@ def reference_evidence(
 
 
 def test_the_seams_evidence_equals_its_direct_form(
-    sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
+    sensor: SensorModel, varied_frame_pairs: FramePairs
 ) -> None:
     rng = np.random.default_rng(12)
     asked = 0
-    for laser, plain in frames:
+    for laser, plain in varied_frame_pairs:
         result = analyse(laser, sensor, plain)
         faces = list(result.faces)
         assert faces
@@ -268,11 +262,11 @@ def reference_decide(
 
 
 def test_the_seams_decision_equals_its_direct_form(
-    sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
+    sensor: SensorModel, varied_frame_pairs: FramePairs
 ) -> None:
     rng = np.random.default_rng(17)
     accepted = 0
-    for laser, plain in frames:
+    for laser, plain in varied_frame_pairs:
         result = analyse(laser, sensor, plain)
         faces = list(result.faces)
         rect = sensor.undistort(plain).astype(np.float32)

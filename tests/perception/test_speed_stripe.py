@@ -42,16 +42,11 @@ from bookbot_bt.perception.stripe import (
     PLATEAU_ROWS,
     PLATEAU_SHARE,
 )
+from tests.perception.speed_refs import FramePairs, leading, run_widths
 from tests.perception.speed_refs import anchors as _anchors
 from tests.perception.speed_refs import gather_int as _ref_gather_int
-from tests.perception.speed_refs import leading, run_widths, varied_pairs
 
 FloatArray = NDArray[np.float64]
-
-
-@pytest.fixture(scope="module")
-def frames(sensor: SensorModel) -> list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]:
-    return varied_pairs(sensor)
 
 
 # ------------------------------------------------------------------ the stripe's windows
@@ -104,12 +99,12 @@ def reference_window(
 
 
 def test_the_stripe_windows_equal_their_direct_form(
-    frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]],
+    varied_frame_pairs: FramePairs,
 ) -> None:
     from bookbot_bt.perception.kernels.stripe import window_kernel
 
     rng = np.random.default_rng(13)
-    for laser, plain in frames:
+    for laser, plain in varied_frame_pairs:
         height = laser.shape[0]
         # a burnt-out patch, a saturated stripe, rows anywhere (and at the ends)
         laser = laser.copy()
@@ -199,11 +194,11 @@ def reference_brighter(
 
 
 def test_the_brighter_clipped_run_equals_its_direct_form(
-    frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]],
+    varied_frame_pairs: FramePairs,
 ) -> None:
     rng = np.random.default_rng(14)
     moved = 0
-    for laser, plain in frames:
+    for laser, plain in varied_frame_pairs:
         height, width = laser.shape
         laser = laser.copy()
         # pairs of clipped runs (a stripe and its ghost) of random widths and gaps, some
@@ -252,11 +247,11 @@ def reference_signs(
 
 
 def test_the_edge_signs_equal_their_direct_form(
-    sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
+    sensor: SensorModel, varied_frame_pairs: FramePairs
 ) -> None:
     rng = np.random.default_rng(15)
     flipped = 0
-    for laser, plain in frames:
+    for laser, plain in varied_frame_pairs:
         for image in (plain, laser):
             rect = sensor.undistort(image)
             grad = np.asarray(cv2.Sobel(rect, cv2.CV_32F, 1, 0, ksize=3), np.float32)
@@ -271,12 +266,12 @@ def test_the_edge_signs_equal_their_direct_form(
 
 
 def test_the_faces_depths_equal_each_faces_own(
-    sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
+    sensor: SensorModel, varied_frame_pairs: FramePairs
 ) -> None:
     from bookbot_bt.perception.edges import depths
 
     rng = np.random.default_rng(16)
-    for laser, plain in frames:
+    for laser, plain in varied_frame_pairs:
         faces = list(analyse(laser, sensor, plain).faces)
         y = rng.uniform(-0.2, 0.2, len(faces))
         want = np.array([f.depth_at(v) for f, v in zip(faces, y, strict=True)])

@@ -11,7 +11,6 @@ import itertools
 import math
 
 import numpy as np
-import pytest
 from numpy.typing import NDArray
 
 from bookbot_bt.perception import SensorModel
@@ -26,14 +25,9 @@ from bookbot_bt.perception.boundaries import (
     split_surfaces,
 )
 from bookbot_bt.perception.locate import analyse
-from tests.perception.speed_refs import varied_pairs
+from tests.perception.speed_refs import FramePairs
 
 FloatArray = NDArray[np.float64]
-
-
-@pytest.fixture(scope="module")
-def frames(sensor: SensorModel) -> list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]:
-    return varied_pairs(sensor)
 
 
 # ------------------------------------------------------------------ the surfaces
@@ -179,11 +173,11 @@ def _shelf_points(rng: np.random.Generator) -> FloatArray:
 
 
 def test_the_surfaces_equal_their_direct_form(
-    sensor: SensorModel, frames: list[tuple[NDArray[np.uint8], NDArray[np.uint8]]]
+    sensor: SensorModel, varied_frame_pairs: FramePairs
 ) -> None:
     rng = np.random.default_rng(18)
     pieces = 0
-    for laser, plain in frames:
+    for laser, plain in varied_frame_pairs:
         for other in (plain, None):
             points = analyse(laser, sensor, other).points
             assert split_surfaces(points) == _ref_split_surfaces(points)
